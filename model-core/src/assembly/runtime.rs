@@ -1,0 +1,154 @@
+//! The generic runtime assembler: a [`Model`] built from a [`Spec`] at run time by quadrature.
+
+use super::plan::{Part, Plan};
+use super::tables::{self, Method, Table};
+use crate::check::{self, for_each_value_mut, CheckOptions, CheckedSpec, Coefficient, Problems};
+use crate::model::{unknown_coefficient, Layout, Model, StiffnessParts, UnknownCoefficient};
+use crate::spec::{Spec, Value};
+use nalgebra::DMatrix;
+
+/// A model assembled at run time: the plan, its tables (cached) and the coefficient values.
+#[derive(Clone, Debug)]
+pub struct RuntimeModel {
+    checked: CheckedSpec,
+    plan: Plan,
+    tables: Vec<Table>,
+    values: Vec<f64>,
+}
+
+impl RuntimeModel {
+    /// Checks a spec and evaluates its integrals by Gauss-Legendre quadrature.
+    pub fn new(spec: &Spec) -> Result<Self, Problems> {
+        Self::with(spec, CheckOptions::default(), Method::Quadrature)
+    }
+
+    /// Checks a spec with `options` and evaluates its integrals with `method`.
+    pub fn with(spec: &Spec, options: CheckOptions, method: Method) -> Result<Self, Problems> {
+        let checked = check::check_with(spec, options)?;
+        let plan = Plan::new(&checked);
+        let tables = tables::evaluate(&checked, &plan, method);
+        let values = checked.coefficients.iter().map(|c| c.value).collect();
+        Ok(RuntimeModel {
+            checked,
+            plan,
+            tables,
+            values,
+        })
+    }
+
+    /// The checked spec behind the model.
+    pub fn checked(&self) -> &CheckedSpec {
+        &self.checked
+    }
+
+    /// The assembly plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The evaluated tables, in plan order.
+    pub fn tables(&self) -> &[Table] {
+        &self.tables
+    }
+
+    /// Re-evaluates every table by quadrature (what a from-scratch assembly costs).
+    pub fn recompute_tables(&mut self) {
+        self.tables = tables::evaluate(&self.checked, &self.plan, Method::Quadrature);
+    }
+
+    /// Sums the terms of one part into a dense matrix.
+    pub fn assemble(&self, part: Part) -> DMatrix<f64> {
+        let n = self.checked.ndof();
+        let mut m = DMatrix::zeros(n, n);
+        for term in self.plan.terms.iter().filter(|t| t.part == part) {
+            let coef = term.factor * term.slots.iter().map(|&s| self.values[s]).product::<f64>();
+            if coef == 0.0 {
+                continue;
+            }
+            let table = &self.tables[term.table];
+            let r0 = self.checked.bodies[term.row].offset;
+            let c0 = self.checked.bodies[term.col].offset;
+            for i in 0..table.rows {
+                for j in 0..table.cols {
+                    m[(r0 + i, c0 + j)] += coef * table.values[i * table.cols + j];
+                }
+            }
+        }
+        m
+    }
+}
+
+impl Model for RuntimeModel {
+    fn ndof(&self) -> usize {
+        self.checked.ndof()
+    }
+
+    fn dof_labels(&self) -> Vec<String> {
+        self.checked.dof_labels()
+    }
+
+    fn layout(&self) -> Layout {
+        Layout::of(&self.checked)
+    }
+
+    fn mass(&self) -> DMatrix<f64> {
+        self.assemble(Part::Mass)
+    }
+
+    fn stiffness_parts(&self) -> StiffnessParts {
+        StiffnessParts {
+            k0: self.assemble(Part::K0),
+            kff: self.assemble(Part::Kff),
+            kld: self.assemble(Part::Kld),
+        }
+    }
+
+    fn spec(&self) -> Spec {
+        spec_with_values(&self.checked, &self.values)
+    }
+
+    fn coefficients(&self) -> Vec<Coefficient> {
+        self.checked
+            .coefficients
+            .iter()
+            .zip(&self.values)
+            .map(|(c, &v)| Coefficient {
+                value: v,
+                ..c.clone()
+            })
+            .collect()
+    }
+
+    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), UnknownCoefficient> {
+        match self.checked.coefficient_index(name) {
+            Some(i) => {
+                self.values[i] = value;
+                Ok(())
+            }
+            None => Err(unknown_coefficient(name, &self.checked.coefficients)),
+        }
+    }
+}
+
+/// The checked spec with every coefficient set to `values` (parameters by name, literals by path).
+pub fn spec_with_values(c: &CheckedSpec, values: &[f64]) -> Spec {
+    let mut spec = c.spec.clone();
+    for (coef, &v) in c.coefficients.iter().zip(values) {
+        if coef.is_param {
+            spec.set_param(&coef.name, v);
+        }
+    }
+    let literal = |path: &str| {
+        c.coefficients
+            .iter()
+            .zip(values)
+            .find(|(k, _)| !k.is_param && k.name == path)
+            .map(|(_, v)| *v)
+    };
+    for_each_value_mut(&mut spec, |path, v| {
+        if let (Value::Num(x), Some(new)) = (&mut *v, literal(path)) {
+            *x = new;
+        }
+    });
+    spec
+}

@@ -1,0 +1,128 @@
+//! The one trait every model implements, generated (`brake_model!`) or assembled at run time.
+
+use crate::check::Coefficient;
+use crate::spec::Spec;
+use nalgebra::DMatrix;
+
+/// The three parts of the stiffness matrix (paper eq. 14).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StiffnessParts {
+    /// Zero-friction part `K0` (symmetric positive definite).
+    pub k0: DMatrix<f64>,
+    /// Follower-force part `K_FF`.
+    pub kff: DMatrix<f64>,
+    /// Lining-deformation part `K_LD`.
+    pub kld: DMatrix<f64>,
+}
+
+impl StiffnessParts {
+    /// `K0 + K_FF + K_LD`.
+    pub fn total(&self) -> DMatrix<f64> {
+        &self.k0 + &self.kff + &self.kld
+    }
+}
+
+/// Kind of a body, as far as the dof layout needs to know.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyTag {
+    /// Cyclic disc: dofs `sin 1, cos 1, sin 2, cos 2, ...`.
+    Disc,
+    /// Free-free pad.
+    Pad,
+    /// Rigid body.
+    Rigid,
+}
+
+/// Where one body's degrees of freedom sit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyDofs {
+    /// Body name.
+    pub name: String,
+    /// Body kind.
+    pub tag: BodyTag,
+    /// First dof.
+    pub offset: usize,
+    /// Number of dofs.
+    pub len: usize,
+}
+
+/// The dof layout of a model: bodies in order.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Layout {
+    /// Bodies in dof order.
+    pub bodies: Vec<BodyDofs>,
+}
+
+impl Layout {
+    /// The layout of a checked spec.
+    pub fn of(c: &crate::check::CheckedSpec) -> Layout {
+        use crate::basis::Basis;
+        Layout {
+            bodies: c
+                .bodies
+                .iter()
+                .map(|b| BodyDofs {
+                    name: b.name.clone(),
+                    tag: match b.basis {
+                        Basis::Cyclic(_) => BodyTag::Disc,
+                        Basis::FreeFree(_) => BodyTag::Pad,
+                        Basis::Rigid(_) => BodyTag::Rigid,
+                    },
+                    offset: b.offset,
+                    len: b.basis.len(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The disc's dofs, if there is a disc.
+    pub fn disc(&self) -> Option<&BodyDofs> {
+        self.bodies.iter().find(|b| b.tag == BodyTag::Disc)
+    }
+}
+
+/// An unknown coefficient name given to [`Model::set_coefficient`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown coefficient `{name}`; known: {known}")]
+pub struct UnknownCoefficient {
+    /// The name asked for.
+    pub name: String,
+    /// Comma-separated known names.
+    pub known: String,
+}
+
+/// A brake model: its dofs, matrices and runtime coefficients.
+pub trait Model: Send + Sync {
+    /// Number of degrees of freedom.
+    fn ndof(&self) -> usize;
+    /// `body: function` label of every dof.
+    fn dof_labels(&self) -> Vec<String>;
+    /// Where each body's dofs sit.
+    fn layout(&self) -> Layout;
+    /// Mass matrix `M`.
+    fn mass(&self) -> DMatrix<f64>;
+    /// `K0`, `K_FF`, `K_LD`.
+    fn stiffness_parts(&self) -> StiffnessParts;
+    /// Total stiffness `K = K0 + K_FF + K_LD`.
+    fn stiffness(&self) -> DMatrix<f64> {
+        self.stiffness_parts().total()
+    }
+    /// The model as a runtime spec, with the current coefficient values.
+    fn spec(&self) -> Spec;
+    /// Every runtime coefficient (named parameters, then literal fields by path).
+    fn coefficients(&self) -> Vec<Coefficient>;
+    /// Sets a runtime coefficient by name.
+    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), UnknownCoefficient>;
+}
+
+/// The error for a coefficient name that `known` does not contain.
+pub fn unknown_coefficient(name: &str, known: &[Coefficient]) -> UnknownCoefficient {
+    UnknownCoefficient {
+        name: name.to_string(),
+        known: known
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}

@@ -1,0 +1,177 @@
+//! The eigen-solution of `K q = nu M q` with faer, through the standard form on the mass metric.
+//!
+//! `M` is symmetric positive definite (diagonal with this model's bases), so with `M = L L^T`
+//! the problem becomes `A v = nu v`, `A = L^-1 K L^-T`, `q = L^-T v`. For a diagonal `M`
+//! (every model here) `L = M^1/2` and the transformation is a row and column scaling, which is
+//! cheaper and better conditioned than a generalized (QZ) solve. faer runs sequentially: at
+//! this size its parallel mode costs more than it gains.
+
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::{Mat, Par};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// What went wrong in an eigen-solution.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SolveError {
+    /// `M` is not symmetric positive definite.
+    #[error("the mass matrix is not symmetric positive definite")]
+    MassNotPositive,
+    /// A matrix holds NaN or infinity.
+    #[error("the {0} matrix holds a non-finite entry")]
+    NonFinite(&'static str),
+    /// The QR iteration did not converge.
+    #[error("the eigenvalue iteration did not converge")]
+    NoConvergence,
+}
+
+/// Which eigenvectors to compute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Want {
+    /// Right vectors `q` (`K q = nu M q`).
+    pub right: bool,
+    /// Left vectors `y` (`y^H K = nu y^H M`).
+    pub left: bool,
+}
+
+/// Eigenvalues `nu` of `K q = nu M q`, with the vectors asked for (columns, in `nu` order).
+#[derive(Clone, Debug)]
+pub struct EigenSolution {
+    /// Eigenvalues `nu` (= `-s^2`).
+    pub nu: Vec<Complex64>,
+    /// Right vectors `q`, unit 2-norm, largest entry real and positive.
+    pub right: Option<DMatrix<Complex64>>,
+    /// Left vectors `y`: `y^H K = nu y^H M`, unit 2-norm.
+    pub left: Option<DMatrix<Complex64>>,
+}
+
+/// Solves `K q = nu M q`.
+pub fn solve(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    want: Want,
+) -> Result<EigenSolution, SolveError> {
+    let n = mass.nrows();
+    if mass.iter().any(|x| !x.is_finite()) {
+        return Err(SolveError::NonFinite("mass"));
+    }
+    if stiffness.iter().any(|x| !x.is_finite()) {
+        return Err(SolveError::NonFinite("stiffness"));
+    }
+    let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || mass[(i, j)] == 0.0));
+    // L (lower) with M = L L^T; A = L^-1 K L^-T.
+    let (a, l) = if diagonal {
+        if (0..n).any(|i| mass[(i, i)] <= 0.0) {
+            return Err(SolveError::MassNotPositive);
+        }
+        let d: Vec<f64> = (0..n).map(|i| mass[(i, i)].sqrt().recip()).collect();
+        let a = Mat::from_fn(n, n, |i, j| d[i] * stiffness[(i, j)] * d[j]);
+        (a, None)
+    } else {
+        let chol = nalgebra::Cholesky::new(mass.clone()).ok_or(SolveError::MassNotPositive)?;
+        let l = chol.l();
+        let linv = l.clone().try_inverse().ok_or(SolveError::MassNotPositive)?;
+        let an = &linv * stiffness * linv.transpose();
+        (Mat::from_fn(n, n, |i, j| an[(i, j)]), Some(l))
+    };
+    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+    let mut ur = want.right.then(|| Mat::<f64>::zeros(n, n));
+    let mut ul = want.left.then(|| Mat::<f64>::zeros(n, n));
+    let flag = |b: bool| {
+        if b {
+            ComputeEigenvectors::Yes
+        } else {
+            ComputeEigenvectors::No
+        }
+    };
+    let par = Par::Seq;
+    let scratch = evd::evd_scratch::<f64>(
+        n,
+        flag(want.left),
+        flag(want.right),
+        par,
+        Default::default(),
+    );
+    let mut mem = faer::dyn_stack::MemBuffer::new(scratch);
+    evd::evd_real(
+        a.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        ul.as_mut().map(|u| u.as_mut()),
+        ur.as_mut().map(|u| u.as_mut()),
+        par,
+        faer::dyn_stack::MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|_| SolveError::NoConvergence)?;
+    let nu: Vec<Complex64> = (0..n).map(|i| Complex64::new(s_re[i], s_im[i])).collect();
+    // Both vector kinds map back the same way: q = L^-T v, and y = L^-T w (w^H A = nu w^H
+    // gives y^H K = nu y^H M).
+    let unscale = |v: DMatrix<Complex64>| match &l {
+        None => DMatrix::from_fn(n, n, |i, j| v[(i, j)] / mass[(i, i)].sqrt()),
+        Some(l) => {
+            let lt = l.transpose().map(|x| Complex64::new(x, 0.0));
+            lt.solve_upper_triangular(&v).expect("L is invertible")
+        }
+    };
+    let right = ur.map(|u| normalize(unscale(to_complex(&u, &s_im))));
+    let left = ul.map(|u| normalize(unscale(to_complex(&u, &s_im))));
+    Ok(EigenSolution { nu, right, left })
+}
+
+/// faer's real packing of complex-pair vectors (`re` in column `j`, `im` in `j+1`) as complex columns.
+fn to_complex(u: &Mat<f64>, s_im: &faer::diag::Diag<f64>) -> DMatrix<Complex64> {
+    let n = u.nrows();
+    let mut out = DMatrix::zeros(n, n);
+    let mut j = 0;
+    while j < n {
+        if s_im[j] == 0.0 {
+            for i in 0..n {
+                out[(i, j)] = Complex64::new(u[(i, j)], 0.0);
+            }
+            j += 1;
+        } else {
+            for i in 0..n {
+                out[(i, j)] = Complex64::new(u[(i, j)], u[(i, j + 1)]);
+                out[(i, j + 1)] = Complex64::new(u[(i, j)], -u[(i, j + 1)]);
+            }
+            j += 2;
+        }
+    }
+    out
+}
+
+/// Each column to unit 2-norm with its largest entry real and positive (a reproducible phase).
+fn normalize(mut v: DMatrix<Complex64>) -> DMatrix<Complex64> {
+    for mut col in v.column_iter_mut() {
+        let norm = col.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        let big = col.iter().copied().fold(Complex64::new(0.0, 0.0), |a, z| {
+            if z.norm() > a.norm() {
+                z
+            } else {
+                a
+            }
+        });
+        if norm > 0.0 && big.norm() > 0.0 {
+            let phase = big.conj() / big.norm();
+            for z in col.iter_mut() {
+                *z = *z * phase / norm;
+            }
+        }
+    }
+    v
+}
+
+/// `||K q + s^2 M q|| / (||K||_F ||q||)` for `s^2 = -nu`.
+pub fn residual(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    nu: Complex64,
+    q: &DVector<Complex64>,
+) -> f64 {
+    let kc = stiffness.map(|x| Complex64::new(x, 0.0));
+    let mc = mass.map(|x| Complex64::new(x, 0.0));
+    let r = &kc * q - &mc * q * nu;
+    r.norm() / (stiffness.norm() * q.norm())
+}

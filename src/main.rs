@@ -1,0 +1,2 @@
+//! The `squeal` command-line tool.
+fn main() {}
