@@ -61,8 +61,9 @@ impl From<&str> for Value {
 }
 
 /// One body of the brake.
+// No `deny_unknown_fields` here: serde cannot combine it with `flatten`; the body kinds
+// below deny unknown fields themselves.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Body {
     /// Unique name; couplings refer to bodies by it. `ground` is reserved.
     pub name: String,

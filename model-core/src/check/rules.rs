@@ -200,9 +200,8 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
             BodyKind::Rigid(r) => {
                 out.value(spec, &p("mass"), &r.mass, false);
                 out.number(&p("centre"), r.centre, false);
-                ndof += 1;
+                ndof = ndof.saturating_add(1 + usize::from(r.pitch.is_some()));
                 if let Some(pitch) = &r.pitch {
-                    ndof += 1;
                     out.number(&p("pitch.length"), pitch.length, true);
                     if let Some(j) = &pitch.inertia {
                         out.value(spec, &p("pitch.inertia"), j, false);

@@ -1,0 +1,61 @@
+//! Small spec builders shared by the foundation tests.
+#![allow(dead_code)]
+
+use model_core::spec::*;
+
+/// The calibrated disc of MODEL.md 6 with `n` functions.
+pub fn disc(n: usize) -> Body {
+    Body {
+        name: "disc".into(),
+        kind: BodyKind::Disc(Disc {
+            length: 1.301,
+            ei: 6.5706e4.into(),
+            mass: 30.32.into(),
+            thickness: 0.045.into(),
+            foundation: 1.3653e9.into(),
+            functions: n,
+        }),
+    }
+}
+
+/// A pad of MODEL.md 6 with `n` functions.
+pub fn pad(name: &str, n: usize) -> Body {
+    Body {
+        name: name.into(),
+        kind: BodyKind::Pad(Pad {
+            side: Side::Plus,
+            length: 0.25,
+            centre: 0.0,
+            ei: 1.179e3.into(),
+            mass: 7.873.into(),
+            offset: 0.0214711.into(),
+            functions: n,
+        }),
+    }
+}
+
+/// A lining from the disc to ground over `span`.
+pub fn ground_lining(span: [f64; 2], mu: f64, form: MomentForm) -> Lining {
+    Lining {
+        disc: "disc".into(),
+        pad: GROUND.into(),
+        stiffness: 1.215e10.into(),
+        friction: mu.into(),
+        preload: 1.0e5.into(),
+        span: Some(span),
+        form,
+        rotation: Rotation::Forward,
+        lining_deformation: true,
+        follower_force: true,
+    }
+}
+
+/// A spec of the given bodies and couplings.
+pub fn spec(bodies: Vec<Body>, linings: Vec<Lining>, springs: Vec<Spring>) -> Spec {
+    Spec { name: "Test".into(), doc: String::new(), params: vec![], bodies, linings, springs }
+}
+
+/// Relative Frobenius difference.
+pub fn rel(a: &nalgebra::DMatrix<f64>, b: &nalgebra::DMatrix<f64>) -> f64 {
+    (a - b).norm() / a.norm().max(b.norm())
+}
