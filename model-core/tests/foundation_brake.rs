@@ -35,7 +35,10 @@ fn k0_is_symmetric_positive_definite_and_m_is_diagonal_positive() {
         let k0 = m.stiffness_parts().k0;
         let asym = (&k0 - k0.transpose()).norm() / k0.norm();
         assert!(asym < 1e-14, "K0 asymmetry {asym:e}");
-        assert!(nalgebra::Cholesky::new(k0).is_some(), "K0 not positive definite");
+        assert!(
+            nalgebra::Cholesky::new(k0).is_some(),
+            "K0 not positive definite"
+        );
         let mass = m.mass();
         assert_eq!((&mass - mass.transpose()).norm(), 0.0);
         assert!(nalgebra::Cholesky::new(mass.clone()).is_some());
@@ -43,7 +46,11 @@ fn k0_is_symmetric_positive_definite_and_m_is_diagonal_positive() {
             assert!(mass[(i, i)] > 0.0);
             for j in 0..66 {
                 if i != j {
-                    assert!(mass[(i, j)].abs() < 1e-13 * mass[(i, i)], "M[{i},{j}] = {}", mass[(i, j)]);
+                    assert!(
+                        mass[(i, j)].abs() < 1e-13 * mass[(i, i)],
+                        "M[{i},{j}] = {}",
+                        mass[(i, j)]
+                    );
                 }
             }
         }
@@ -68,10 +75,16 @@ fn calibrated_brake_squeals_at_the_table_3_frequencies() {
     let modes = complex_modes(&brake(MomentForm::Paper, 0.35)).unwrap();
     let unstable: Vec<_> = modes.unstable().collect();
     let near = |hz: f64, nd: usize| {
-        unstable.iter().find(|m| (m.frequency_hz - hz).abs() < 0.01 * hz && m.nodal_diameters() == Some(nd)).copied()
+        unstable
+            .iter()
+            .find(|m| (m.frequency_hz - hz).abs() < 0.01 * hz && m.nodal_diameters() == Some(nd))
+            .copied()
     };
     let m6 = near(6452.0, 6).expect("an unstable 6-nodal-diameter mode within 1 % of 6452 Hz");
-    assert!(m6.direction().unwrap() > 0.0, "the 6452 Hz wave travels forward");
+    assert!(
+        m6.direction().unwrap() > 0.0,
+        "the 6452 Hz wave travels forward"
+    );
     assert!(m6.growth_rate > 1.0);
     near(11243.0, 8).expect("an unstable 8-nodal-diameter mode within 1 % of 11243 Hz");
 }
@@ -80,7 +93,10 @@ fn calibrated_brake_squeals_at_the_table_3_frequencies() {
 fn follower_to_lining_deformation_norm_ratio_is_eq_15() {
     let p = brake(MomentForm::Paper, 0.35).stiffness_parts();
     let ratio = p.kff.norm() / p.kld.norm();
-    assert!((ratio / 1.18625e-4 - 1.0).abs() < 1e-3, "||K_FF|| / ||K_LD|| = {ratio:e}");
+    assert!(
+        (ratio / 1.18625e-4 - 1.0).abs() < 1e-3,
+        "||K_FF|| / ||K_LD|| = {ratio:e}"
+    );
 }
 
 #[test]
@@ -91,7 +107,12 @@ fn every_eigen_solution_has_a_small_residual() {
                 let mut s = brakes::with_form(spec.clone(), form);
                 s.set_param("mu", mu);
                 let modes = complex_modes(&RuntimeModel::new(&s).unwrap()).unwrap();
-                assert!(modes.max_residual() < 1e-10, "{} {form:?} mu={mu}: {:e}", s.name, modes.max_residual());
+                assert!(
+                    modes.max_residual() < 1e-10,
+                    "{} {form:?} mu={mu}: {:e}",
+                    s.name,
+                    modes.max_residual()
+                );
             }
         }
     }
@@ -104,7 +125,12 @@ fn quadrature_and_closed_forms_give_the_same_paper_brake() {
         let q = RuntimeModel::new(&spec).unwrap();
         let e = RuntimeModel::with(&spec, CheckOptions::default(), Method::Exact).unwrap();
         let (pq, pe) = (q.stiffness_parts(), e.stiffness_parts());
-        for (name, a, b) in [("M", q.mass(), e.mass()), ("K0", pq.k0, pe.k0), ("K_FF", pq.kff, pe.kff), ("K_LD", pq.kld, pe.kld)] {
+        for (name, a, b) in [
+            ("M", q.mass(), e.mass()),
+            ("K0", pq.k0, pe.k0),
+            ("K_FF", pq.kff, pe.kff),
+            ("K_LD", pq.kld, pe.kld),
+        ] {
             let r = rel(&a, &b);
             assert!(r < 1e-12, "{form:?} {name}: {r:e}");
         }
@@ -120,7 +146,15 @@ fn appendix_b_bare_disc_sits_where_model_md_says() {
     spec.springs.clear();
     let modes = complex_modes(&RuntimeModel::new(&spec).unwrap()).unwrap();
     for (nd, khz) in [(6, 7.36), (8, 12.98)] {
-        let m = modes.modes.iter().find(|m| m.nodal_diameters() == Some(nd)).unwrap();
-        assert!((m.frequency_hz / (khz * 1e3) - 1.0).abs() < 1e-3, "{nd} nd: {} Hz", m.frequency_hz);
+        let m = modes
+            .modes
+            .iter()
+            .find(|m| m.nodal_diameters() == Some(nd))
+            .unwrap();
+        assert!(
+            (m.frequency_hz / (khz * 1e3) - 1.0).abs() < 1e-3,
+            "{nd} nd: {} Hz",
+            m.frequency_hz
+        );
     }
 }

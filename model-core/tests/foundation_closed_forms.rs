@@ -15,7 +15,14 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 
 fn free(spec: &model_core::Spec) -> RuntimeModel {
-    RuntimeModel::with(spec, CheckOptions { require_held: false }, Method::Quadrature).unwrap()
+    RuntimeModel::with(
+        spec,
+        CheckOptions {
+            require_held: false,
+        },
+        Method::Quadrature,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -28,7 +35,10 @@ fn free_pad_frequencies_match_the_closed_form_and_table_2() {
     for (m, f) in hz[2..].iter().enumerate() {
         let bl = model_core::basis::free_free::beta_l(m + 1);
         let closed = bl * bl / (2.0 * PI * 0.25 * 0.25) * (1.179e3f64 / 7.873).sqrt();
-        assert!((f - closed).abs() < 1e-9 * closed, "mode {m}: {f} vs {closed}");
+        assert!(
+            (f - closed).abs() < 1e-9 * closed,
+            "mode {m}: {f} vs {closed}"
+        );
     }
     for (f, table) in hz[2..5].iter().zip([697.0, 1922.0, 3768.0]) {
         assert!((f - table).abs() < 1e-3 * table, "{f} vs Table 2 {table}");
@@ -54,7 +64,10 @@ fn bare_disc_matches_the_cyclic_beam_and_table_1() {
     let table1 = [1272.0, 1887.0, 2964.0, 4450.0, 6312.0, 8535.0, 11111.0];
     for (k, t) in (2..=8).zip(table1) {
         let f = s[2 * (k - 1)].im / (2.0 * PI);
-        assert!((f - t).abs() < 1e-3 * t, "{k} nodal diameters: {f} vs Table 1 {t}");
+        assert!(
+            (f - t).abs() < 1e-3 * t,
+            "{k} nodal diameters: {f} vs Table 1 {t}"
+        );
     }
 }
 
@@ -84,7 +97,12 @@ fn full_contact_matches_the_analytic_flutter_roots_in_both_forms() {
         // The growing root of each pair is the forward wave.
         for m in modes.modes.iter().filter(|m| m.unstable) {
             let w = m.wave.unwrap();
-            assert!(w.direction > 0.999, "{form:?}: {} Hz D = {}", m.frequency_hz, w.direction);
+            assert!(
+                w.direction > 0.999,
+                "{form:?}: {} Hz D = {}",
+                m.frequency_hz,
+                w.direction
+            );
         }
         assert_eq!(modes.unstable().count(), 10, "{form:?}");
     }
@@ -99,7 +117,11 @@ fn free_free_modes_are_orthonormal_and_free_for_60_functions() {
     let (x, w) = rule.on(a, e);
     for i in 2..62 {
         for j in 2..62 {
-            let q: f64 = x.iter().zip(&w).map(|(x, w)| w * b.eval(i, 0, *x) * b.eval(j, 0, *x)).sum();
+            let q: f64 = x
+                .iter()
+                .zip(&w)
+                .map(|(x, w)| w * b.eval(i, 0, *x) * b.eval(j, 0, *x))
+                .sum();
             let ex = exact::integrate_product(&b.terms(i, 0), &b.terms(j, 0), a, e);
             let want = if i == j { 0.25 } else { 0.0 };
             assert!((q - want).abs() < 1e-10, "quadrature ({i},{j}) = {q}");
@@ -118,13 +140,21 @@ fn free_free_modes_are_orthonormal_and_free_for_60_functions() {
                 assert!(v.abs() < 1e-10, "y^({d}) of {i} at {end}: {v}");
             }
         }
-        assert!((b.eval(i, 0, e) - 2.0).abs() < 1e-10, "y(+l/2) = {}", b.eval(i, 0, e));
+        assert!(
+            (b.eval(i, 0, e) - 2.0).abs() < 1e-10,
+            "y(+l/2) = {}",
+            b.eval(i, 0, e)
+        );
         // The pointwise road and the exponential terms describe the same function.
         for d in 0..4 {
             for &xx in &[a, a + 0.01, 0.03, e - 0.003, e] {
                 let t: Complex64 = b.terms(i, d).iter().map(|t| t.eval(xx)).sum();
                 let v = b.eval(i, d, xx);
-                assert!((t.re - v).abs() < 1e-9 * beta.powi(d as i32), "{i} d{d} at {xx}: {} vs {v}", t.re);
+                assert!(
+                    (t.re - v).abs() < 1e-9 * beta.powi(d as i32),
+                    "{i} d{d} at {xx}: {} vs {v}",
+                    t.re
+                );
             }
         }
     }
@@ -138,11 +168,17 @@ fn simple_beam_follower_to_moment_ratio_is_eq_12() {
             dd.thickness = h.into();
         }
         let span = [-0.125, 0.125];
-        let linings = vec![ground_lining(span, 0.35, MomentForm::Paper), ground_lining(span, 0.35, MomentForm::Paper)];
+        let linings = vec![
+            ground_lining(span, 0.35, MomentForm::Paper),
+            ground_lining(span, 0.35, MomentForm::Paper),
+        ];
         let model = RuntimeModel::new(&spec(vec![d], linings, vec![])).unwrap();
         let p = model.stiffness_parts();
         let ratio = p.kff.norm() / p.kld.norm();
         assert!((ratio - 2.0 * 1.0e5 / (1.215e10 * h)).abs() < 1e-12 * ratio);
-        assert!((ratio - want).abs() < 0.005 * want, "h = {h}: {ratio} vs paper {want}");
+        assert!(
+            (ratio - want).abs() < 0.005 * want,
+            "h = {h}: {ratio} vs paper {want}"
+        );
     }
 }

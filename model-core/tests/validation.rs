@@ -15,13 +15,19 @@ fn problems(spec: &Spec) -> Vec<String> {
 fn assert_problem(spec: &Spec, path: &str, fragments: &[&str]) {
     let all = problems(spec);
     assert!(
-        all.iter().any(|p| p.starts_with(&format!("{path}:")) && fragments.iter().all(|f| p.contains(f))),
+        all.iter()
+            .any(|p| p.starts_with(&format!("{path}:")) && fragments.iter().all(|f| p.contains(f))),
         "no problem at `{path}` containing {fragments:?}; got {all:#?}"
     );
 }
 
 fn body_mut<'a>(spec: &'a mut Spec, name: &str) -> &'a mut BodyKind {
-    &mut spec.bodies.iter_mut().find(|b| b.name == name).unwrap().kind
+    &mut spec
+        .bodies
+        .iter_mut()
+        .find(|b| b.name == name)
+        .unwrap()
+        .kind
 }
 
 fn pad_mut<'a>(spec: &'a mut Spec, name: &str) -> &'a mut Pad {
@@ -72,21 +78,33 @@ fn zero_or_negative_where_positive_is_required() {
 fn a_negative_parameter_is_reported_where_it_is_used() {
     let mut s = brakes::calibrated();
     s.set_param("k_l", -1.0);
-    assert_problem(&s, "linings[0].stiffness", &["> 0", "-1", "parameter `k_l`"]);
+    assert_problem(
+        &s,
+        "linings[0].stiffness",
+        &["> 0", "-1", "parameter `k_l`"],
+    );
 }
 
 #[test]
 fn negative_friction_is_rejected() {
     let mut s = brakes::calibrated();
     s.linings[1].friction = (-0.1).into();
-    assert_problem(&s, "linings[1].friction", &["friction coefficient", ">= 0", "-0.1"]);
+    assert_problem(
+        &s,
+        "linings[1].friction",
+        &["friction coefficient", ">= 0", "-0.1"],
+    );
 }
 
 #[test]
 fn a_spring_outside_its_body_is_rejected() {
     let mut s = brakes::calibrated();
     s.springs[4].at[0] = 0.2;
-    assert_problem(&s, "springs[4].at[0]", &["0.2", "outside `outer`", "[-0.125, 0.125]"]);
+    assert_problem(
+        &s,
+        "springs[4].at[0]",
+        &["0.2", "outside `outer`", "[-0.125, 0.125]"],
+    );
 }
 
 #[test]
@@ -112,15 +130,27 @@ fn unknown_bodies_are_named_with_a_suggestion() {
     let mut s = brakes::calibrated();
     s.springs[0].b = "fingr".into();
     s.linings[0].pad = "outr".into();
-    assert_problem(&s, "springs[0].b", &["unknown body `fingr`", "did you mean `finger`"]);
-    assert_problem(&s, "linings[0].pad", &["unknown body `outr`", "did you mean `outer`"]);
+    assert_problem(
+        &s,
+        "springs[0].b",
+        &["unknown body `fingr`", "did you mean `finger`"],
+    );
+    assert_problem(
+        &s,
+        "linings[0].pad",
+        &["unknown body `outr`", "did you mean `outer`"],
+    );
 }
 
 #[test]
 fn unknown_parameters_are_named_with_a_suggestion() {
     let mut s = brakes::calibrated();
     s.linings[0].friction = "mu2".into();
-    assert_problem(&s, "linings[0].friction", &["unknown parameter `mu2`", "did you mean `mu`"]);
+    assert_problem(
+        &s,
+        "linings[0].friction",
+        &["unknown parameter `mu2`", "did you mean `mu`"],
+    );
 }
 
 #[test]
@@ -160,9 +190,14 @@ fn a_body_nothing_holds_is_rejected() {
     // The finger side caliper keeps its springs to the pad but loses those to the housing;
     // the housing then still holds, the finger through the pad. Drop the pad springs too.
     s.springs.retain(|sp| sp.b != "finger");
-    assert_problem(&s, "bodies.finger", &["nothing holds", "translation and rotation", "singular"]);
+    assert_problem(
+        &s,
+        "bodies.finger",
+        &["nothing holds", "translation and rotation", "singular"],
+    );
     let mut s = brakes::calibrated();
-    s.springs.retain(|sp| !(sp.a == "piston_a" || sp.b == "piston_a"));
+    s.springs
+        .retain(|sp| !(sp.a == "piston_a" || sp.b == "piston_a"));
     assert_problem(&s, "bodies.piston_a", &["nothing holds its translation"]);
 }
 
@@ -170,11 +205,19 @@ fn a_body_nothing_holds_is_rejected() {
 fn a_pitching_body_needs_two_distinct_points() {
     let mut s = brakes::calibrated();
     // The housing's ground springs at one point only, and nothing else pins its pitch.
-    s.springs.retain(|sp| !(sp.a == "housing" && sp.b == "finger"));
+    s.springs
+        .retain(|sp| !(sp.a == "housing" && sp.b == "finger"));
     s.springs.retain(|sp| sp.b != "housing");
-    s.springs.iter_mut().find(|sp| sp.a == "housing").unwrap().at = vec![0.15];
+    s.springs
+        .iter_mut()
+        .find(|sp| sp.a == "housing")
+        .unwrap()
+        .at = vec![0.15];
     let all = problems(&s);
-    assert!(all.iter().any(|p| p.starts_with("bodies.housing:")), "{all:#?}");
+    assert!(
+        all.iter().any(|p| p.starts_with("bodies.housing:")),
+        "{all:#?}"
+    );
 }
 
 #[test]
@@ -182,7 +225,11 @@ fn huge_counts_are_refused_before_anything_is_allocated() {
     let mut s = brakes::calibrated();
     disc_mut(&mut s).functions = usize::MAX - 1;
     pad_mut(&mut s, "outer").functions = 5_000_000;
-    assert_problem(&s, "bodies.disc.functions", &[&format!("<= {MAX_FUNCTIONS}")]);
+    assert_problem(
+        &s,
+        "bodies.disc.functions",
+        &[&format!("<= {MAX_FUNCTIONS}")],
+    );
     assert_problem(&s, "bodies.outer.functions", &["5000000"]);
     assert_problem(&s, "bodies", &["exceed the limit"]);
 }
@@ -196,7 +243,11 @@ fn every_problem_is_reported_at_once() {
     let all = problems(&s);
     assert!(all.len() >= 3, "{all:#?}");
     let text = check(&s).unwrap_err().to_string();
-    assert!(text.contains("bodies.disc.functions") && text.contains("bodies.outer.ei") && text.contains("springs[2].a"));
+    assert!(
+        text.contains("bodies.disc.functions")
+            && text.contains("bodies.outer.ei")
+            && text.contains("springs[2].a")
+    );
 }
 
 #[test]

@@ -52,7 +52,14 @@ pub fn ground_lining(span: [f64; 2], mu: f64, form: MomentForm) -> Lining {
 
 /// A spec of the given bodies and couplings.
 pub fn spec(bodies: Vec<Body>, linings: Vec<Lining>, springs: Vec<Spring>) -> Spec {
-    Spec { name: "Test".into(), doc: String::new(), params: vec![], bodies, linings, springs }
+    Spec {
+        name: "Test".into(),
+        doc: String::new(),
+        params: vec![],
+        bodies,
+        linings,
+        springs,
+    }
 }
 
 /// Relative Frobenius difference.
