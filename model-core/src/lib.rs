@@ -19,6 +19,8 @@ pub mod model;
 #[cfg(feature = "linalg")]
 pub mod modes;
 pub mod spec;
+#[cfg(feature = "linalg")]
+pub mod studies;
 
 #[cfg(feature = "linalg")]
 pub use assembly::RuntimeModel;

@@ -2,6 +2,7 @@
 
 pub mod classify;
 pub mod eigen;
+pub mod fast;
 
 pub use classify::{disc_wave, is_unstable, s_from_nu, DiscWave};
 pub use eigen::{solve, EigenSolution, SolveError, Want};
