@@ -1,0 +1,93 @@
+//! The `squeal` command line: argument parsing, dispatch, output and exit codes.
+//!
+//! Exit codes: 0 success, 1 a computation failed, 2 bad usage or a bad brake spec (clap uses 2
+//! for its own errors too). Results go to stdout, errors to stderr.
+
+pub mod analyze;
+pub mod brake;
+pub mod json;
+pub mod spec;
+pub mod table;
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Predicts disc-brake squeal: the complex modes of a distributed-parameter brake model.
+#[derive(Parser, Debug)]
+#[command(name = "squeal", version)]
+#[command(after_help = "Examples:\n  \
+    squeal analyze                      modes of the paper's brake, unstable first\n  \
+    squeal analyze --mu 0.5 -u          only the unstable modes at mu = 0.5\n  \
+    squeal analyze --json > modes.json  every mode as JSON\n  \
+    squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Complex modes of a brake: which ones squeal, at what frequency, in which disc wave.
+    Analyze(analyze::AnalyzeArgs),
+    /// Print a brake as a TOML spec (a template for `--spec FILE`).
+    Spec(spec::SpecArgs),
+}
+
+/// An error for the user, with the exit code it ends the program with.
+#[derive(Debug)]
+pub struct CliError {
+    /// Process exit code.
+    pub code: u8,
+    /// What went wrong, for stderr.
+    pub message: String,
+}
+
+impl CliError {
+    /// Bad input (a spec file, a value): exit code 2.
+    pub fn usage(message: impl Into<String>) -> CliError {
+        CliError {
+            code: 2,
+            message: message.into(),
+        }
+    }
+
+    /// A computation that failed: exit code 1.
+    pub fn failure(message: impl Into<String>) -> CliError {
+        CliError {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+/// Parses the arguments, runs the command and writes its output.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Analyze(args) => analyze::run(args),
+        Command::Spec(args) => spec::run(args),
+    };
+    match result {
+        Ok(text) => write_stdout(&text),
+        Err(e) => {
+            eprintln!("error: {}", e.message);
+            ExitCode::from(e.code)
+        }
+    }
+}
+
+/// Writes to stdout; a closed pipe (`squeal analyze | head`) is not an error.
+fn write_stdout(text: &str) -> ExitCode {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: writing output: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

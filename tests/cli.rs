@@ -1,0 +1,218 @@
+//! End-to-end tests of the `squeal` binary: run it, read what it prints.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn squeal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args(args)
+        .output()
+        .expect("run squeal")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+}
+
+/// `(frequency, nodal diameters)` of every row of the unstable table.
+fn unstable_rows(text: &str) -> Vec<(f64, usize)> {
+    let section = text
+        .split("Unstable modes")
+        .nth(1)
+        .expect("an unstable section")
+        .split("\n\n")
+        .next()
+        .unwrap();
+    section
+        .lines()
+        .filter(|l| l.trim_start().starts_with('*'))
+        .map(|l| {
+            let cells: Vec<&str> = l.split_whitespace().collect();
+            // *, #, frequency, growth, damping, nodal diameters, D, wave, residual
+            (cells[2].parse().unwrap(), cells[5].parse().unwrap())
+        })
+        .collect()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let o = squeal(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
+}
+
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("squeal-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn near(rows: &[(f64, usize)], hz: f64, nd: usize) -> bool {
+    rows.iter()
+        .any(|&(f, k)| k == nd && (f - hz).abs() <= 0.01 * hz)
+}
+
+#[test]
+fn default_analyze_lists_the_papers_squeal() {
+    let o = squeal(&["analyze"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("66 dofs"), "{text}");
+    assert!(text.contains("mu = 0.35"), "{text}");
+    assert!(text.contains("paper moment form"), "{text}");
+    let rows = unstable_rows(&text);
+    assert!(
+        near(&rows, 6452.0, 6),
+        "no 6-diameter mode near 6452 Hz: {rows:?}"
+    );
+    assert!(
+        near(&rows, 11243.0, 8),
+        "no 8-diameter mode near 11243 Hz: {rows:?}"
+    );
+    // The unstable table comes before the full one.
+    assert!(text.find("Unstable modes").unwrap() < text.find("All modes").unwrap());
+}
+
+#[test]
+fn json_has_every_mode_with_small_residuals() {
+    let doc = json(&["analyze", "--json"]);
+    let modes = doc["modes"].as_array().expect("modes array");
+    assert_eq!(modes.len(), 66);
+    assert_eq!(doc["model"]["dofs"], 66);
+    assert_eq!(doc["model"]["mu"], 0.35);
+    assert_eq!(doc["model"]["form"], "paper");
+    for m in modes {
+        let r = m["residual"].as_f64().expect("residual");
+        assert!(r < 1e-10, "residual {r} in {m}");
+        for key in [
+            "frequency_hz",
+            "growth_rate",
+            "damping_ratio",
+            "unstable",
+            "nodal_diameters",
+            "direction",
+        ] {
+            assert!(m.get(key).is_some(), "{key} missing in {m}");
+        }
+        assert!(m["s"]["re"].is_f64() && m["s"]["im"].is_f64());
+    }
+    let unstable = modes.iter().filter(|m| m["unstable"] == true).count();
+    assert_eq!(doc["model"]["unstable_count"], unstable);
+    let six = modes.iter().any(|m| {
+        m["unstable"] == true
+            && m["nodal_diameters"] == 6
+            && (m["frequency_hz"].as_f64().unwrap() - 6452.0).abs() < 64.52
+            && m["direction"].as_f64().unwrap() > 0.0
+    });
+    assert!(six, "no forward 6-diameter unstable mode near 6452 Hz");
+}
+
+#[test]
+fn no_friction_no_squeal() {
+    let o = squeal(&["analyze", "--mu", "0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("0 unstable"), "{text}");
+    assert!(text.contains("No unstable modes"), "{text}");
+    let doc = json(&["analyze", "--mu", "0", "--json"]);
+    assert_eq!(doc["model"]["unstable_count"], 0);
+    assert_eq!(doc["model"]["mu"], 0.0);
+}
+
+#[test]
+fn spec_round_trips_and_analyzes_like_the_built_in() {
+    let o = squeal(&["spec", "--brake", "calibrated"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = temp_file("calibrated.toml", &stdout(&o));
+    let from_file = json(&["analyze", "--spec", path.to_str().unwrap(), "--json"]);
+    let built_in = json(&["analyze", "--json"]);
+    assert_eq!(from_file["modes"], built_in["modes"]);
+    assert_eq!(from_file["model"]["source"], path.to_str().unwrap());
+}
+
+#[test]
+fn example_spec_is_the_calibrated_brake() {
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/heavy_vehicle.toml");
+    let from_file = json(&["analyze", "--spec", example, "--json"]);
+    let built_in = json(&["analyze", "--json"]);
+    assert_eq!(from_file["modes"], built_in["modes"]);
+}
+
+#[test]
+fn bad_spec_names_the_field_and_value() {
+    let o = squeal(&["spec"]);
+    let text = stdout(&o).replacen("length = 0.25", "length = -0.25", 1);
+    assert!(
+        text.contains("length = -0.25"),
+        "pad length not found in the spec"
+    );
+    let path = temp_file("bad.toml", &text);
+    let o = squeal(&["analyze", "--spec", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains(path.to_str().unwrap()), "{err}");
+    assert!(err.contains("bodies.outer.length"), "{err}");
+    assert!(err.contains("-0.25"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn unparsable_spec_and_missing_file_exit_2() {
+    let path = temp_file("garbage.toml", "name = \"x\"\nbodies = 3\nwheels = 4\n");
+    let o = squeal(&["analyze", "--spec", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("not a valid brake spec"),
+        "{}",
+        stderr(&o)
+    );
+    let o = squeal(&["analyze", "--spec", "/nonexistent/brake.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("/nonexistent/brake.toml"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn negative_mu_is_a_problem_not_a_panic() {
+    let o = squeal(&["analyze", "--mu", "-0.1"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("mu") && err.contains("-0.1"), "{err}");
+}
+
+#[test]
+fn unknown_brake_is_a_clap_error() {
+    let o = squeal(&["analyze", "--brake", "drum"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("invalid value 'drum'"), "{err}");
+    assert!(
+        err.contains("calibrated") && err.contains("appendix-b"),
+        "{err}"
+    );
+}
+
+#[test]
+fn brake_and_spec_conflict() {
+    let o = squeal(&["analyze", "--brake", "appendix-b", "--spec", "x.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+}
+
+#[test]
+fn consistent_form_and_appendix_b_run() {
+    let doc = json(&["analyze", "--form", "consistent", "--json"]);
+    assert_eq!(doc["model"]["form"], "consistent");
+    let doc = json(&["analyze", "--brake", "appendix-b", "--json"]);
+    assert_eq!(doc["model"]["source"], "appendix-b");
+    assert_eq!(doc["modes"].as_array().unwrap().len(), 66);
+}
