@@ -8,6 +8,8 @@
 mod held;
 mod rules;
 
+pub use rules::{did_you_mean, edit_distance};
+
 use crate::basis::{Basis, CyclicBasis, FreeFreeBasis, RigidBasis};
 use crate::spec::{BodyKind, Spec, Value};
 use std::fmt;

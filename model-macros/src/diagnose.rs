@@ -1,0 +1,44 @@
+//! Stage 3, check: model-core's validation, each problem turned into a compile error on the
+//! token it came from, all of them combined into one [`syn::Error`].
+
+use crate::lower::Lowered;
+use model_core::check::{self, CheckedSpec};
+
+/// Compile errors collected across stages.
+#[derive(Default)]
+pub struct Errors(Option<syn::Error>);
+
+impl Errors {
+    /// Adds an error.
+    pub fn push(&mut self, e: syn::Error) {
+        match &mut self.0 {
+            Some(all) => all.combine(e),
+            None => self.0 = Some(e),
+        }
+    }
+
+    /// `Err` with every error so far, if there is any.
+    pub fn into_result(self) -> syn::Result<()> {
+        match self.0 {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Validates the lowered spec; each problem becomes an error on its field's tokens, message
+/// `path: what is wrong, got value`.
+pub fn check(lowered: &Lowered, errors: &mut Errors) -> Option<CheckedSpec> {
+    match check::check(&lowered.spec) {
+        Ok(c) => Some(c),
+        Err(problems) => {
+            for p in &problems.0 {
+                errors.push(syn::Error::new_spanned(
+                    lowered.spans.locate(&p.path),
+                    format!("{}: {}", p.path, p.message),
+                ));
+            }
+            None
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! Every declared brake in `specs`: the generated model (exact integrals baked at compile time)
+//! against the runtime road (`RuntimeModel::new`, Gauss-Legendre quadrature) on the same spec.
+
+use model_core::brakes;
+use model_core::modes::eigenvalues;
+use model_core::{Model, RuntimeModel, Spec};
+use nalgebra::DMatrix;
+
+/// `||a - b||_F / ||b||_F` (absolute when `b` is zero).
+fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    let d = (a - b).norm();
+    let n = b.norm();
+    if n == 0.0 {
+        d
+    } else {
+        d / n
+    }
+}
+
+/// Largest relative distance of each eigenvalue of `a` to its nearest unmatched one in `b`.
+/// Eigenvalues are `(re, im)` pairs.
+fn eigen_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let mut free: Vec<(f64, f64)> = b.to_vec();
+    let mut worst: f64 = 0.0;
+    for s in a {
+        let (k, d) = free
+            .iter()
+            .enumerate()
+            .map(|(k, t)| (k, (s.0 - t.0).hypot(s.1 - t.1)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .expect("same length");
+        worst = worst.max(d / s.0.hypot(s.1).max(1e-300));
+        free.swap_remove(k);
+    }
+    worst
+}
+
+/// Generated and runtime models agree: M, K0, K_FF, K_LD to 1e-10 (Frobenius), eigenvalues to
+/// 1e-9, and the same dofs, labels, layout and coefficients.
+fn cross_check(generated: &mut dyn Model) {
+    let runtime = RuntimeModel::new(&generated.spec()).expect("a generated model's spec is valid");
+    assert_eq!(generated.ndof(), runtime.ndof());
+    assert_eq!(generated.dof_labels(), runtime.dof_labels());
+    assert_eq!(generated.layout(), runtime.layout());
+    assert_eq!(generated.coefficients(), runtime.coefficients());
+    let name = generated.spec().name;
+    let (gm, rm) = (generated.mass(), runtime.mass());
+    assert!(
+        rel(&gm, &rm) < 1e-10,
+        "{name}: M differs by {:e}",
+        rel(&gm, &rm)
+    );
+    let (g, r) = (generated.stiffness_parts(), runtime.stiffness_parts());
+    let mut worst = rel(&gm, &rm);
+    for (part, a, b) in [
+        ("K0", &g.k0, &r.k0),
+        ("K_FF", &g.kff, &r.kff),
+        ("K_LD", &g.kld, &r.kld),
+    ] {
+        let e = rel(a, b);
+        assert!(e < 1e-10, "{name}: {part} differs by {e:e}");
+        worst = worst.max(e);
+    }
+    let sg: Vec<(f64, f64)> = eigenvalues(&gm, &g.total())
+        .expect("solves")
+        .iter()
+        .map(|s| (s.re, s.im))
+        .collect();
+    let sr: Vec<(f64, f64)> = eigenvalues(&rm, &r.total())
+        .expect("solves")
+        .iter()
+        .map(|s| (s.re, s.im))
+        .collect();
+    let e = eigen_distance(&sg, &sr);
+    assert!(e < 1e-9, "{name}: eigenvalues differ by {e:e}");
+    println!(
+        "{name}: {} dofs, matrices agree to {worst:.1e}, eigenvalues to {e:.1e}",
+        generated.ndof()
+    );
+}
+
+/// The spec without its name and doc (what "describes the same brake" means).
+fn anonymous(mut s: Spec) -> Spec {
+    s.name.clear();
+    s.doc.clear();
+    s
+}
+
+#[test]
+fn heavy_vehicle_air_disc_is_the_calibrated_brake() {
+    let m = specs::HeavyVehicleAirDisc::default();
+    assert_eq!(anonymous(m.spec()), anonymous(brakes::calibrated()));
+    assert_eq!(m.spec().name, "HeavyVehicleAirDisc");
+    assert_eq!(specs::HeavyVehicleAirDisc::NDOF, 66);
+}
+
+#[test]
+fn appendix_b_is_the_appendix_b_brake() {
+    let m = specs::HeavyVehicleAirDiscAppendixB::default();
+    assert_eq!(anonymous(m.spec()), anonymous(brakes::appendix_b()));
+}
+
+#[test]
+fn heavy_vehicle_air_disc_matches_runtime() {
+    cross_check(&mut specs::HeavyVehicleAirDisc::default());
+}
+
+#[test]
+fn appendix_b_matches_runtime() {
+    cross_check(&mut specs::HeavyVehicleAirDiscAppendixB::default());
+}
+
+#[test]
+fn offset_pads_match_runtime() {
+    cross_check(&mut specs::OffsetPads::default());
+}
+
+#[test]
+fn short_pads_match_runtime() {
+    let m = specs::ShortPads::default();
+    let spec = m.spec();
+    let outer = spec.body("outer").expect("outer pad");
+    match &outer.kind {
+        model_core::spec::BodyKind::Pad(p) => assert_eq!(p.length, 0.20),
+        _ => panic!("outer is a pad"),
+    }
+    assert!(spec
+        .springs
+        .iter()
+        .any(|s| s.a == "outer" && s.b == "ground" && s.at == [0.10]));
+    cross_check(&mut specs::ShortPads::default());
+}
+
+#[test]
+fn abutment_other_end_matches_runtime() {
+    let spec = specs::AbutmentOtherEnd::default().spec();
+    assert!(spec
+        .springs
+        .iter()
+        .any(|s| s.b == "ground" && s.at == [-0.125]));
+    cross_check(&mut specs::AbutmentOtherEnd::default());
+}
+
+#[test]
+fn single_pad_rig_matches_runtime() {
+    assert_eq!(specs::SinglePadRig::NDOF, 40);
+    cross_check(&mut specs::SinglePadRig::default());
+}
+
+#[test]
+fn simple_beam_matches_runtime() {
+    assert_eq!(specs::SimpleBeam::NDOF, 20);
+    cross_check(&mut specs::SimpleBeam::default());
+}
+
+#[test]
+fn reduced_matches_runtime() {
+    assert_eq!(specs::HeavyVehicleAirDiscReduced::NDOF, 36);
+    cross_check(&mut specs::HeavyVehicleAirDiscReduced::default());
+}
+
+/// Changing coefficients at run time (a parameter, a literal, one entry of a spring array)
+/// changes both roads alike, through fields and through `set_coefficient`.
+#[test]
+fn runtime_coefficients_follow_both_roads() {
+    let mut m = specs::HeavyVehicleAirDisc {
+        mu: 0.5,
+        ..Default::default()
+    };
+    m.outer_finger_stiffness_1[3] = 1.0e12;
+    m.set_coefficient("bodies.disc.ei", 7.0e4).expect("known");
+    m.set_coefficient("springs[6].stiffness[0]", 6.0e8)
+        .expect("known");
+    assert_eq!(m.disc_ei, 7.0e4);
+    assert_eq!(m.housing_ground_stiffness, 6.0e8);
+    assert!(m.set_coefficient("no_such", 1.0).is_err());
+    let spec = m.spec();
+    assert_eq!(spec.params[0].value, 0.5);
+    cross_check(&mut m);
+    let mut runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
+    for c in m.coefficients() {
+        runtime
+            .set_coefficient(&c.name, c.value)
+            .expect("same names");
+    }
+    let e = rel(&Model::stiffness(&m), &Model::stiffness(&runtime));
+    assert!(e < 1e-10, "{e:e}");
+}
+
+/// The inherent fixed-size matrices are the trait's dense ones.
+#[test]
+fn fixed_size_matrices_equal_the_trait_matrices() {
+    let m = specs::HeavyVehicleAirDisc::default();
+    let k: nalgebra::SMatrix<f64, 66, 66> = m.stiffness();
+    let (k0, kff, kld) = m.stiffness_parts();
+    assert_eq!(k, k0 + kff + kld);
+    let dense = Model::stiffness(&m);
+    assert_eq!(DMatrix::from_column_slice(66, 66, k.as_slice()), dense);
+    assert_eq!(specs::HeavyVehicleAirDisc::DOF_LABELS[0], "disc: sin 1");
+    // K0 symmetric, M diagonal.
+    assert!((k0 - k0.transpose()).norm() <= 1e-12 * k0.norm());
+    let mass = m.mass();
+    assert!(
+        (mass - nalgebra::SMatrix::<f64, 66, 66>::from_diagonal(&mass.diagonal())).norm()
+            < 1e-9 * mass.norm()
+    );
+}
