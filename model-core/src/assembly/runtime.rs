@@ -78,6 +78,110 @@ impl RuntimeModel {
     }
 }
 
+/// Reused buffers of [`RuntimeModel::reassemble`]: the stiffness parts and the coefficient
+/// values each part was last summed with.
+#[derive(Clone, Debug)]
+pub struct Reassembly {
+    parts: StiffnessParts,
+    /// Coefficient values `K0`, `K_FF`, `K_LD` were summed with (`None`: never).
+    summed: [Option<Vec<f64>>; 3],
+}
+
+impl Reassembly {
+    /// Empty buffers for an `n`-dof model: the first [`RuntimeModel::reassemble`] sums every part.
+    pub fn new(n: usize) -> Self {
+        Reassembly {
+            parts: StiffnessParts {
+                k0: DMatrix::zeros(n, n),
+                kff: DMatrix::zeros(n, n),
+                kld: DMatrix::zeros(n, n),
+            },
+            summed: [None, None, None],
+        }
+    }
+
+    /// The parts as last re-assembled.
+    pub fn parts(&self) -> &StiffnessParts {
+        &self.parts
+    }
+
+    /// The parts, taking them out of the buffers.
+    pub fn into_parts(self) -> StiffnessParts {
+        self.parts
+    }
+}
+
+impl RuntimeModel {
+    /// Fresh re-assembly buffers for this model (sums nothing yet).
+    pub fn reassembly(&self) -> Reassembly {
+        Reassembly::new(self.ndof())
+    }
+
+    /// Re-assembles into `r` only the stiffness parts with a term whose coefficients changed
+    /// since `r` last saw this model (a new `mu` touches `K_FF` and `K_LD`, never `K0`), into
+    /// the buffers `r` already holds. Each rebuilt part is summed in the order of
+    /// [`RuntimeModel::assemble`], so the result equals [`Model::stiffness_parts`] bit for bit.
+    /// `r` must come from this model (or one with the same plan), as [`Self::reassembly`] gives.
+    pub fn reassemble<'r>(&self, r: &'r mut Reassembly) -> &'r StiffnessParts {
+        let n = self.ndof();
+        let parts = [Part::K0, Part::Kff, Part::Kld];
+        for (k, part) in parts.into_iter().enumerate() {
+            let stale = match &r.summed[k] {
+                None => true,
+                Some(old) => {
+                    old.len() != self.values.len()
+                        || self.plan.terms.iter().any(|t| {
+                            t.part == part && t.slots.iter().any(|&s| old[s] != self.values[s])
+                        })
+                }
+            };
+            if !stale {
+                continue;
+            }
+            let m = match part {
+                Part::K0 => &mut r.parts.k0,
+                Part::Kff => &mut r.parts.kff,
+                _ => &mut r.parts.kld,
+            };
+            if m.nrows() != n || m.ncols() != n {
+                *m = DMatrix::zeros(n, n);
+            } else {
+                m.fill(0.0);
+            }
+            self.add_part(part, m);
+            match &mut r.summed[k] {
+                Some(old) if old.len() == self.values.len() => old.copy_from_slice(&self.values),
+                slot => *slot = Some(self.values.clone()),
+            }
+        }
+        &r.parts
+    }
+
+    /// Adds the terms of one part into `m` (`n x n`, column-major), without bounds checks in the
+    /// inner loop: the same sums, in the same order, as [`Self::assemble`].
+    fn add_part(&self, part: Part, m: &mut DMatrix<f64>) {
+        let n = m.nrows();
+        let out = m.as_mut_slice();
+        for term in self.plan.terms.iter().filter(|t| t.part == part) {
+            let coef = term.factor * term.slots.iter().map(|&s| self.values[s]).product::<f64>();
+            if coef == 0.0 {
+                continue;
+            }
+            let table = &self.tables[term.table];
+            let r0 = self.checked.bodies[term.row].offset;
+            let c0 = self.checked.bodies[term.col].offset;
+            assert!(r0 + table.rows <= n && c0 + table.cols <= n);
+            for (i, row) in table.values.chunks_exact(table.cols.max(1)).enumerate() {
+                // Column j of the block starts at out[(c0 + j) * n + r0 + i].
+                let base = &mut out[c0 * n + r0 + i..];
+                for (j, x) in row.iter().enumerate() {
+                    base[j * n] += coef * x;
+                }
+            }
+        }
+    }
+}
+
 impl Model for RuntimeModel {
     fn ndof(&self) -> usize {
         self.checked.ndof()

@@ -175,3 +175,99 @@ pub fn residual(
     let r = &kc * q - &mc * q * nu;
     r.norm() / (stiffness.norm() * q.norm())
 }
+
+/// Reused buffers for many values-only solves of one size (sweeps): the scaled matrix, faer's
+/// scratch and the eigenvalue storage are allocated once, not per solve.
+pub struct EigenWorkspace {
+    n: usize,
+    a: Mat<f64>,
+    s_re: faer::diag::Diag<f64>,
+    s_im: faer::diag::Diag<f64>,
+    scale: Vec<f64>,
+    mem: faer::dyn_stack::MemBuffer,
+    nu: Vec<Complex64>,
+}
+
+impl std::fmt::Debug for EigenWorkspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EigenWorkspace")
+            .field("n", &self.n)
+            .finish_non_exhaustive()
+    }
+}
+
+impl EigenWorkspace {
+    /// Buffers for `n`-dof problems.
+    pub fn new(n: usize) -> Self {
+        let scratch = evd::evd_scratch::<f64>(
+            n,
+            ComputeEigenvectors::No,
+            ComputeEigenvectors::No,
+            Par::Seq,
+            Default::default(),
+        );
+        EigenWorkspace {
+            n,
+            a: Mat::zeros(n, n),
+            s_re: faer::diag::Diag::zeros(n),
+            s_im: faer::diag::Diag::zeros(n),
+            scale: vec![0.0; n],
+            mem: faer::dyn_stack::MemBuffer::new(scratch),
+            nu: Vec::with_capacity(n),
+        }
+    }
+
+    /// Eigenvalues `nu` of `K q = nu M q`, in the order [`solve`] gives them (the same values,
+    /// bit for bit, for a diagonal `M`; a non-diagonal `M` goes through [`solve`]).
+    pub fn values(
+        &mut self,
+        mass: &DMatrix<f64>,
+        stiffness: &DMatrix<f64>,
+    ) -> Result<&[Complex64], SolveError> {
+        let n = mass.nrows();
+        if n != self.n {
+            *self = EigenWorkspace::new(n);
+        }
+        if mass.iter().any(|x| !x.is_finite()) {
+            return Err(SolveError::NonFinite("mass"));
+        }
+        if stiffness.iter().any(|x| !x.is_finite()) {
+            return Err(SolveError::NonFinite("stiffness"));
+        }
+        let diagonal = (0..n).all(|j| (0..n).all(|i| i == j || mass[(i, j)] == 0.0));
+        if !diagonal {
+            let sol = solve(mass, stiffness, Want::default())?;
+            self.nu.clear();
+            self.nu.extend_from_slice(&sol.nu);
+            return Ok(&self.nu);
+        }
+        for i in 0..n {
+            let m = mass[(i, i)];
+            if m <= 0.0 {
+                return Err(SolveError::MassNotPositive);
+            }
+            self.scale[i] = m.sqrt().recip();
+        }
+        let d = &self.scale;
+        for j in 0..n {
+            for i in 0..n {
+                self.a[(i, j)] = d[i] * stiffness[(i, j)] * d[j];
+            }
+        }
+        evd::evd_real(
+            self.a.as_ref(),
+            self.s_re.as_mut(),
+            self.s_im.as_mut(),
+            None,
+            None,
+            Par::Seq,
+            faer::dyn_stack::MemStack::new(&mut self.mem),
+            Default::default(),
+        )
+        .map_err(|_| SolveError::NoConvergence)?;
+        self.nu.clear();
+        self.nu
+            .extend((0..n).map(|i| Complex64::new(self.s_re[i], self.s_im[i])));
+        Ok(&self.nu)
+    }
+}

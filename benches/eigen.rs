@@ -1,0 +1,223 @@
+//! Eigen-solution of the 66-dof brake, `K q = nu M q` at the declared `mu`.
+//!
+//! - `modes_*`: model-core's `modes::solve` (faer `evd_real`, sequential, standard form on the
+//!   diagonal mass, vectors mapped back, complex-unpacked and normalized);
+//! - `modes_values_into`: model-core's values-only path with reused scratch (`EigenWorkspace`);
+//! - `faer_std_*`: bare faer `evd_real` on the pre-scaled `A = M^-1/2 K M^-1/2` (the floor of
+//!   the standard road: no scaling, unpacking or normalization);
+//! - `faer_gen_*`: faer's generalized (QZ) solver on `(K, M)` (`gevd_real`, `generalized_eigen`);
+//! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur) on the same `A`.
+//!
+//! `SQUEAL_EXPORT_MATRICES=path cargo bench --bench eigen` writes `M`, `K` and faer's
+//! eigenvalues as JSON to `path` and exits (the input of `benches/scipy_eig.py`).
+
+mod common;
+
+use criterion::{criterion_group, Criterion};
+use faer::c64 as Complex64;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::linalg::gevd;
+use faer::{Mat, Par};
+use model_core::modes::{self, eigen::EigenWorkspace, Want};
+use model_core::Model;
+use nalgebra::DMatrix;
+use std::hint::black_box;
+
+const VALUES: Want = Want {
+    right: false,
+    left: false,
+};
+const RIGHT: Want = Want {
+    right: true,
+    left: false,
+};
+const BOTH: Want = Want {
+    right: true,
+    left: true,
+};
+
+fn flag(b: bool) -> ComputeEigenvectors {
+    if b {
+        ComputeEigenvectors::Yes
+    } else {
+        ComputeEigenvectors::No
+    }
+}
+
+/// `A = M^-1/2 K M^-1/2` for a diagonal `M`.
+fn standard(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Mat<f64> {
+    let n = m.nrows();
+    let d: Vec<f64> = (0..n).map(|i| m[(i, i)].sqrt().recip()).collect();
+    Mat::from_fn(n, n, |i, j| d[i] * k[(i, j)] * d[j])
+}
+
+/// Bare faer `evd_real` (sequential), right vectors if asked; eigenvalues `nu`.
+fn faer_std(a: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec<Complex64> {
+    let n = a.nrows();
+    let mut re = faer::diag::Diag::<f64>::zeros(n);
+    let mut im = faer::diag::Diag::<f64>::zeros(n);
+    let mut ur = right.then(|| Mat::<f64>::zeros(n, n));
+    evd::evd_real(
+        a.as_ref(),
+        re.as_mut(),
+        im.as_mut(),
+        None,
+        ur.as_mut().map(|u| u.as_mut()),
+        Par::Seq,
+        MemStack::new(mem),
+        Default::default(),
+    )
+    .expect("converges");
+    black_box(&ur);
+    (0..n).map(|i| Complex64::new(re[i], im[i])).collect()
+}
+
+/// faer's generalized real solver on `(K, M)`, values only (`gevd_real`, sequential).
+fn faer_gen_values(k: &Mat<f64>, m: &Mat<f64>, mem: &mut MemBuffer) -> Vec<Complex64> {
+    let n = k.nrows();
+    let (mut a, mut b) = (k.clone(), m.clone());
+    let mut re = faer::diag::Diag::<f64>::zeros(n);
+    let mut im = faer::diag::Diag::<f64>::zeros(n);
+    let mut beta = faer::diag::Diag::<f64>::zeros(n);
+    gevd::gevd_real(
+        a.as_mut(),
+        b.as_mut(),
+        re.as_mut(),
+        im.as_mut(),
+        beta.as_mut(),
+        None,
+        None,
+        Par::Seq,
+        MemStack::new(mem),
+        Default::default(),
+    )
+    .expect("converges");
+    (0..n)
+        .map(|i| Complex64::new(re[i], im[i]) / beta[i])
+        .collect()
+}
+
+fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
+    v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    v
+}
+
+/// Largest `|a_i - b_i| / max|b|` after sorting both.
+fn max_rel(a: Vec<Complex64>, b: Vec<Complex64>) -> f64 {
+    let (a, b) = (sorted(a), sorted(b));
+    let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).norm() / scale)
+        .fold(0.0, f64::max)
+}
+
+fn export(path: &str, m: &DMatrix<f64>, k: &DMatrix<f64>) {
+    let rows = |x: &DMatrix<f64>| -> Vec<Vec<f64>> {
+        (0..x.nrows())
+            .map(|i| (0..x.ncols()).map(|j| x[(i, j)]).collect())
+            .collect()
+    };
+    let nu = modes::solve(m, k, VALUES).expect("solves").nu;
+    let json = serde_json::json!({
+        "what": "66-dof brake, calibrated set, declared mu: K q = nu M q",
+        "n": m.nrows(),
+        "mass": rows(m),
+        "stiffness": rows(k),
+        "nu_faer": nu.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
+    });
+    std::fs::write(path, serde_json::to_string(&json).unwrap()).expect("writes the matrices");
+    eprintln!("wrote {path}");
+}
+
+fn eigen(c: &mut Criterion) {
+    faer::set_global_parallelism(Par::Seq);
+    let model = common::brake66();
+    let m = model.mass();
+    let k = model.stiffness();
+    let n = m.nrows();
+    let a = standard(&m, &k);
+    let (kf, mf) = (
+        Mat::from_fn(n, n, |i, j| k[(i, j)]),
+        Mat::from_fn(n, n, |i, j| m[(i, j)]),
+    );
+    let a_na = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+
+    // Every road finds the same eigenvalues (outside the timed loops).
+    let mut mem_std = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        flag(false),
+        flag(true),
+        Par::Seq,
+        Default::default(),
+    ));
+    let mut mem_gen = MemBuffer::new(gevd::gevd_scratch::<f64>(
+        n,
+        flag(false),
+        flag(false),
+        Par::Seq,
+        Default::default(),
+    ));
+    let reference = modes::solve(&m, &k, RIGHT).expect("solves").nu;
+    let mut ws = EigenWorkspace::new(n);
+    let checks = [
+        ("bare faer", faer_std(&a, false, &mut mem_std)),
+        ("faer generalized", faer_gen_values(&kf, &mf, &mut mem_gen)),
+        (
+            "nalgebra",
+            a_na.clone().complex_eigenvalues().iter().copied().collect(),
+        ),
+        ("workspace", ws.values(&m, &k).expect("solves").to_vec()),
+    ];
+    for (what, nu) in checks {
+        let d = max_rel(nu, reference.clone());
+        assert!(d < 1e-9, "{what}: eigenvalues differ by {d:e}");
+    }
+
+    let mut g = c.benchmark_group("eigen66");
+    g.bench_function("modes_values", |b| {
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), VALUES).unwrap())
+    });
+    g.bench_function("modes_values_into", |b| {
+        b.iter(|| black_box(ws.values(black_box(&m), black_box(&k)).unwrap().len()))
+    });
+    g.bench_function("modes_right", |b| {
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), RIGHT).unwrap())
+    });
+    g.bench_function("modes_right_left", |b| {
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), BOTH).unwrap())
+    });
+    g.bench_function("faer_std_values", |b| {
+        b.iter(|| faer_std(black_box(&a), false, &mut mem_std))
+    });
+    g.bench_function("faer_std_right", |b| {
+        b.iter(|| faer_std(black_box(&a), true, &mut mem_std))
+    });
+    g.bench_function("faer_gen_values", |b| {
+        b.iter(|| faer_gen_values(black_box(&kf), black_box(&mf), &mut mem_gen))
+    });
+    g.bench_function("faer_gen_right", |b| {
+        b.iter(|| black_box(&kf).generalized_eigen(black_box(&mf)).unwrap())
+    });
+    g.bench_function("nalgebra_values", |b| {
+        b.iter(|| black_box(&a_na).clone().complex_eigenvalues())
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = common::criterion();
+    targets = eigen
+}
+
+fn main() {
+    if let Ok(path) = std::env::var("SQUEAL_EXPORT_MATRICES") {
+        let model = common::brake66();
+        export(&path, &model.mass(), &model.stiffness());
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
