@@ -21,7 +21,9 @@ fn locus(step: f64, options: SweepOptions) -> Sweep {
 #[test]
 fn fig6_pair_near_11300_hz_merges_between_015_and_030_then_grows() {
     let r = locus(0.01, SweepOptions::default());
-    let t = r.track_near(0.35, 11_250.0, true).expect("an unstable mode near 11.3 kHz");
+    let t = r
+        .track_near(0.35, 11_250.0, true)
+        .expect("an unstable mode near 11.3 kHz");
     let merge = r
         .coalescences
         .iter()

@@ -28,13 +28,12 @@ pub fn standard_form(
             return Err(SolveError::MassNotPositive);
         }
         let d: Vec<f64> = (0..n).map(|i| mass[(i, i)].sqrt().recip()).collect();
-        Ok(DMatrix::from_fn(n, n, |i, j| d[i] * stiffness[(i, j)] * d[j]))
+        Ok(DMatrix::from_fn(n, n, |i, j| {
+            d[i] * stiffness[(i, j)] * d[j]
+        }))
     } else {
         let chol = nalgebra::Cholesky::new(mass.clone()).ok_or(SolveError::MassNotPositive)?;
-        let linv = chol
-            .l()
-            .try_inverse()
-            .ok_or(SolveError::MassNotPositive)?;
+        let linv = chol.l().try_inverse().ok_or(SolveError::MassNotPositive)?;
         Ok(&linv * stiffness * linv.transpose())
     }
 }

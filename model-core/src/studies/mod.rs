@@ -11,8 +11,18 @@
 //!
 //! Every list of modes in the studies is sorted by [`crate::modes::fast::by_frequency`].
 
+pub mod convergence;
+pub mod mechanism;
+pub mod sensitivity;
+pub mod shapes;
+pub mod stability_map;
 pub mod sweep;
 
+pub use convergence::{convergence, Convergence, ConvergencePoint};
+pub use mechanism::{mechanism_split, MechanismSplit};
+pub use sensitivity::{sensitivities, Sensitivity};
+pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
+pub use stability_map::{stability_map, StabilityMap};
 pub use sweep::{sweep, Coalescence, CoalescenceKind, Sweep, SweepOptions, Track};
 
 use crate::check::Problems;

@@ -168,7 +168,9 @@ impl Sweep {
 
     /// Indices of the grid values (not refinement points).
     pub fn grid_indices(&self) -> Vec<usize> {
-        (0..self.values.len()).filter(|&i| self.on_grid[i]).collect()
+        (0..self.values.len())
+            .filter(|&i| self.on_grid[i])
+            .collect()
     }
 }
 
@@ -217,7 +219,9 @@ pub fn sweep<M: Model + Clone>(
     options: &SweepOptions,
 ) -> Result<Sweep, StudyError> {
     if values.is_empty() {
-        return Err(StudyError::Invalid("a sweep needs at least one value".into()));
+        return Err(StudyError::Invalid(
+            "a sweep needs at least one value".into(),
+        ));
     }
     let up = values.windows(2).all(|w| w[1] > w[0]);
     let down = values.windows(2).all(|w| w[1] < w[0]);
@@ -232,10 +236,7 @@ pub fn sweep<M: Model + Clone>(
     let grid: Vec<Snapshot> = if options.parallel {
         values
             .par_iter()
-            .map_init(
-                || model.clone(),
-                |m, &v| solve_point(m, name, v, vectors),
-            )
+            .map_init(|| model.clone(), |m, &v| solve_point(m, name, v, vectors))
             .collect::<Result<_, _>>()?
     } else {
         values
@@ -385,8 +386,8 @@ impl<'a, M: Model> Tracker<'a, M> {
             fill_nearest(&mut choice, &pred, &b.s);
         }
         let new_idx: Vec<usize> = choice.into_iter().map(|c| c.expect("filled")).collect();
-        for t in 0..n {
-            self.slope[t] = (b.s[new_idx[t]] - self.cur.s[self.idx[t]]) / h;
+        for ((slope, &new), &old) in self.slope.iter_mut().zip(&new_idx).zip(&self.idx) {
+            *slope = (b.s[new] - self.cur.s[old]) / h;
         }
         self.idx = new_idx;
         self.cur = b;
