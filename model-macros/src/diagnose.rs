@@ -3,6 +3,7 @@
 
 use crate::lower::Lowered;
 use model_core::check::{self, CheckedSpec};
+use model_core::spec::Value;
 
 /// Compile errors collected across stages.
 #[derive(Default)]
@@ -32,11 +33,33 @@ pub fn check(lowered: &Lowered, errors: &mut Errors) -> Option<CheckedSpec> {
     match check::check(&lowered.spec) {
         Ok(c) => Some(c),
         Err(problems) => {
+            let fields = check::value_fields(&lowered.spec);
+            let mut noted: Vec<&str> = Vec::new();
             for p in &problems.0 {
                 errors.push(syn::Error::new_spanned(
                     lowered.spans.locate(&p.path),
                     format!("{}: {}", p.path, p.message),
                 ));
+                // A bad value that came through a parameter: point at its declaration too.
+                let via = fields.iter().find_map(|(path, v)| match v {
+                    Value::Param(name) if *path == p.path => Some(name.as_str()),
+                    _ => None,
+                });
+                if let Some(name) = via {
+                    let declared = format!("params.{name}");
+                    let known = lowered.spec.params.iter().any(|q| q.name == name);
+                    let reported = problems.0.iter().any(|q| q.path == declared);
+                    if known && !reported && !noted.contains(&name) {
+                        noted.push(name);
+                        errors.push(syn::Error::new_spanned(
+                            lowered.spans.locate(&declared),
+                            format!(
+                                "{declared}: declared here, used by {} ({})",
+                                p.path, p.message
+                            ),
+                        ));
+                    }
+                }
             }
             None
         }

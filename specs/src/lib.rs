@@ -16,6 +16,9 @@
 //! assert_eq!(brake.disc_ei, 7.0e4);
 //! ```
 
+/// The macro itself, for crates that depend on `specs` (and `model-core`) only.
+pub use model_macros::brake_model;
+
 mod abutment_other_end;
 mod heavy_vehicle_air_disc;
 mod heavy_vehicle_air_disc_appendix_b;
