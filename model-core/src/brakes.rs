@@ -61,7 +61,7 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
     let rigid = |mass: f64, pitch: bool| {
         BodyKind::Rigid(Rigid {
             mass: mass.into(),
-            pitch: pitch.then(|| Pitch {
+            pitch: pitch.then_some(Pitch {
                 length: 0.36,
                 inertia: None,
             }),

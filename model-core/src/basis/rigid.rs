@@ -15,6 +15,11 @@ impl RigidBasis {
         1 + usize::from(self.pitch_length.is_some())
     }
 
+    /// Always `false`: a rigid body translates at least.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
     /// Value of function `j` at `x`.
     pub fn eval(&self, j: usize, x: f64) -> f64 {
         match (j, self.pitch_length) {
