@@ -1,13 +1,13 @@
 //! Studies that explain squeal, on any [`Model`](crate::Model) (generated or runtime). Each
 //! returns plain data; printing and plotting are the caller's business.
 //!
-//! - [`sweep`]: a runtime coefficient swept with mode tracking (root locus, paper Fig. 6),
+//! - [`sweep`](mod@sweep): a runtime coefficient swept with mode tracking (root locus, paper Fig. 6),
 //!   onset values and coalescence points;
-//! - [`convergence`]: frequencies and growth rates against test-function counts (Figs. 4, 5);
+//! - [`convergence`](mod@convergence): frequencies and growth rates against test-function counts (Figs. 4, 5);
 //! - [`mechanism`]: solutions with `K_FF` or `K_LD` removed, Frobenius norms (eq. 15, section 3.3);
 //! - [`sensitivity`]: `ds/dp` of every mode to every runtime coefficient (left and right vectors);
 //! - [`shapes`]: deflection of every body over one cycle (Fig. 7) and the basis trust flag;
-//! - [`stability_map`]: the largest growth rate on a grid of two coefficients.
+//! - [`stability_map`](mod@stability_map): the largest growth rate on a grid of two coefficients.
 //!
 //! Every list of modes in the studies is sorted by [`crate::modes::fast::by_frequency`].
 
