@@ -5,7 +5,8 @@
 //! - `modes_values_into`: model-core's values-only path with reused scratch (`EigenWorkspace`);
 //! - `faer_std_*`: bare faer `evd_real` on the pre-scaled `A = M^-1/2 K M^-1/2` (the floor of
 //!   the standard road: no scaling, unpacking or normalization);
-//! - `faer_gen_*`: faer's generalized (QZ) solver on `(K, M)` (`gevd_real`, `generalized_eigen`);
+//! - `faer_gen_right`: faer's generalized (QZ) solver on `(K, M)` (`generalized_eigen`); its
+//!   values-only path returns NaN on this pair (printed before timing), so it is not timed;
 //! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur) on the same `A`.
 //!
 //! `SQUEAL_EXPORT_MATRICES=path cargo bench --bench eigen` writes `M`, `K` and faer's
@@ -73,9 +74,10 @@ fn faer_std(a: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec<Complex64> {
     (0..n).map(|i| Complex64::new(re[i], im[i])).collect()
 }
 
-/// faer's generalized real solver on `(K, M)`, values only (`gevd_real`, sequential).
-fn faer_gen_values(k: &Mat<f64>, m: &Mat<f64>, mem: &mut MemBuffer) -> Vec<Complex64> {
+/// faer's generalized real solver on `(K, M)` (`gevd_real`, sequential), right vectors if asked.
+fn faer_gen(k: &Mat<f64>, m: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec<Complex64> {
     let n = k.nrows();
+    let mut ur = right.then(|| Mat::<f64>::zeros(n, n));
     let (mut a, mut b) = (k.clone(), m.clone());
     let mut re = faer::diag::Diag::<f64>::zeros(n);
     let mut im = faer::diag::Diag::<f64>::zeros(n);
@@ -87,12 +89,13 @@ fn faer_gen_values(k: &Mat<f64>, m: &Mat<f64>, mem: &mut MemBuffer) -> Vec<Compl
         im.as_mut(),
         beta.as_mut(),
         None,
-        None,
+        ur.as_mut().map(|u| u.as_mut()),
         Par::Seq,
         MemStack::new(mem),
         Default::default(),
     )
     .expect("converges");
+    black_box(&ur);
     (0..n)
         .map(|i| Complex64::new(re[i], im[i]) / beta[i])
         .collect()
@@ -103,14 +106,20 @@ fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
     v
 }
 
-/// Largest `|a_i - b_i| / max|b|` after sorting both.
+/// Largest `|a_i - b_j| / max|b|` over the closest-pairs-first matching of `a` to `b`.
 fn max_rel(a: Vec<Complex64>, b: Vec<Complex64>) -> f64 {
-    let (a, b) = (sorted(a), sorted(b));
     let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let order = modes::fast::nearest_assignment(&a, &b);
     a.iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).norm() / scale)
-        .fold(0.0, f64::max)
+        .zip(order)
+        .map(|(x, j)| (x - b[j]).norm() / scale)
+        .fold(0.0, |w, d| {
+            if d.is_nan() || w.is_nan() {
+                f64::NAN
+            } else {
+                w.max(d)
+            }
+        })
 }
 
 fn export(path: &str, m: &DMatrix<f64>, k: &DMatrix<f64>) {
@@ -155,7 +164,7 @@ fn eigen(c: &mut Criterion) {
     let mut mem_gen = MemBuffer::new(gevd::gevd_scratch::<f64>(
         n,
         flag(false),
-        flag(false),
+        flag(true),
         Par::Seq,
         Default::default(),
     ));
@@ -163,17 +172,53 @@ fn eigen(c: &mut Criterion) {
     let mut ws = EigenWorkspace::new(n);
     let checks = [
         ("bare faer", faer_std(&a, false, &mut mem_std)),
-        ("faer generalized", faer_gen_values(&kf, &mf, &mut mem_gen)),
+        ("faer generalized", faer_gen(&kf, &mf, true, &mut mem_gen)),
         (
             "nalgebra",
             a_na.clone().complex_eigenvalues().iter().copied().collect(),
         ),
         ("workspace", ws.values(&m, &k).expect("solves").to_vec()),
     ];
+    // The standard road agrees to round-off; faer's QZ on the unscaled pair (K entries up to
+    // 1e12, M down to 1e-1) loses digits on the largest eigenvalues: report it, bound it loosely.
     for (what, nu) in checks {
         let d = max_rel(nu, reference.clone());
-        assert!(d < 1e-9, "{what}: eigenvalues differ by {d:e}");
+        eprintln!("eigenvalues, {what} vs modes::solve: {d:.1e} (relative to max |nu|)");
+        let tol = if what.starts_with("faer generalized") {
+            1e-3
+        } else {
+            1e-10
+        };
+        assert!(d < tol, "{what}: eigenvalues differ by {d:e}");
     }
+
+    // faer 0.24's values-only QZ (`gevd_real` without vectors) returns NaN on this pair, and on
+    // a small well-conditioned one too; the generalized road is timed with vectors only.
+    let gen_values = faer_gen(&kf, &mf, false, &mut mem_gen);
+    let small_k = Mat::from_fn(6, 6, |i, j| {
+        if i == j {
+            4.0 + i as f64
+        } else {
+            0.5 / (1.0 + (i + 2 * j) as f64)
+        }
+    });
+    let small_m = Mat::from_fn(6, 6, |i, j| if i == j { 1.0 + 0.1 * i as f64 } else { 0.0 });
+    let mut mem_small = MemBuffer::new(gevd::gevd_scratch::<f64>(
+        6,
+        flag(false),
+        flag(true),
+        Par::Seq,
+        Default::default(),
+    ));
+    let small = faer_gen(&small_k, &small_m, false, &mut mem_small);
+    let small_v = faer_gen(&small_k, &small_m, true, &mut mem_small);
+    eprintln!(
+        "faer gevd_real values-only: {} NaN of {} here; on a 6x6 test pair {} NaN (with vectors {})",
+        gen_values.iter().filter(|z| z.re.is_nan()).count(),
+        n,
+        small.iter().filter(|z| z.re.is_nan()).count(),
+        small_v.iter().filter(|z| z.re.is_nan()).count(),
+    );
 
     let mut g = c.benchmark_group("eigen66");
     g.bench_function("modes_values", |b| {
@@ -193,9 +238,6 @@ fn eigen(c: &mut Criterion) {
     });
     g.bench_function("faer_std_right", |b| {
         b.iter(|| faer_std(black_box(&a), true, &mut mem_std))
-    });
-    g.bench_function("faer_gen_values", |b| {
-        b.iter(|| faer_gen_values(black_box(&kf), black_box(&mf), &mut mem_gen))
     });
     g.bench_function("faer_gen_right", |b| {
         b.iter(|| black_box(&kf).generalized_eigen(black_box(&mf)).unwrap())
