@@ -206,3 +206,78 @@ fn fixed_size_matrices_equal_the_trait_matrices() {
             < 1e-9 * mass.norm()
     );
 }
+
+specs::brake_model! {
+    /// Every feature of the grammar at once: pads off centre with different lengths and counts,
+    /// a pitching body with a given inertia, a translating body off centre, the consistent
+    /// moment form, backward rotation, `K_LD` and `K_FF` switched off, a ground lining over a
+    /// span, springs with different positions on the two bodies, a stiffness list mixing a
+    /// parameter and literals.
+    pub(crate) struct Everything;
+
+    params { mu = 0.4, n0 = 2.0e5, k_l = 1.0e10, t = 0.02, k_c = 2.0e9, j_h = 0.25, k_m = 1.0e9 }
+
+    disc disc { length: 1.2, ei: 6.0e4, mass: 30.0, thickness: 0.04, foundation: k_m, functions: 12 }
+    pad outer { side: +z, length: 0.2, centre: 0.05, ei: 1.2e3, mass: 8.0, offset: t, functions: 8 }
+    pad inner { side: -z, length: 0.22, centre: -0.03, ei: 1.1e3, mass: 7.5, offset: 0.018, functions: 6 }
+    rigid housing { mass: 18.0, pitch: 0.36, inertia: j_h }
+    rigid piston { mass: 1.0, centre: -0.03 }
+    rigid finger { mass: 12.0, centre: 0.01, pitch: 0.32 }
+
+    lining disc ~ outer { stiffness: k_l, friction: mu, preload: n0, form: consistent, rotation: backward }
+    lining disc ~ inner { stiffness: 1.2e10, friction: mu, preload: n0, lining_deformation: false }
+    lining disc ~ ground {
+        span: [0.3, 0.4], stiffness: 5.0e8, friction: 0.2, preload: 1.0e4, follower_force: false,
+    }
+
+    springs outer -- finger at [-0.04, 0.0, 0.04] stiffness [k_c, 4.0e9, 4.5e9];
+    spring outer at 0.15 -- ground at 0.5 stiffness 4.0e8;
+    spring inner -- piston at [-0.1, 0.05] stiffness 3.0e9;
+    spring piston at -0.03 -- housing at -0.06 stiffness k_c;
+    spring housing -- ground at [-0.15, 0.15] stiffness 5.0e8;
+    spring housing at [-0.16, 0.16] -- finger at [-0.12, 0.14] stiffness 2.3e8;
+    spring inner -- ground at -0.14 stiffness 4.0e8;
+}
+
+#[test]
+fn every_grammar_feature_matches_runtime() {
+    let mut m = Everything::default();
+    assert_eq!(Everything::NDOF, 12 + 8 + 6 + 2 + 1 + 2);
+    // Field names built from the drawing.
+    assert_eq!(m.inner_offset, 0.018);
+    assert_eq!(m.inner_lining_stiffness, 1.2e10);
+    assert_eq!(m.ground_lining_friction, 0.2);
+    assert_eq!(m.outer_finger_stiffness_1, 4.0e9);
+    assert_eq!(m.outer_finger_stiffness_2, 4.5e9);
+    assert_eq!(m.housing_finger_stiffness, 2.3e8);
+    assert_eq!(m.j_h, 0.25);
+    let spec = m.spec();
+    use model_core::spec::{MomentForm, Rotation};
+    assert_eq!(spec.linings[0].form, MomentForm::Consistent);
+    assert_eq!(spec.linings[0].rotation, Rotation::Backward);
+    assert!(!spec.linings[1].lining_deformation);
+    assert!(!spec.linings[2].follower_force);
+    assert_eq!(spec.linings[2].span, Some([0.3, 0.4]));
+    assert_eq!(spec.springs[3].at_b, Some(vec![-0.06]));
+    assert!(spec.doc.starts_with("Every feature of the grammar at once"));
+    cross_check(&mut m);
+    m.mu = 0.1;
+    m.j_h = 0.5;
+    m.ground_lining_preload = 3.0e4;
+    cross_check(&mut m);
+}
+
+/// The generated paper brake squeals where the paper says (Table 3, within about 1 %).
+#[test]
+fn generated_paper_brake_squeals_at_6452_hz_with_6_nodal_diameters() {
+    let brake = specs::HeavyVehicleAirDisc::default();
+    let modes = model_core::modes::complex_modes(&brake).expect("solves");
+    let hit = modes.unstable().find(|m| {
+        (m.frequency_hz - 6452.0).abs() < 0.01 * 6452.0 && m.nodal_diameters() == Some(6)
+    });
+    let m = hit.expect("an unstable 6 nodal-diameter mode near 6452 Hz");
+    assert!(
+        m.direction().expect("disc wave") > 0.5,
+        "travels forward: {m}"
+    );
+}

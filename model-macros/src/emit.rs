@@ -439,6 +439,8 @@ pub fn emit(
             #(#field_defs)*
         }
 
+        // Baked integrals are numbers, not approximations of named constants.
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
         const _: () = {
             enum __BmTab {
                 Dense(&'static [f64], usize),
