@@ -386,7 +386,7 @@ pub fn emit(
 
     // Tables.
     let dense_ids: Vec<Ident> = (0..baked.dense.len())
-        .map(|i| format_ident!("__BM_T{}", i))
+        .map(|i| format_ident!("__BM_D{}", i))
         .collect();
     let dense = baked.dense.iter().zip(&dense_ids).map(|(t, id)| {
         let len = t.len();

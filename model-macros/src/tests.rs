@@ -28,7 +28,13 @@ fn expansion_size_of_the_paper_brake() {
     let text = out.to_string();
     let tokens = out.into_iter().map(count).sum::<usize>();
     // Printed for BENCHMARKS.md ("Compile time"); the bound only catches a blow-up.
-    println!("expansion: {} bytes, {tokens} tokens", text.len());
+    println!(
+        "expansion: {} bytes, {tokens} tokens, {} dense tables, {} spring vectors, {} terms",
+        text.len(),
+        text.matches("static __BM_D").count(),
+        text.matches("static __BM_V").count(),
+        text.matches("__BmTerm { part").count()
+    );
     assert!(text.len() < 400_000, "{} bytes", text.len());
 }
 
