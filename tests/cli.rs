@@ -216,3 +216,84 @@ fn consistent_form_and_appendix_b_run() {
     assert_eq!(doc["model"]["source"], "appendix-b");
     assert_eq!(doc["modes"].as_array().unwrap().len(), 66);
 }
+
+#[test]
+fn sweep_finds_the_8_diameter_merge_near_mu_0_2() {
+    let doc = json(&[
+        "sweep", "--from", "0", "--to", "0.4", "--steps", "21", "--json",
+    ]);
+    assert_eq!(doc["coefficient"], "mu");
+    let merge = doc["coalescences"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| {
+            c["kind"] == "merge" && (c["frequency_hz"].as_f64().unwrap() - 11300.0).abs() < 200.0
+        })
+        .expect("a merge near 11.3 kHz");
+    let mu = merge["value"].as_f64().unwrap();
+    assert!((0.15..0.25).contains(&mu), "merge at mu = {mu}");
+    let tracks = doc["tracks"].as_array().unwrap();
+    assert_eq!(tracks.len(), 66);
+    let values = doc["values"].as_array().unwrap().len();
+    assert!(tracks
+        .iter()
+        .all(|t| t["s"].as_array().unwrap().len() == values));
+}
+
+#[test]
+fn sweep_writes_csv_tables_and_plots() {
+    let dir = temp_file("x", "").parent().unwrap().to_path_buf();
+    let svg = dir.join("locus.svg");
+    let png = dir.join("locus.png");
+    let o = squeal(&[
+        "sweep",
+        "--to",
+        "0.3",
+        "--steps",
+        "7",
+        "--csv",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("mu,on_grid,track,s_re,s_im,frequency_hz"));
+    assert!(lines.count() >= 7 * 66);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let o = squeal(&[
+        "sweep",
+        "--to",
+        "0.3",
+        "--steps",
+        "7",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("Modes that turn unstable"));
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    assert!(
+        o.stderr.is_empty(),
+        "progress must stay hidden off a terminal: {}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn sweep_rejects_unknown_coefficients_and_plot_formats() {
+    let o = squeal(&["sweep", "--param", "nope", "--steps", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("nope") && stderr(&o).contains("mu"),
+        "{}",
+        stderr(&o)
+    );
+    let o = squeal(&["sweep", "--steps", "3", "--plot", "locus.gif"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains(".svg or .png"), "{}", stderr(&o));
+}

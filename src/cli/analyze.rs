@@ -35,8 +35,17 @@ pub struct Analysis {
     pub modes: Modes,
 }
 
-/// Checks, assembles and solves a brake.
-pub fn solve(brake: Brake) -> Result<Analysis, CliError> {
+/// A brake, checked and assembled.
+pub struct Loaded {
+    /// The brake.
+    pub brake: Brake,
+    /// Its runtime model.
+    pub model: RuntimeModel,
+}
+
+/// Loads a brake (built-in or spec file, overrides applied), checks and assembles it.
+pub fn solve_brake(args: &BrakeArgs) -> Result<Loaded, CliError> {
+    let brake = args.load()?;
     let model = RuntimeModel::new(&brake.spec).map_err(|problems| {
         CliError::usage(format!(
             "{}: {}",
@@ -44,6 +53,12 @@ pub fn solve(brake: Brake) -> Result<Analysis, CliError> {
             problems.to_string().trim_end()
         ))
     })?;
+    Ok(Loaded { brake, model })
+}
+
+/// Checks, assembles and solves a brake.
+pub fn solve(args: &BrakeArgs) -> Result<Analysis, CliError> {
+    let Loaded { brake, model } = solve_brake(args)?;
     let modes = complex_modes(&model)
         .map_err(|e| CliError::failure(format!("{}: solving for the modes: {e}", brake.source)))?;
     Ok(Analysis {
@@ -55,7 +70,7 @@ pub fn solve(brake: Brake) -> Result<Analysis, CliError> {
 
 /// Runs `squeal analyze` and returns what goes to stdout.
 pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
-    let analysis = solve(args.brake.load()?)?;
+    let analysis = solve(&args.brake)?;
     if args.json {
         let mut text = serde_json::to_string_pretty(&report(&analysis))
             .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;

@@ -6,7 +6,10 @@
 pub mod analyze;
 pub mod brake;
 pub mod json;
+pub mod plot;
+pub mod progress;
 pub mod spec;
+pub mod sweep;
 pub mod table;
 
 use clap::{Parser, Subcommand};
@@ -20,6 +23,7 @@ use std::process::ExitCode;
     squeal analyze                      modes of the paper's brake, unstable first\n  \
     squeal analyze --mu 0.5 -u          only the unstable modes at mu = 0.5\n  \
     squeal analyze --json > modes.json  every mode as JSON\n  \
+    squeal sweep --plot locus.svg       mu from 0 to 0.7: onsets, coalescences, root locus\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
     /// What to do.
@@ -34,6 +38,8 @@ pub enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// Print a brake as a TOML spec (a template for `--spec FILE`).
     Spec(spec::SpecArgs),
+    /// Sweep a coefficient (mu by default) and track every mode: onsets, coalescences, root locus.
+    Sweep(sweep::SweepArgs),
 }
 
 /// An error for the user, with the exit code it ends the program with.
@@ -69,6 +75,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Analyze(args) => analyze::run(args),
         Command::Spec(args) => spec::run(args),
+        Command::Sweep(args) => sweep::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),

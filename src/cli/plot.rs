@@ -1,0 +1,114 @@
+//! Plot output shared by the study commands: the embedded font, SVG or PNG by file extension.
+//!
+//! plotters runs without its default features (they need the system's fontconfig and freetype);
+//! text is measured and, in PNGs, drawn with DejaVu Sans, embedded from `assets/fonts/` (Bitstream
+//! Vera license, see `assets/fonts/DejaVuSans-LICENSE.txt`). SVGs name the family `sans-serif`.
+
+use super::CliError;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+/// DejaVu Sans, the font of every plot.
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Font family name plots use.
+pub const FAMILY: &str = "sans-serif";
+
+/// Registers the embedded font with plotters (once).
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is a fixed, valid TTF; failure here is a build defect.
+        if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
+            panic!("the embedded font assets/fonts/DejaVuSans.ttf is not a valid TTF");
+        }
+    });
+}
+
+/// Image format of a plot file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics.
+    Svg,
+    /// Portable network graphics.
+    Png,
+}
+
+/// The format a plot path asks for, from its extension.
+pub fn format_of(path: &Path) -> Result<Format, CliError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => Ok(Format::Svg),
+        Some("png") => Ok(Format::Png),
+        _ => Err(CliError::usage(format!(
+            "--plot {}: the file name must end in .svg or .png",
+            path.display()
+        ))),
+    }
+}
+
+/// A drawing error as text.
+pub fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Draws `draw` into `path` at `size` pixels, SVG or PNG by the extension.
+pub fn render(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
+    draw_png: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
+) -> Result<(), CliError> {
+    register_font();
+    let format = format_of(path)?;
+    let fail = |e: String| CliError::failure(format!("writing plot {}: {e}", path.display()));
+    match format {
+        Format::Svg => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            draw(&root).map_err(fail)?;
+            root.present().map_err(|e| fail(err(e)))
+        }
+        Format::Png => {
+            let root = BitMapBackend::new(path, size).into_drawing_area();
+            draw_png(&root).map_err(fail)?;
+            root.present().map_err(|e| fail(err(e)))
+        }
+    }
+}
+
+/// A range padded by 5 % on each side (a flat range gets a unit width).
+pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return 0.0..1.0;
+    }
+    let span = hi - lo;
+    if span <= 0.0 {
+        let w = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        return lo - w..hi + w;
+    }
+    lo - 0.05 * span..hi + 0.05 * span
+}
+
+/// Light grey for modes that stay stable.
+pub const STABLE: RGBColor = RGBColor(185, 185, 185);
+
+/// A distinct, readable colour for the `k`-th highlighted series.
+pub fn colour(k: usize) -> RGBColor {
+    const C: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+    ];
+    C[k % C.len()]
+}
