@@ -297,3 +297,22 @@ fn sweep_rejects_unknown_coefficients_and_plot_formats() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains(".svg or .png"), "{}", stderr(&o));
 }
+
+#[test]
+fn shapes_of_the_6_diameter_squeal() {
+    let png = temp_file("y", "").parent().unwrap().join("shapes.png");
+    let o = squeal(&["shapes", "--mode", "6452", "--plot", png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("UNSTABLE") && text.contains("6 nodal diameters"),
+        "{text}"
+    );
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let o = squeal(&[
+        "shapes", "--mode", "6452", "--phases", "2", "--points", "5", "--csv",
+    ]);
+    let csv = stdout(&o);
+    assert!(csv.starts_with("body,phase,x,w\n"));
+    assert!(csv.lines().any(|l| l.starts_with("outer,")));
+}

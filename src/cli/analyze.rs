@@ -56,21 +56,32 @@ pub fn solve_brake(args: &BrakeArgs) -> Result<Loaded, CliError> {
     Ok(Loaded { brake, model })
 }
 
+/// An analysis with the model it came from.
+pub struct AnalysisInput {
+    /// The solved modes.
+    pub analysis: Analysis,
+    /// The assembled model.
+    pub model: RuntimeModel,
+}
+
 /// Checks, assembles and solves a brake.
-pub fn solve(args: &BrakeArgs) -> Result<Analysis, CliError> {
+pub fn solve(args: &BrakeArgs) -> Result<AnalysisInput, CliError> {
     let Loaded { brake, model } = solve_brake(args)?;
     let modes = complex_modes(&model)
         .map_err(|e| CliError::failure(format!("{}: solving for the modes: {e}", brake.source)))?;
-    Ok(Analysis {
-        dofs: model.ndof(),
-        brake,
-        modes,
+    Ok(AnalysisInput {
+        analysis: Analysis {
+            dofs: model.ndof(),
+            brake,
+            modes,
+        },
+        model,
     })
 }
 
 /// Runs `squeal analyze` and returns what goes to stdout.
 pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
-    let analysis = solve(&args.brake)?;
+    let analysis = solve(&args.brake)?.analysis;
     if args.json {
         let mut text = serde_json::to_string_pretty(&report(&analysis))
             .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;

@@ -8,6 +8,7 @@ pub mod brake;
 pub mod json;
 pub mod plot;
 pub mod progress;
+pub mod shapes;
 pub mod spec;
 pub mod sweep;
 pub mod table;
@@ -24,6 +25,7 @@ use std::process::ExitCode;
     squeal analyze --mu 0.5 -u          only the unstable modes at mu = 0.5\n  \
     squeal analyze --json > modes.json  every mode as JSON\n  \
     squeal sweep --plot locus.svg       mu from 0 to 0.7: onsets, coalescences, root locus\n  \
+    squeal shapes --mode 6452 --plot shapes.png   the squealing 6-diameter mode over a cycle\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
     /// What to do.
@@ -40,6 +42,8 @@ pub enum Command {
     Spec(spec::SpecArgs),
     /// Sweep a coefficient (mu by default) and track every mode: onsets, coalescences, root locus.
     Sweep(sweep::SweepArgs),
+    /// Deflection of every body over one cycle of a mode (paper Fig. 7), with a plot.
+    Shapes(shapes::ShapesArgs),
 }
 
 /// An error for the user, with the exit code it ends the program with.
@@ -76,6 +80,7 @@ pub fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(args),
         Command::Spec(args) => spec::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Shapes(args) => shapes::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),

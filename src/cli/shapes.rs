@@ -1,0 +1,257 @@
+//! `squeal shapes`: the deflection of every body over one cycle of a mode (paper Fig. 7).
+
+use super::analyze::{solve, AnalysisInput};
+use super::brake::BrakeArgs;
+use super::json::wave_name;
+use super::plot::{self, colour, err, padded};
+use super::CliError;
+use clap::Args;
+use model_core::studies::{deflection_shapes, trust, DeflectionShape};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Options of `squeal shapes`.
+#[derive(Args, Clone, Debug)]
+pub struct ShapesArgs {
+    #[command(flatten)]
+    /// Which brake, and overrides.
+    pub brake: BrakeArgs,
+
+    /// Frequency of the mode, Hz: the mode nearest it (the growing one of a flutter pair).
+    #[arg(long, value_name = "HZ")]
+    pub mode: f64,
+
+    /// Instants over one cycle.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub phases: u32,
+
+    /// Positions per distributed body.
+    #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u32).range(2..=10_000))]
+    pub points: u32,
+
+    /// Write `body,phase,x,w` rows as CSV instead of the summary.
+    #[arg(long)]
+    pub csv: bool,
+
+    /// Also draw the shapes into FILE (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `squeal shapes` and returns what goes to stdout.
+pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
+    let AnalysisInput { analysis, model } = solve(&args.brake)?;
+    let (index, mode) = analysis
+        .modes
+        .modes
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1.frequency_hz - args.mode)
+                .abs()
+                .total_cmp(&(b.1.frequency_hz - args.mode).abs())
+        })
+        .ok_or_else(|| CliError::failure("the model has no modes"))?;
+    let shape = deflection_shapes(&model, mode, args.points as usize, args.phases as usize)
+        .map_err(|e| CliError::failure(format!("deflection shapes: {e}")))?;
+    let flag = trust(&model, std::slice::from_ref(mode)).remove(0);
+    let mut head = format!(
+        "{} ({}): mode {} at {:.1} Hz, growth rate {:+.3} 1/s{}",
+        analysis.brake.spec.name,
+        analysis.brake.source,
+        index + 1,
+        mode.frequency_hz,
+        mode.growth_rate,
+        if mode.unstable { ", UNSTABLE" } else { "" }
+    );
+    if let Some(w) = mode.wave {
+        let _ = write!(
+            head,
+            ", {} nodal diameters, {} (D = {:+.2})",
+            w.nodal_diameters,
+            wave_name(w.direction),
+            w.direction
+        );
+    }
+    head.push('\n');
+    let _ = writeln!(
+        head,
+        "basis: {} (at {:.2} of the {:.0} Hz ceiling of `{}`{})",
+        if flag.trusted {
+            "trusted"
+        } else {
+            "NOT trusted"
+        },
+        flag.margin,
+        flag.ceiling_hz,
+        flag.body,
+        if flag.top_wavenumber {
+            "; the highest nodal-diameter count of the disc basis"
+        } else {
+            ""
+        }
+    );
+    if let Some(path) = &args.plot {
+        let title = head.lines().next().unwrap_or_default().to_string();
+        plot::render(
+            path,
+            (1400, 900),
+            |root| draw(root, &shape, &title),
+            |root| draw(root, &shape, &title),
+        )?;
+    }
+    if args.csv {
+        let mut out = String::from("body,phase,x,w\n");
+        for b in &shape.bodies {
+            for (k, row) in b.w.iter().enumerate() {
+                for (x, w) in b.x.iter().zip(row) {
+                    let _ = writeln!(out, "{},{},{x},{w}", b.body, shape.phases[k]);
+                }
+            }
+        }
+        return Ok(out);
+    }
+    let mut out = head;
+    let _ = writeln!(
+        out,
+        "\nlargest deflection over the cycle (unit-norm mode shape):"
+    );
+    for b in &shape.bodies {
+        let peak = b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()));
+        let _ = writeln!(out, "  {:<10} {peak:.3e}", b.body);
+    }
+    if let Some(path) = &args.plot {
+        let _ = writeln!(out, "\nShapes written to {}", path.display());
+    }
+    Ok(out)
+}
+
+/// Two panels: the whole disc, and the pads with the disc under them, stacked by side.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    shape: &DeflectionShape,
+    title: &str,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, (plot::FAMILY, 20)).map_err(err)?;
+    let (top, bottom) = root.split_vertically(440);
+    let label = (plot::FAMILY, 16);
+    let axis = (plot::FAMILY, 14);
+    let peak = |b: &model_core::studies::BodyShape| {
+        b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()))
+    };
+    let phase_colour = |k: usize| colour(k % 8);
+    let Some(disc) = shape.bodies.first() else {
+        return Ok(());
+    };
+    let amp = shape
+        .bodies
+        .iter()
+        .map(peak)
+        .fold(0.0, f64::max)
+        .max(1e-300);
+
+    let (x0, x1) = (disc.x[0], disc.x[disc.x.len() - 1]);
+    let mut chart = ChartBuilder::on(&top)
+        .caption("disc over one cycle", (plot::FAMILY, 18))
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, padded(-peak(disc), peak(disc)))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("x / m (pad centre at 0)")
+        .y_desc("w (unit-norm shape)")
+        .label_style(axis)
+        .axis_desc_style(label)
+        .light_line_style(RGBColor(238, 238, 238))
+        .draw()
+        .map_err(err)?;
+    for (k, row) in disc.w.iter().enumerate() {
+        let c = phase_colour(k);
+        chart
+            .draw_series(LineSeries::new(
+                disc.x.iter().copied().zip(row.iter().copied()),
+                c.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(format!("omega t = {:.0} deg", shape.phases[k].to_degrees()))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .label_font(axis)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+
+    // Under the pads: each distributed body stacked by its order (disc in the middle).
+    let pads: Vec<_> = shape
+        .bodies
+        .iter()
+        .skip(1)
+        .filter(|b| b.x.len() > 1)
+        .collect();
+    let (lo, hi) = pads
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.x[0]), b.max(p.x[p.x.len() - 1]))
+        });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Ok(());
+    }
+    let gap = 2.5 * amp;
+    let levels: Vec<f64> = (0..=pads.len())
+        .map(|i| (pads.len() as f64 / 2.0 - i as f64) * gap)
+        .collect();
+    let mut chart = ChartBuilder::on(&bottom)
+        .caption(
+            "under the pads: bodies offset for clarity (top to bottom: disc, then each body in dof order)",
+            (plot::FAMILY, 18),
+        )
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            padded(lo, hi),
+            padded(levels[levels.len() - 1] - amp, levels[0] + amp),
+        )
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("x / m")
+        .y_desc("w + offset")
+        .label_style(axis)
+        .axis_desc_style(label)
+        .light_line_style(RGBColor(238, 238, 238))
+        .y_labels(0)
+        .draw()
+        .map_err(err)?;
+    let bodies = std::iter::once(disc).chain(pads.iter().copied());
+    for (level, b) in levels.iter().zip(bodies) {
+        for (k, row) in b.w.iter().enumerate() {
+            let pts: Vec<(f64, f64)> =
+                b.x.iter()
+                    .zip(row)
+                    .filter(|(x, _)| **x >= lo && **x <= hi)
+                    .map(|(&x, &w)| (x, level + w))
+                    .collect();
+            chart
+                .draw_series(LineSeries::new(pts, phase_colour(k).stroke_width(2)))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(std::iter::once(Text::new(
+                b.body.clone(),
+                (lo, level + 0.6 * amp),
+                (plot::FAMILY, 16),
+            )))
+            .map_err(err)?;
+    }
+    Ok(())
+}
