@@ -256,3 +256,28 @@ pub fn spec_with_values(c: &CheckedSpec, values: &[f64]) -> Spec {
     });
     spec
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brakes;
+
+    #[test]
+    fn reassemble_equals_stiffness_parts_bit_for_bit() {
+        let mut model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let mut r = model.reassembly();
+        assert_eq!(model.reassemble(&mut r), &model.stiffness_parts());
+        for (name, value) in [("mu", 0.6), ("mu", 0.1), ("k_p6", 1e9), ("n0", 2e5)] {
+            model.set_coefficient(name, value).unwrap();
+            let expected = model.stiffness_parts();
+            assert_eq!(
+                model.reassemble(&mut r),
+                &expected,
+                "after {name} = {value}"
+            );
+        }
+        // A buffer of the wrong size is rebuilt.
+        let mut small = Reassembly::new(3);
+        assert_eq!(model.reassemble(&mut small), &model.stiffness_parts());
+    }
+}

@@ -45,6 +45,30 @@ pub struct EigenSolution {
     pub left: Option<DMatrix<Complex64>>,
 }
 
+/// Off-diagonal mass entries at most this fraction of `sqrt(m_ii m_jj)` count as zero.
+///
+/// The bases are orthogonal, so `M` is diagonal in exact arithmetic, but its integrals leave
+/// round-off off the diagonal (up to about `2e-15` relative on the 66-dof brake, on both roads).
+/// An exact-zero test would send every solve through a Cholesky factor, an explicit inverse,
+/// two dense products and a triangular solve for the vectors; dropping entries this small
+/// changes the eigenvalues by at most about this fraction.
+pub const DIAGONAL_MASS_TOLERANCE: f64 = 1e-12;
+
+/// Whether `M` is diagonal up to [`DIAGONAL_MASS_TOLERANCE`] (then [`solve`] takes the
+/// scaling road `A = M^-1/2 K M^-1/2`). With a non-positive diagonal entry only exact zeros
+/// count, as before, so such a mass still gets [`SolveError::MassNotPositive`].
+pub fn is_diagonal(mass: &DMatrix<f64>) -> bool {
+    let n = mass.nrows();
+    let d: Vec<f64> = (0..n).map(|i| mass[(i, i)]).collect();
+    if d.iter().any(|&x| x <= 0.0) {
+        return (0..n).all(|j| (0..n).all(|i| i == j || mass[(i, j)] == 0.0));
+    }
+    (0..n).all(|j| {
+        (0..n)
+            .all(|i| i == j || mass[(i, j)].abs() <= DIAGONAL_MASS_TOLERANCE * (d[i] * d[j]).sqrt())
+    })
+}
+
 /// Solves `K q = nu M q`.
 pub fn solve(
     mass: &DMatrix<f64>,
@@ -58,7 +82,7 @@ pub fn solve(
     if stiffness.iter().any(|x| !x.is_finite()) {
         return Err(SolveError::NonFinite("stiffness"));
     }
-    let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || mass[(i, j)] == 0.0));
+    let diagonal = is_diagonal(mass);
     // L (lower) with M = L L^T; A = L^-1 K L^-T.
     let (a, l) = if diagonal {
         if (0..n).any(|i| mass[(i, i)] <= 0.0) {
@@ -163,6 +187,34 @@ fn normalize(mut v: DMatrix<Complex64>) -> DMatrix<Complex64> {
     v
 }
 
+/// [`residual`] of every column `q_j` of `vectors` with `nu[j]`, from two real products per
+/// matrix (`K Q`, `M Q`) instead of a complex copy of `K` and `M` per mode.
+pub fn residuals(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    nu: &[Complex64],
+    vectors: &DMatrix<Complex64>,
+) -> Vec<f64> {
+    let qr = vectors.map(|z| z.re);
+    let qi = vectors.map(|z| z.im);
+    let (kr, ki) = (stiffness * &qr, stiffness * &qi);
+    let (mr, mi) = (mass * &qr, mass * &qi);
+    let knorm = stiffness.norm();
+    (0..vectors.ncols())
+        .map(|j| {
+            let l = nu[j];
+            let mut r2 = 0.0;
+            for i in 0..vectors.nrows() {
+                let mq = Complex64::new(mr[(i, j)], mi[(i, j)]);
+                let r = Complex64::new(kr[(i, j)], ki[(i, j)]) - mq * l;
+                r2 += r.norm_sqr();
+            }
+            let qn = vectors.column(j).norm();
+            r2.sqrt() / (knorm * qn)
+        })
+        .collect()
+}
+
 /// `||K q + s^2 M q|| / (||K||_F ||q||)` for `s^2 = -nu`.
 pub fn residual(
     mass: &DMatrix<f64>,
@@ -234,8 +286,7 @@ impl EigenWorkspace {
         if stiffness.iter().any(|x| !x.is_finite()) {
             return Err(SolveError::NonFinite("stiffness"));
         }
-        let diagonal = (0..n).all(|j| (0..n).all(|i| i == j || mass[(i, j)] == 0.0));
-        if !diagonal {
+        if !is_diagonal(mass) {
             let sol = solve(mass, stiffness, Want::default())?;
             self.nu.clear();
             self.nu.extend_from_slice(&sol.nu);
@@ -269,5 +320,64 @@ impl EigenWorkspace {
         self.nu
             .extend((0..n).map(|i| Complex64::new(self.s_re[i], self.s_im[i])));
         Ok(&self.nu)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{brakes, Model, RuntimeModel};
+
+    const RIGHT: Want = Want {
+        right: true,
+        left: false,
+    };
+
+    #[test]
+    fn the_brake_mass_counts_as_diagonal_and_round_off_does_not_matter() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let (m, k) = (model.mass(), model.stiffness());
+        assert!(is_diagonal(&m));
+        let exact = DMatrix::from_diagonal(&m.diagonal());
+        let a = solve(&m, &k, Want::default()).unwrap().nu;
+        let b = solve(&exact, &k, Want::default()).unwrap().nu;
+        let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x, y, "the same scaled matrix, so the same values");
+        }
+        assert!(scale > 0.0);
+        // A real coupling is not dropped.
+        let mut coupled = m.clone();
+        coupled[(0, 1)] = 1e-6 * (m[(0, 0)] * m[(1, 1)]).sqrt();
+        coupled[(1, 0)] = coupled[(0, 1)];
+        assert!(!is_diagonal(&coupled));
+    }
+
+    #[test]
+    fn batched_residuals_equal_the_per_mode_ones() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let (m, k) = (model.mass(), model.stiffness());
+        let sol = solve(&m, &k, RIGHT).unwrap();
+        let q = sol.right.unwrap();
+        let batch = residuals(&m, &k, &sol.nu, &q);
+        for (j, r) in batch.iter().enumerate() {
+            let one = residual(&m, &k, sol.nu[j], &q.column(j).into_owned());
+            assert!((r - one).abs() <= 1e-13 + 1e-6 * one, "{j}: {r} vs {one}");
+            assert!(*r < 1e-10);
+        }
+    }
+
+    #[test]
+    fn the_workspace_gives_the_values_of_solve() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let (m, k) = (model.mass(), model.stiffness());
+        let mut ws = EigenWorkspace::new(3);
+        let a = ws.values(&m, &k).unwrap().to_vec();
+        assert_eq!(a, solve(&m, &k, Want::default()).unwrap().nu);
+        assert_eq!(
+            ws.values(&m, &k).unwrap(),
+            &a[..],
+            "reused buffers, same result"
+        );
     }
 }

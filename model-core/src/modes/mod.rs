@@ -112,6 +112,7 @@ pub fn modes_of(
         },
     )?;
     let right = sol.right.expect("asked for");
+    let residuals = eigen::residuals(mass, stiffness, &sol.nu, &right);
     let mut modes: Vec<ComplexMode> = sol
         .nu
         .iter()
@@ -130,7 +131,7 @@ pub fn modes_of(
                 },
                 unstable: is_unstable(s),
                 wave: disc_wave(layout, &q),
-                residual: eigen::residual(mass, stiffness, nu, &q),
+                residual: residuals[j],
                 vector: q,
             }
         })
