@@ -44,3 +44,65 @@ fn count(t: proc_macro2::TokenTree) -> usize {
         _ => 1,
     }
 }
+
+fn errors_of(src: &str) -> Vec<String> {
+    let out = expand(src.parse().expect("tokens")).to_string();
+    out.split("compile_error !")
+        .skip(1)
+        .map(|e| e.split('"').nth(1).unwrap_or_default().to_string())
+        .collect()
+}
+
+const RIG: &str = r#"
+    pub struct Rig;
+    params { mu = 0.35 }
+    disc disc { length: 1.301, ei: 6.5706e4, mass: 30.32, thickness: 0.045, functions: 4 }
+    pad outer { side: +z, length: 0.25, ei: 1.179e3, mass: 7.873, offset: 0.02, functions: 4 }
+    lining disc ~ outer { stiffness: 1.215e10, friction: mu, preload: 1.0e5 }
+"#;
+
+#[test]
+fn a_valid_rig_has_no_errors() {
+    assert!(errors_of(RIG).is_empty());
+}
+
+#[test]
+fn every_validation_problem_is_reported() {
+    let src = RIG
+        .replace("functions: 4 }\n    pad", "functions: 3 }\n    pad")
+        .replace("mass: 7.873", "mass: -7.873")
+        .replace("mu = 0.35", "mu = -1.0");
+    let errors = errors_of(&src);
+    assert_eq!(errors.len(), 4, "{errors:?}");
+    assert!(errors[0].starts_with("bodies.disc.functions: must be even"));
+    assert!(errors[1].starts_with("bodies.outer.mass: must be > 0, got -7.873"));
+    assert!(errors[2].starts_with("linings[0].friction: friction coefficient must be >= 0"));
+    assert!(errors[3].starts_with("params.mu: declared here"));
+}
+
+#[test]
+fn grammar_problems_are_reported_together() {
+    let src = RIG.replace("offset: 0.02,", "ofset: 0.02, sidee: +z,");
+    let errors = errors_of(&src);
+    assert_eq!(errors.len(), 3, "{errors:?}");
+    assert!(errors
+        .iter()
+        .any(|e| e.contains("missing the required field `offset`")));
+    assert!(errors
+        .iter()
+        .any(|e| e.contains("unknown field `ofset` (did you mean `offset`?)")));
+    assert!(errors
+        .iter()
+        .any(|e| e.contains("unknown field `sidee` (did you mean `side`?)")));
+}
+
+#[test]
+fn a_parameter_colliding_with_a_generated_field_is_an_error() {
+    let src = RIG.replace(
+        "params { mu = 0.35 }",
+        "params { mu = 0.35, disc_ei = 1.0 }",
+    );
+    let errors = errors_of(&src);
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].contains("`disc_ei`"));
+}
