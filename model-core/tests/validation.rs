@@ -271,3 +271,12 @@ fn toml_specs_round_trip_and_unknown_fields_are_named() {
     let err = toml::from_str::<Spec>(&bad).unwrap_err().to_string();
     assert!(err.contains("thicknes"), "{err}");
 }
+
+#[test]
+fn one_bad_length_is_one_problem() {
+    let mut s = brakes::calibrated();
+    pad_mut(&mut s, "outer").length = -0.25;
+    let all = problems(&s);
+    assert_eq!(all.len(), 1, "{all:#?}");
+    assert!(all[0].starts_with("bodies.outer.length:"));
+}

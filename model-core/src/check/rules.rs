@@ -83,16 +83,19 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// The span `[lo, hi]` a body's positions must lie in (`None`: any position, a translating body).
+/// The span `[lo, hi]` a body's positions must lie in (`None`: any position, a translating
+/// body; or a body whose own geometry is invalid, already reported, so that one bad length
+/// does not bring a problem for every spring on the body).
 fn span(kind: &BodyKind) -> Option<(f64, f64)> {
-    match kind {
-        BodyKind::Disc(d) => Some((-d.length / 2.0, d.length / 2.0)),
-        BodyKind::Pad(p) => Some((p.centre - p.length / 2.0, p.centre + p.length / 2.0)),
-        BodyKind::Rigid(r) => r
-            .pitch
-            .as_ref()
-            .map(|p| (r.centre - p.length / 2.0, r.centre + p.length / 2.0)),
-    }
+    let (lo, hi) = match kind {
+        BodyKind::Disc(d) => (-d.length / 2.0, d.length / 2.0),
+        BodyKind::Pad(p) => (p.centre - p.length / 2.0, p.centre + p.length / 2.0),
+        BodyKind::Rigid(r) => {
+            let p = r.pitch.as_ref()?;
+            (r.centre - p.length / 2.0, r.centre + p.length / 2.0)
+        }
+    };
+    (lo.is_finite() && hi.is_finite() && lo < hi).then_some((lo, hi))
 }
 
 fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
@@ -275,9 +278,7 @@ fn check_linings(spec: &Spec, out: &mut Out) {
                 out.push(p("span"), format!("a lining to a pad covers the pad; drop the span or use `ground` instead of `{}`", l.pad));
             }
             match lookup(spec, out, &p("pad"), &l.pad) {
-                Some(BodyKind::Pad(pad)) => {
-                    Some((pad.centre - pad.length / 2.0, pad.centre + pad.length / 2.0))
-                }
+                Some(kind @ BodyKind::Pad(_)) => span(kind),
                 Some(_) => {
                     out.push(p("pad"), format!("`{}` is not a pad", l.pad));
                     None
@@ -286,8 +287,7 @@ fn check_linings(spec: &Spec, out: &mut Out) {
             }
         };
         if let (Some(d), Some((a, b))) = (disc, extent) {
-            if d.length.is_finite() && (a.is_finite() && b.is_finite()) {
-                let s = (-d.length / 2.0, d.length / 2.0);
+            if let Some(s) = span(&BodyKind::Disc(d.clone())) {
                 if !inside(a, s) || !inside(b, s) {
                     out.push(
                         if l.pad == GROUND { p("span") } else { p("pad") },
