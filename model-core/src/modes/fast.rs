@@ -22,8 +22,9 @@ pub fn standard_form(
     if stiffness.iter().any(|x| !x.is_finite()) {
         return Err(SolveError::NonFinite("stiffness"));
     }
-    let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || mass[(i, j)] == 0.0));
-    if diagonal {
+    // Diagonal up to round-off (see `eigen::DIAGONAL_MASS_TOLERANCE`): an exact-zero test
+    // sent the brakes' masses, orthogonal only to round-off, through Cholesky and an inverse.
+    if super::eigen::is_diagonal(mass) {
         if (0..n).any(|i| mass[(i, i)] <= 0.0) {
             return Err(SolveError::MassNotPositive);
         }
