@@ -20,3 +20,53 @@ fn grammar_example_is_the_compiled_paper_brake() {
         .join("\n");
     assert_eq!(collapse(example), collapse(&code));
 }
+
+#[test]
+fn readme_example_is_the_compiled_paper_brake() {
+    let readme = include_str!("../README.md");
+    let at = readme
+        .find("## Declare a brake in Rust")
+        .expect("the README section");
+    let start = at + readme[at..].find("```rust\n").expect("the example block") + "```rust\n".len();
+    let len = readme[start..].find("```").expect("end of the example");
+    let example = &readme[start..start + len];
+    let file = include_str!("../specs/src/heavy_vehicle_air_disc.rs");
+    let code: String = file
+        .lines()
+        .filter(|l| !l.starts_with("//!"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_eq!(collapse(example), collapse(&code));
+}
+
+/// The README's usage snippet, as written there (with the brake from `specs`).
+#[test]
+fn readme_usage_snippet_runs() -> Result<(), Box<dyn std::error::Error>> {
+    use model_core::modes::complex_modes;
+    use model_core::{Model, RuntimeModel};
+    use specs::HeavyVehicleAirDisc;
+
+    let mut brake = HeavyVehicleAirDisc::default(); // 66 dofs, declared values
+    brake.mu = 0.5; // runtime coefficients are fields
+    let (k0, k_ff, k_ld) = brake.stiffness_parts(); // nalgebra SMatrix<f64, 66, 66>
+    let modes = complex_modes(&brake)?; // s, Hz, growth, nodal diameters, D
+    for m in modes.unstable() {
+        println!("{m}");
+    }
+    let same = RuntimeModel::new(&brake.spec())?; // the runtime road: same matrices by quadrature
+    let parts = same.stiffness_parts();
+    let rel = |a: &nalgebra::DMatrix<f64>, b: &[f64]| {
+        let d: f64 = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        d / a.norm()
+    };
+    assert!(rel(&parts.k0, k0.as_slice()) < 1e-10);
+    assert!(rel(&parts.kff, k_ff.as_slice()) < 1e-10);
+    assert!(rel(&parts.kld, k_ld.as_slice()) < 1e-10);
+    assert!(modes.unstable().count() > 0);
+    Ok(())
+}
