@@ -5,9 +5,13 @@
 
 pub mod analyze;
 pub mod brake;
+pub mod convergence;
 pub mod json;
+pub mod map;
+pub mod mechanisms;
 pub mod plot;
 pub mod progress;
+pub mod sensitivity;
 pub mod shapes;
 pub mod spec;
 pub mod sweep;
@@ -26,6 +30,10 @@ use std::process::ExitCode;
     squeal analyze --json > modes.json  every mode as JSON\n  \
     squeal sweep --plot locus.svg       mu from 0 to 0.7: onsets, coalescences, root locus\n  \
     squeal shapes --mode 6452 --plot shapes.png   the squealing 6-diameter mode over a cycle\n  \
+    squeal mechanisms                   K_LD drives the squeal, K_FF does not (section 3.3)\n  \
+    squeal convergence --counts 14,20,30   the unstable modes against disc functions\n  \
+    squeal sensitivity --mode 6487      which coefficient to change to quieten that mode\n  \
+    squeal map --plot map.svg           largest growth over mu x k_p6 as a heat map\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
     /// What to do.
@@ -44,6 +52,14 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Deflection of every body over one cycle of a mode (paper Fig. 7), with a plot.
     Shapes(shapes::ShapesArgs),
+    /// Which friction mechanism drives the squeal: modes without K_FF, without K_LD, and norms.
+    Mechanisms(mechanisms::MechanismsArgs),
+    /// Unstable modes against test-function counts of a body (paper section 2.4, Figs. 4-5).
+    Convergence(convergence::ConvergenceArgs),
+    /// Which coefficient to change: ds/dp of the unstable modes, ranked by effect on growth.
+    Sensitivity(sensitivity::SensitivityArgs),
+    /// Largest growth rate on a grid of two coefficients, as a table, CSV or heat map.
+    Map(map::MapArgs),
 }
 
 /// An error for the user, with the exit code it ends the program with.
@@ -81,6 +97,10 @@ pub fn main() -> ExitCode {
         Command::Spec(args) => spec::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Shapes(args) => shapes::run(args),
+        Command::Mechanisms(args) => mechanisms::run(args),
+        Command::Convergence(args) => convergence::run(args),
+        Command::Sensitivity(args) => sensitivity::run(args),
+        Command::Map(args) => map::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),

@@ -1,0 +1,247 @@
+//! `squeal convergence`: the unstable modes against test-function counts (paper section 2.4,
+//! Figs. 4 and 5).
+
+use super::analyze::solve_brake;
+use super::brake::BrakeArgs;
+use super::table::{Align, Table};
+use super::CliError;
+use clap::Args;
+use model_core::modes::ComplexMode;
+use model_core::studies::{convergence, Convergence, StudyError};
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// Options of `squeal convergence`.
+#[derive(Args, Clone, Debug)]
+pub struct ConvergenceArgs {
+    #[command(flatten)]
+    /// Which brake, and overrides.
+    pub brake: BrakeArgs,
+
+    /// Bodies whose test-function count is varied, comma-separated (disc, outer, inner built in).
+    #[arg(long, value_delimiter = ',', default_value = "disc")]
+    pub body: Vec<String>,
+
+    /// Test-function counts to solve, comma-separated (the disc needs even counts).
+    #[arg(long, value_delimiter = ',', default_value = "10,14,20,30",
+          value_parser = clap::value_parser!(u32).range(1..=400))]
+    pub counts: Vec<u32>,
+
+    /// Write the modes at every count as one JSON document instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `squeal convergence` and returns what goes to stdout.
+pub fn run(args: &ConvergenceArgs) -> Result<String, CliError> {
+    let loaded = solve_brake(&args.brake)?;
+    let spec = &loaded.brake.spec;
+    for b in &args.body {
+        if !spec.bodies.iter().any(|x| &x.name == b) {
+            let known: Vec<&str> = spec.bodies.iter().map(|x| x.name.as_str()).collect();
+            return Err(CliError::usage(format!(
+                "--body {b}: no such body; the brake has {}",
+                known.join(", ")
+            )));
+        }
+    }
+    let mut counts: Vec<usize> = args.counts.iter().map(|&c| c as usize).collect();
+    counts.sort_unstable();
+    counts.dedup();
+    let bodies: Vec<&str> = args.body.iter().map(String::as_str).collect();
+    let conv = convergence(&loaded.model, &bodies, &counts).map_err(|e| match e {
+        StudyError::Solve(e) => CliError::failure(format!("convergence: {e}")),
+        other => CliError::usage(format!(
+            "--counts / --body: {}",
+            other.to_string().trim_end()
+        )),
+    })?;
+    let title = format!("{} ({})", spec.name, loaded.brake.source);
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&ConvergenceJson::new(&conv, &title))
+            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
+        text.push('\n');
+        return Ok(text);
+    }
+    Ok(text(&conv, &title))
+}
+
+/// The modes unstable at the reference (largest) count.
+fn tracked(c: &Convergence) -> Vec<usize> {
+    let modes = &c.points[c.reference].modes;
+    (0..modes.len()).filter(|&i| modes[i].unstable).collect()
+}
+
+/// Relative change from the previous count, percent, or `-` for the first.
+fn change(v: &[f64], i: usize) -> String {
+    if i == 0 || v[i] == 0.0 {
+        "-".into()
+    } else {
+        format!("{:+.4}", 100.0 * (v[i] - v[i - 1]) / v[i].abs())
+    }
+}
+
+/// The summary and one table per unstable mode.
+fn text(c: &Convergence, title: &str) -> String {
+    let bodies = c.bodies.join(" + ");
+    let mut out = format!("{title}: test functions of {bodies} varied (paper section 2.4)\n\n");
+    let mut t = Table::new(&[
+        ("functions", "", Align::Right),
+        ("dofs", "", Align::Right),
+        ("unstable", "modes", Align::Right),
+    ]);
+    for p in &c.points {
+        t.row(vec![
+            p.count.to_string(),
+            p.ndof.to_string(),
+            p.modes.iter().filter(|m| m.unstable).count().to_string(),
+        ]);
+    }
+    out.push_str(&t.render(2));
+    let modes = tracked(c);
+    let reference = &c.points[c.reference];
+    if modes.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nNo mode is unstable at {} functions: nothing to follow.",
+            reference.count
+        );
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "\nUnstable modes at {} functions, followed to the other counts by disc wave and nearest s\n\
+         (change: relative to the previous count):",
+        reference.count
+    );
+    for &m in &modes {
+        let r = &reference.modes[m];
+        let _ = writeln!(
+            out,
+            "\nMode at {:.1} Hz{}:",
+            r.frequency_hz,
+            r.nodal_diameters()
+                .map(|k| format!(", {k} nodal diameters"))
+                .unwrap_or_default()
+        );
+        let f = c.frequencies_hz(m);
+        let g = c.growth_rates(m);
+        // At each count, the solved mode the path landed on: absent when its wave differs.
+        let found: Vec<Option<&ComplexMode>> = c
+            .points
+            .iter()
+            .zip(&c.paths[m])
+            .map(|(p, s)| {
+                p.modes
+                    .iter()
+                    .find(|x| x.s == *s)
+                    .filter(|x| x.nodal_diameters() == r.nodal_diameters())
+            })
+            .collect();
+        let mut t = Table::new(&[
+            ("functions", "", Align::Right),
+            ("frequency", "Hz", Align::Right),
+            ("change", "%", Align::Right),
+            ("growth rate", "1/s", Align::Right),
+            ("change", "%", Align::Right),
+        ]);
+        let mut absent = false;
+        for (i, p) in c.points.iter().enumerate() {
+            let Some(x) = found[i] else {
+                absent = true;
+                t.row(vec![
+                    p.count.to_string(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                ]);
+                continue;
+            };
+            let prev = i.checked_sub(1).and_then(|k| found[k]);
+            t.row(vec![
+                p.count.to_string(),
+                format!("{:.2}", f[i]),
+                if prev.is_some() {
+                    change(&f, i)
+                } else {
+                    "-".into()
+                },
+                if x.unstable {
+                    format!("{:+.3}", g[i])
+                } else {
+                    "stable".into()
+                },
+                match prev {
+                    Some(q) if q.unstable && x.unstable => change(&g, i),
+                    _ => "-".into(),
+                },
+            ]);
+        }
+        out.push_str(&t.render(2));
+        if absent {
+            let _ = writeln!(
+                out,
+                "  (-: no mode with this disc wave at that count; the basis does not hold it)"
+            );
+        }
+    }
+    out
+}
+
+/// The JSON document of `squeal convergence --json`.
+#[derive(Serialize)]
+pub struct ConvergenceJson {
+    /// The brake, as `name (source)`.
+    pub model: String,
+    /// The bodies varied.
+    pub bodies: Vec<String>,
+    /// Counts solved, increasing.
+    pub counts: Vec<usize>,
+    /// Degrees of freedom at each count.
+    pub dofs: Vec<usize>,
+    /// Number of unstable modes at each count.
+    pub unstable_count: Vec<usize>,
+    /// The modes unstable at the largest count, followed across the counts.
+    pub modes: Vec<PathJson>,
+}
+
+/// One mode across the counts.
+#[derive(Serialize)]
+pub struct PathJson {
+    /// 1-based index at the largest count.
+    pub index: usize,
+    /// Dominant nodal diameters at the largest count.
+    pub nodal_diameters: Option<usize>,
+    /// Frequency at each count, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Growth rate at each count, 1/s.
+    pub growth_rate: Vec<f64>,
+}
+
+impl ConvergenceJson {
+    /// The JSON view of a convergence study.
+    pub fn new(c: &Convergence, model: &str) -> ConvergenceJson {
+        let reference = &c.points[c.reference];
+        ConvergenceJson {
+            model: model.to_string(),
+            bodies: c.bodies.clone(),
+            counts: c.points.iter().map(|p| p.count).collect(),
+            dofs: c.points.iter().map(|p| p.ndof).collect(),
+            unstable_count: c
+                .points
+                .iter()
+                .map(|p| p.modes.iter().filter(|m| m.unstable).count())
+                .collect(),
+            modes: tracked(c)
+                .into_iter()
+                .map(|m| PathJson {
+                    index: m + 1,
+                    nodal_diameters: reference.modes[m].nodal_diameters(),
+                    frequency_hz: c.frequencies_hz(m),
+                    growth_rate: c.growth_rates(m),
+                })
+                .collect(),
+        }
+    }
+}

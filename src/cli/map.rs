@@ -1,0 +1,417 @@
+//! `squeal map`: the largest growth rate on a grid of two runtime coefficients.
+
+use super::analyze::solve_brake;
+use super::brake::BrakeArgs;
+use super::plot::{self, err};
+use super::progress::{bar, Counted};
+use super::sensitivity::value;
+use super::sweep::grid;
+use super::table::{Align, Table};
+use super::CliError;
+use clap::Args;
+use model_core::studies::{stability_map, StabilityMap, StudyError};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// One axis of the map: a coefficient and its values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Coefficient name.
+    pub name: String,
+    /// Values, first to last.
+    pub values: Vec<f64>,
+}
+
+/// Parses `NAME:FROM:TO:N` (N values from FROM to TO, both included).
+pub fn parse_axis(s: &str) -> Result<Axis, String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let [name, from, to, n] = parts[..] else {
+        return Err(format!("`{s}`: expected NAME:FROM:TO:N, e.g. mu:0:0.7:15"));
+    };
+    if name.trim().is_empty() {
+        return Err(format!("`{s}`: the coefficient name is empty"));
+    }
+    let num = |t: &str| match t.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}`: `{t}` is not a finite number")),
+    };
+    let (from, to) = (num(from)?, num(to)?);
+    let n: u32 = n
+        .trim()
+        .parse()
+        .ok()
+        .filter(|&n| (1..=1000).contains(&n))
+        .ok_or_else(|| format!("`{s}`: N = `{n}` must be a whole number from 1 to 1000"))?;
+    if n > 1 && from == to {
+        return Err(format!("`{s}`: FROM and TO must differ for N > 1"));
+    }
+    let values = if n == 1 {
+        vec![from]
+    } else {
+        grid(from, to, n)
+    };
+    Ok(Axis {
+        name: name.trim().to_string(),
+        values,
+    })
+}
+
+/// Options of `squeal map`.
+#[derive(Args, Clone, Debug)]
+pub struct MapArgs {
+    #[command(flatten)]
+    /// Which brake, and overrides.
+    pub brake: BrakeArgs,
+
+    /// Columns: NAME:FROM:TO:N, N values of a runtime coefficient.
+    #[arg(long, value_name = "NAME:FROM:TO:N", default_value = "mu:0:0.7:15",
+          value_parser = parse_axis, allow_hyphen_values = true)]
+    pub x: Axis,
+
+    /// Rows: NAME:FROM:TO:N, N values of a runtime coefficient.
+    #[arg(long, value_name = "NAME:FROM:TO:N", default_value = "k_p6:1e9:5e9:9",
+          value_parser = parse_axis, allow_hyphen_values = true)]
+    pub y: Axis,
+
+    /// Write `x,y,max_growth,frequency_hz,unstable` rows as CSV instead of tables.
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+
+    /// Write the map as one JSON document instead of tables.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Also draw the map as a heat map into FILE (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `squeal map` and returns what goes to stdout.
+pub fn run(args: &MapArgs) -> Result<String, CliError> {
+    if let Some(path) = &args.plot {
+        plot::format_of(path)?;
+    }
+    if args.x.name == args.y.name {
+        return Err(CliError::usage(format!(
+            "--x and --y both vary `{}`",
+            args.x.name
+        )));
+    }
+    let loaded = solve_brake(&args.brake)?;
+    let cells = (args.x.values.len() * args.y.values.len()) as u64;
+    let progress = bar(cells, "stability map");
+    let counted = Counted {
+        inner: loaded.model.clone(),
+        bar: progress.clone(),
+    };
+    let result = stability_map(
+        &counted,
+        &args.x.name,
+        &args.x.values,
+        &args.y.name,
+        &args.y.values,
+    );
+    progress.finish_and_clear();
+    let map = result.map_err(|e| match e {
+        StudyError::Coefficient(u) => CliError::usage(format!("--x / --y: {u}")),
+        other => CliError::failure(format!("stability map: {other}")),
+    })?;
+    let title = format!("{} ({})", loaded.brake.spec.name, loaded.brake.source);
+    if let Some(path) = &args.plot {
+        plot::render(
+            path,
+            (1000, 720),
+            |root| draw(root, &map, &title),
+            |root| draw(root, &map, &title),
+        )?;
+    }
+    if args.csv {
+        return Ok(csv(&map));
+    }
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&MapJson::new(&map, &title))
+            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
+        text.push('\n');
+        return Ok(text);
+    }
+    let mut out = text(&map, &title);
+    if let Some(path) = &args.plot {
+        let _ = writeln!(out, "\nHeat map written to {}", path.display());
+    }
+    Ok(out)
+}
+
+/// Index of cell (x `i`, y `j`).
+fn at(m: &StabilityMap, i: usize, j: usize) -> usize {
+    i * m.b_values.len() + j
+}
+
+/// The largest growth rate of a cell, `0` when no mode is unstable there and it is round-off.
+fn cell(m: &StabilityMap, k: usize) -> String {
+    let g = m.max_growth[k];
+    if m.unstable[k] == 0 && g.abs() < 1e-3 {
+        "0".into()
+    } else {
+        format!("{g:.1}")
+    }
+}
+
+/// A grid table: rows of y (top: the largest), a column per x.
+fn grid_table(m: &StabilityMap, f: impl Fn(usize) -> String) -> Table {
+    let heads: Vec<String> = m.a_values.iter().map(|&v| value(v)).collect();
+    let corner = format!("{} \\ {}", m.b, m.a);
+    let mut cols: Vec<(&str, &str, Align)> = vec![(&corner, "", Align::Right)];
+    cols.extend(heads.iter().map(|h| (h.as_str(), "", Align::Right)));
+    let mut t = Table::new(&cols);
+    let mut rows: Vec<usize> = (0..m.b_values.len()).collect();
+    if m.b_values.first() < m.b_values.last() {
+        rows.reverse();
+    }
+    for j in rows {
+        let mut row = vec![value(m.b_values[j])];
+        row.extend((0..m.a_values.len()).map(|i| f(at(m, i, j))));
+        t.row(row);
+    }
+    t
+}
+
+/// The growth table, the unstable-count table and the frequency of the most unstable mode.
+fn text(m: &StabilityMap, title: &str) -> String {
+    let mut out = format!(
+        "{title}: {} x {} grid of {} (columns) and {} (rows)\n\n",
+        m.a_values.len(),
+        m.b_values.len(),
+        m.a,
+        m.b
+    );
+    let _ = writeln!(out, "Largest growth rate of any mode, 1/s (> 0 squeals):");
+    out.push_str(&grid_table(m, |k| cell(m, k)).render(2));
+    let _ = writeln!(out, "\nNumber of unstable modes:");
+    out.push_str(&grid_table(m, |k| m.unstable[k].to_string()).render(2));
+    let _ = writeln!(
+        out,
+        "\nFrequency of the most unstable mode, Hz (- where none is):"
+    );
+    out.push_str(
+        &grid_table(m, |k| {
+            if m.unstable[k] > 0 {
+                format!("{:.0}", m.frequency_hz[k])
+            } else {
+                "-".into()
+            }
+        })
+        .render(2),
+    );
+    let worst =
+        (0..m.max_growth.len()).max_by(|&a, &b| m.max_growth[a].total_cmp(&m.max_growth[b]));
+    if let Some(k) = worst.filter(|&k| m.unstable[k] > 0) {
+        let (i, j) = (k / m.b_values.len(), k % m.b_values.len());
+        let _ = writeln!(
+            out,
+            "\nLoudest: {} = {}, {} = {}: {:+.1} 1/s at {:.0} Hz",
+            m.a,
+            value(m.a_values[i]),
+            m.b,
+            value(m.b_values[j]),
+            m.max_growth[k],
+            m.frequency_hz[k]
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "\nNo cell has an unstable mode: nothing squeals on this grid."
+        );
+    }
+    out
+}
+
+/// One row per cell.
+fn csv(m: &StabilityMap) -> String {
+    let mut out = format!("{},{},max_growth,frequency_hz,unstable\n", m.a, m.b);
+    for (i, &x) in m.a_values.iter().enumerate() {
+        for (j, &y) in m.b_values.iter().enumerate() {
+            let k = at(m, i, j);
+            let _ = writeln!(
+                out,
+                "{x},{y},{},{},{}",
+                m.max_growth[k], m.frequency_hz[k], m.unstable[k]
+            );
+        }
+    }
+    out
+}
+
+/// The JSON document of `squeal map --json`.
+#[derive(Serialize)]
+pub struct MapJson {
+    /// The brake, as `name (source)`.
+    pub model: String,
+    /// Coefficient along x.
+    pub x: String,
+    /// Coefficient along y.
+    pub y: String,
+    /// Its values.
+    pub x_values: Vec<f64>,
+    /// Its values.
+    pub y_values: Vec<f64>,
+    /// Every cell, x-major.
+    pub cells: Vec<CellJson>,
+}
+
+/// One grid point.
+#[derive(Serialize)]
+pub struct CellJson {
+    /// x value.
+    pub x: f64,
+    /// y value.
+    pub y: f64,
+    /// Largest `Re s` of any mode, 1/s.
+    pub max_growth: f64,
+    /// Frequency of that mode, Hz.
+    pub frequency_hz: f64,
+    /// Number of unstable modes.
+    pub unstable: usize,
+}
+
+impl MapJson {
+    /// The JSON view of a map.
+    pub fn new(m: &StabilityMap, model: &str) -> MapJson {
+        let mut cells = Vec::new();
+        for (i, &x) in m.a_values.iter().enumerate() {
+            for (j, &y) in m.b_values.iter().enumerate() {
+                let k = at(m, i, j);
+                cells.push(CellJson {
+                    x,
+                    y,
+                    max_growth: m.max_growth[k],
+                    frequency_hz: m.frequency_hz[k],
+                    unstable: m.unstable[k],
+                });
+            }
+        }
+        MapJson {
+            model: model.to_string(),
+            x: m.a.clone(),
+            y: m.b.clone(),
+            x_values: m.a_values.clone(),
+            y_values: m.b_values.clone(),
+            cells,
+        }
+    }
+}
+
+/// Light grey for cells where nothing squeals.
+const QUIET: RGBColor = RGBColor(232, 232, 232);
+
+/// Pale yellow (just unstable) to dark red (the largest growth), `t` in 0 ..= 1.
+fn heat(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
+    RGBColor(lerp(255.0, 165.0), lerp(230.0, 0.0), lerp(140.0, 38.0))
+}
+
+/// Cell edges around sorted centre values (a single value gets a unit-relative width).
+fn edges(v: &[f64]) -> Vec<f64> {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    if s.len() == 1 {
+        let w = if s[0] == 0.0 { 0.5 } else { 0.1 * s[0].abs() };
+        return vec![s[0] - w, s[0] + w];
+    }
+    let mut e = vec![s[0] - 0.5 * (s[1] - s[0])];
+    e.extend(s.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(s[s.len() - 1] + 0.5 * (s[s.len() - 1] - s[s.len() - 2]));
+    e
+}
+
+/// The cell `[lo, hi]` of value `x` among `v`.
+fn span(v: &[f64], x: f64) -> (f64, f64) {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let e = edges(v);
+    let k = s.iter().position(|&y| y == x).unwrap_or(0);
+    (e[k], e[k + 1])
+}
+
+/// The heat map and a colour bar.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    m: &StabilityMap,
+    title: &str,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(&format!("Largest growth rate, {title}"), (plot::FAMILY, 22))
+        .map_err(err)?;
+    let (w, _) = root.dim_in_pixel();
+    let (main, side) = root.split_horizontally(w.saturating_sub(150));
+    let gmax = m.max_growth.iter().copied().fold(0.0f64, f64::max);
+    let (xe, ye) = (edges(&m.a_values), edges(&m.b_values));
+    let label = (plot::FAMILY, 16);
+    let axis = (plot::FAMILY, 14);
+    let mut chart = ChartBuilder::on(&main)
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(84)
+        .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(m.a.as_str())
+        .y_desc(m.b.as_str())
+        .label_style(axis)
+        .axis_desc_style(label)
+        .x_label_formatter(&|v| value(*v))
+        .y_label_formatter(&|v| value(*v))
+        .draw()
+        .map_err(err)?;
+    for (i, &x) in m.a_values.iter().enumerate() {
+        for (j, &y) in m.b_values.iter().enumerate() {
+            let k = at(m, i, j);
+            let colour = if m.unstable[k] > 0 && gmax > 0.0 {
+                heat(m.max_growth[k] / gmax)
+            } else {
+                QUIET
+            };
+            let (x0, x1) = span(&m.a_values, x);
+            let (y0, y1) = span(&m.b_values, y);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x0, y0), (x1, y1)],
+                    colour.filled(),
+                )))
+                .map_err(err)?;
+        }
+    }
+    // Colour bar: growth rate from 0 to the largest.
+    let top = if gmax > 0.0 { gmax } else { 1.0 };
+    let mut bar = ChartBuilder::on(&side)
+        .margin(14)
+        .margin_top(30)
+        .x_label_area_size(44)
+        .y_label_area_size(60)
+        .caption("1/s", (plot::FAMILY, 16))
+        .build_cartesian_2d(0.0..1.0, 0.0..top)
+        .map_err(err)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .label_style(axis)
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(err)?;
+    let steps = 50;
+    for s in 0..steps {
+        let (a, b) = (s as f64 / steps as f64, (s + 1) as f64 / steps as f64);
+        bar.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a * top), (1.0, b * top)],
+            if gmax > 0.0 { heat(a) } else { QUIET }.filled(),
+        )))
+        .map_err(err)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,290 @@
+//! `squeal mechanisms`: which friction mechanism drives the squeal (paper section 3.3, eq. 15).
+
+use super::analyze::solve_brake;
+use super::brake::{mu_summary, BrakeArgs};
+use super::json::{ModeJson, SCHEMA_VERSION};
+use super::table::{Align, Table};
+use super::CliError;
+use clap::Args;
+use model_core::modes::{ComplexMode, Modes};
+use model_core::studies::mechanism::EntryRatios;
+use model_core::studies::{mechanism_split, MechanismSplit};
+use model_core::Model;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// Options of `squeal mechanisms`.
+#[derive(Args, Clone, Debug)]
+pub struct MechanismsArgs {
+    #[command(flatten)]
+    /// Which brake, and overrides.
+    pub brake: BrakeArgs,
+
+    /// Write the three unstable sets, the norms and the entry statistics as one JSON document.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `squeal mechanisms` and returns what goes to stdout.
+pub fn run(args: &MechanismsArgs) -> Result<String, CliError> {
+    let loaded = solve_brake(&args.brake)?;
+    let split = mechanism_split(&loaded.model)
+        .map_err(|e| CliError::failure(format!("{}: mechanism split: {e}", loaded.brake.source)))?;
+    let title = format!("{} ({})", loaded.brake.spec.name, loaded.brake.source);
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&MechanismsJson::new(&split, &title))
+            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
+        text.push('\n');
+        return Ok(text);
+    }
+    let labels = loaded.model.dof_labels();
+    Ok(text(
+        &split,
+        &title,
+        loaded.model.ndof(),
+        &mu_summary(&loaded.brake.spec),
+        &labels,
+    ))
+}
+
+/// The mode of `modes` nearest `m` in `s`.
+fn nearest<'a>(m: &ComplexMode, modes: &'a Modes) -> Option<&'a ComplexMode> {
+    modes
+        .modes
+        .iter()
+        .min_by(|a, b| (a.s - m.s).norm().total_cmp(&(b.s - m.s).norm()))
+}
+
+/// The mode of `modes` nearest `m` among the unstable ones, else among all.
+fn counterpart<'a>(m: &ComplexMode, modes: &'a Modes) -> Option<&'a ComplexMode> {
+    modes
+        .unstable()
+        .min_by(|a, b| {
+            (a.frequency_hz - m.frequency_hz)
+                .abs()
+                .total_cmp(&(b.frequency_hz - m.frequency_hz).abs())
+        })
+        .filter(|c| (c.frequency_hz - m.frequency_hz).abs() < 0.02 * m.frequency_hz)
+        .or_else(|| nearest(m, modes))
+}
+
+/// A growth rate, `0` for a stable mode's round-off.
+fn growth(m: &ComplexMode) -> String {
+    if m.unstable || m.growth_rate < -1e-3 {
+        format!("{:+.3}", m.growth_rate)
+    } else {
+        "0".into()
+    }
+}
+
+/// The side-by-side table, the norms and the conclusion.
+fn text(s: &MechanismSplit, title: &str, dofs: usize, mu: &str, labels: &[String]) -> String {
+    let counts = [
+        s.full.unstable().count(),
+        s.without_follower_force.unstable().count(),
+        s.without_lining_deformation.unstable().count(),
+    ];
+    let mut out =
+        format!("{title}: {dofs} dofs, mu = {mu}; friction mechanisms (paper section 3.3)\n\n");
+    let _ = writeln!(
+        out,
+        "Unstable modes: {} with all terms, {} with K_FF (follower forces) removed, {} with K_LD (lining-deformation moments) removed",
+        counts[0], counts[1], counts[2]
+    );
+    if counts[0] > 0 {
+        let _ = writeln!(
+            out,
+            "\nEach unstable mode of the full model and its counterpart (* unstable):"
+        );
+        let mut t = Table::new(&[
+            ("all terms", "Hz", Align::Right),
+            ("growth", "1/s", Align::Right),
+            ("nodal", "diameters", Align::Right),
+            ("", "", Align::Left),
+            ("no K_FF", "Hz", Align::Right),
+            ("growth", "1/s", Align::Right),
+            ("shift", "Hz", Align::Right),
+            ("", "", Align::Left),
+            ("no K_LD", "Hz", Align::Right),
+            ("growth", "1/s", Align::Right),
+        ]);
+        for m in s.full.unstable() {
+            let mut row = vec![
+                format!("{:.1}", m.frequency_hz),
+                growth(m),
+                m.nodal_diameters()
+                    .map(|k| k.to_string())
+                    .unwrap_or_else(|| "-".into()),
+            ];
+            for (other, shift) in [
+                (&s.without_follower_force, true),
+                (&s.without_lining_deformation, false),
+            ] {
+                match counterpart(m, other) {
+                    Some(c) => {
+                        row.push(if c.unstable { "*" } else { "" }.into());
+                        row.push(format!("{:.1}", c.frequency_hz));
+                        row.push(growth(c));
+                        if shift {
+                            row.push(format!("{:+.3}", c.frequency_hz - m.frequency_hz));
+                        }
+                    }
+                    None => {
+                        row.extend(["".into(), "-".into(), "-".into()]);
+                        if shift {
+                            row.push("-".into());
+                        }
+                    }
+                }
+            }
+            t.row(row);
+        }
+        out.push_str(&t.render(2));
+    }
+    let _ = writeln!(out, "\nFrobenius norms of the stiffness parts:");
+    let mut t = Table::new(&[("part", "", Align::Left), ("norm", "N/m", Align::Right)]);
+    t.row(vec!["K0 (structure)".into(), format!("{:.4e}", s.norm_k0)]);
+    t.row(vec![
+        "K_FF (follower forces)".into(),
+        format!("{:.4e}", s.norm_ff),
+    ]);
+    t.row(vec![
+        "K_LD (lining deformation)".into(),
+        format!("{:.4e}", s.norm_ld),
+    ]);
+    out.push_str(&t.render(2));
+    let _ = writeln!(
+        out,
+        "  ||K_FF|| / ||K_LD|| = {:.5e}  (eq. 15)",
+        s.norm_ratio
+    );
+    out.push_str(&entries_text(&s.entries, labels));
+    out.push('\n');
+    out.push_str(&conclusion(counts, s.norm_ratio));
+    out
+}
+
+/// The entrywise statistics.
+fn entries_text(e: &EntryRatios, labels: &[String]) -> String {
+    let mut out = format!(
+        "\nEntrywise |K_FF[i,j]| / |K_LD[i,j]| over the {} entries where both are non-zero:\n",
+        e.count
+    );
+    if e.count == 0 {
+        let _ = writeln!(out, "  (none)");
+    } else {
+        let label = |i: usize| labels.get(i).cloned().unwrap_or_else(|| i.to_string());
+        let _ = writeln!(out, "  mean    {:.3e}", e.mean);
+        let _ = writeln!(out, "  median  {:.3e}", e.median);
+        let _ = writeln!(
+            out,
+            "  max     {:.3e}  at ({}, {}); that K_FF entry is {:.3e} of the largest |K_LD| entry",
+            e.max,
+            label(e.max_at.0),
+            label(e.max_at.1),
+            e.max_entry_vs_largest_ld
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  {} entries with K_FF non-zero and K_LD zero",
+        e.ff_only
+    );
+    out
+}
+
+/// One sentence on what the split shows.
+fn conclusion(counts: [usize; 3], ratio: f64) -> String {
+    match counts {
+        [0, _, _] => "No mode is unstable with all terms: nothing to explain.\n".into(),
+        [n, f, 0] if f == n => format!(
+            "Conclusion: the lining-deformation moments K_LD cause the squeal (none without them); \
+             the follower forces K_FF ({ratio:.2e} of K_LD in norm) do not change the unstable set.\n"
+        ),
+        [n, f, l] => format!(
+            "Both mechanisms matter here: {n} unstable with all terms, {f} without K_FF, {l} without K_LD.\n"
+        ),
+    }
+}
+
+/// The JSON document of `squeal mechanisms --json`.
+#[derive(Serialize)]
+pub struct MechanismsJson {
+    /// Layout version.
+    pub schema_version: u32,
+    /// The brake, as `name (source)`.
+    pub model: String,
+    /// Unstable modes with all terms.
+    pub full: Vec<ModeJson>,
+    /// Unstable modes with `K_FF` removed.
+    pub without_follower_force: Vec<ModeJson>,
+    /// Unstable modes with `K_LD` removed.
+    pub without_lining_deformation: Vec<ModeJson>,
+    /// Frobenius norm of `K0`.
+    pub norm_k0: f64,
+    /// Frobenius norm of `K_FF`.
+    pub norm_ff: f64,
+    /// Frobenius norm of `K_LD`.
+    pub norm_ld: f64,
+    /// `||K_FF|| / ||K_LD||` (eq. 15).
+    pub norm_ratio: f64,
+    /// Entrywise ratio statistics.
+    pub entries: EntriesJson,
+}
+
+/// Entrywise `|K_FF| / |K_LD|` statistics.
+#[derive(Serialize)]
+pub struct EntriesJson {
+    /// Entries compared (both non-zero).
+    pub count: usize,
+    /// Mean ratio.
+    pub mean: f64,
+    /// Median ratio.
+    pub median: f64,
+    /// Largest ratio.
+    pub max: f64,
+    /// Row and column (0-based) of the largest ratio.
+    pub max_at: [usize; 2],
+    /// `|K_FF|` there over the largest `|K_LD|` entry.
+    pub max_entry_vs_largest_ld: f64,
+    /// Entries with `K_FF` non-zero and `K_LD` zero.
+    pub ff_only: usize,
+}
+
+/// Unstable modes with their 1-based index in their own model.
+fn unstable_json(modes: &Modes) -> Vec<ModeJson> {
+    modes
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m.unstable)
+        .map(|(i, m)| ModeJson::new(i + 1, m))
+        .collect()
+}
+
+impl MechanismsJson {
+    /// The JSON view of a split.
+    pub fn new(s: &MechanismSplit, model: &str) -> MechanismsJson {
+        let e = &s.entries;
+        MechanismsJson {
+            schema_version: SCHEMA_VERSION,
+            model: model.to_string(),
+            full: unstable_json(&s.full),
+            without_follower_force: unstable_json(&s.without_follower_force),
+            without_lining_deformation: unstable_json(&s.without_lining_deformation),
+            norm_k0: s.norm_k0,
+            norm_ff: s.norm_ff,
+            norm_ld: s.norm_ld,
+            norm_ratio: s.norm_ratio,
+            entries: EntriesJson {
+                count: e.count,
+                mean: e.mean,
+                median: e.median,
+                max: e.max,
+                max_at: [e.max_at.0, e.max_at.1],
+                max_entry_vs_largest_ld: e.max_entry_vs_largest_ld,
+                ff_only: e.ff_only,
+            },
+        }
+    }
+}

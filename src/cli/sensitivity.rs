@@ -1,0 +1,251 @@
+//! `squeal sensitivity`: which coefficient to change to quieten a mode, from `ds/dp`.
+
+use super::analyze::{solve, AnalysisInput};
+use super::brake::BrakeArgs;
+use super::table::{Align, Table};
+use super::CliError;
+use clap::Args;
+use model_core::modes::ComplexMode;
+use model_core::studies::{sensitivities, Sensitivity};
+use serde::Serialize;
+use std::f64::consts::TAU;
+use std::fmt::Write as _;
+
+/// Options of `squeal sensitivity`.
+#[derive(Args, Clone, Debug)]
+pub struct SensitivityArgs {
+    #[command(flatten)]
+    /// Which brake, and overrides.
+    pub brake: BrakeArgs,
+
+    /// Frequency of one mode, Hz: the mode nearest it (the growing one of a flutter pair)
+    /// [default: every unstable mode].
+    #[arg(long, value_name = "HZ")]
+    pub mode: Option<f64>,
+
+    /// Coefficients listed per mode, most influential on growth rate first.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    pub top: u32,
+
+    /// Write every coefficient's sensitivity for the chosen modes as one JSON document.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One coefficient's effect on one mode.
+#[derive(Clone, Debug, Serialize)]
+pub struct Effect {
+    /// Coefficient name.
+    pub coefficient: String,
+    /// Its value.
+    pub value: f64,
+    /// `p d(Re s)/dp`: growth-rate change per unit relative change of `p`, 1/s.
+    pub growth_per_relative: f64,
+    /// `p d(f)/dp`: frequency change per unit relative change of `p`, Hz.
+    pub frequency_per_relative: f64,
+    /// `|p ds/dp| / |s|`.
+    pub relative: f64,
+    /// Rank by `|p d(f)/dp|`, 1 = largest.
+    pub frequency_rank: usize,
+    /// First-order relative change of `p` that brings the growth rate to zero (null: no effect).
+    pub to_stabilize: Option<f64>,
+}
+
+/// A mode and its effects ranked by `|p d(Re s)/dp|`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeSensitivity {
+    /// 1-based index in frequency order.
+    pub index: usize,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Growth rate, 1/s.
+    pub growth_rate: f64,
+    /// Whether the mode squeals.
+    pub unstable: bool,
+    /// Dominant nodal diameters.
+    pub nodal_diameters: Option<usize>,
+    /// Every coefficient, largest `|p d(Re s)/dp|` first.
+    pub effects: Vec<Effect>,
+}
+
+/// Runs `squeal sensitivity` and returns what goes to stdout.
+pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
+    let AnalysisInput { analysis, model } = solve(&args.brake)?;
+    let sens = sensitivities(&model)
+        .map_err(|e| CliError::failure(format!("{}: sensitivities: {e}", analysis.brake.source)))?;
+    let modes = &analysis.modes.modes;
+    let chosen: Vec<usize> = match args.mode {
+        Some(hz) => vec![nearest(modes, hz).ok_or_else(|| CliError::failure("no modes"))?],
+        None => (0..modes.len()).filter(|&i| modes[i].unstable).collect(),
+    };
+    let result: Vec<ModeSensitivity> = chosen.iter().map(|&i| rank(&sens, i, &modes[i])).collect();
+    let title = format!("{} ({})", analysis.brake.spec.name, analysis.brake.source);
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&SensitivityJson {
+            model: title,
+            modes: result,
+        })
+        .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
+        text.push('\n');
+        return Ok(text);
+    }
+    Ok(text(
+        &result,
+        &title,
+        args.top as usize,
+        sens.coefficients.len(),
+    ))
+}
+
+/// The mode nearest `hz`; of a flutter pair at that frequency, the growing one.
+fn nearest(modes: &[ComplexMode], hz: f64) -> Option<usize> {
+    let best = (0..modes.len()).min_by(|&a, &b| {
+        (modes[a].frequency_hz - hz)
+            .abs()
+            .total_cmp(&(modes[b].frequency_hz - hz).abs())
+    })?;
+    let f = modes[best].frequency_hz;
+    (0..modes.len())
+        .filter(|&i| (modes[i].frequency_hz - f).abs() <= 1e-6 * f.abs().max(1.0))
+        .max_by(|&a, &b| modes[a].growth_rate.total_cmp(&modes[b].growth_rate))
+}
+
+/// The row of `sens` for mode `i` (same frequency order as the analysis; checked by `s`).
+fn row_of(sens: &Sensitivity, i: usize, m: &ComplexMode) -> usize {
+    if sens
+        .s
+        .get(i)
+        .is_some_and(|s| (s - m.s).norm() <= 1e-6 * m.s.norm())
+    {
+        return i;
+    }
+    (0..sens.s.len())
+        .min_by(|&a, &b| {
+            (sens.s[a] - m.s)
+                .norm()
+                .total_cmp(&(sens.s[b] - m.s).norm())
+        })
+        .unwrap_or(i)
+}
+
+/// Every coefficient's effect on mode `i`, ranked.
+fn rank(sens: &Sensitivity, i: usize, m: &ComplexMode) -> ModeSensitivity {
+    let r = row_of(sens, i, m);
+    let mut effects: Vec<Effect> = sens
+        .coefficients
+        .iter()
+        .enumerate()
+        .map(|(c, coef)| {
+            let d = sens.ds[(r, c)] * coef.value;
+            let g = d.re;
+            Effect {
+                coefficient: coef.name.clone(),
+                value: coef.value,
+                growth_per_relative: g,
+                frequency_per_relative: d.im / TAU,
+                relative: sens.relative(r, c).norm(),
+                frequency_rank: 0,
+                to_stabilize: (g != 0.0 && g.is_finite() && m.growth_rate > 0.0)
+                    .then(|| -m.growth_rate / g),
+            }
+        })
+        .collect();
+    let mut by_freq: Vec<usize> = (0..effects.len()).collect();
+    by_freq.sort_by(|&a, &b| {
+        effects[b]
+            .frequency_per_relative
+            .abs()
+            .total_cmp(&effects[a].frequency_per_relative.abs())
+    });
+    for (k, &e) in by_freq.iter().enumerate() {
+        effects[e].frequency_rank = k + 1;
+    }
+    effects.sort_by(|a, b| {
+        b.growth_per_relative
+            .abs()
+            .total_cmp(&a.growth_per_relative.abs())
+    });
+    ModeSensitivity {
+        index: i + 1,
+        frequency_hz: m.frequency_hz,
+        growth_rate: m.growth_rate,
+        unstable: m.unstable,
+        nodal_diameters: m.nodal_diameters(),
+        effects,
+    }
+}
+
+/// One table per mode.
+fn text(modes: &[ModeSensitivity], title: &str, top: usize, total: usize) -> String {
+    let mut out = format!(
+        "{title}: first-order sensitivity of each mode to the {total} runtime coefficients\n\
+         (growth and frequency change per +100 % of the coefficient, p ds/dp; ranked by growth)\n"
+    );
+    if modes.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nNo unstable modes: nothing squeals (pick one with --mode HZ)."
+        );
+        return out;
+    }
+    for m in modes {
+        let _ = writeln!(
+            out,
+            "\nMode {} at {:.1} Hz, growth rate {:+.3} 1/s{}{}:",
+            m.index,
+            m.frequency_hz,
+            m.growth_rate,
+            m.nodal_diameters
+                .map(|k| format!(", {k} nodal diameters"))
+                .unwrap_or_default(),
+            if m.unstable { ", UNSTABLE" } else { "" }
+        );
+        let mut t = Table::new(&[
+            ("coefficient", "", Align::Left),
+            ("value", "", Align::Right),
+            ("p d growth/dp", "1/s", Align::Right),
+            ("p d freq/dp", "Hz", Align::Right),
+            ("freq", "rank", Align::Right),
+            ("to stabilize", "(linear)", Align::Right),
+        ]);
+        for e in m.effects.iter().take(top) {
+            t.row(vec![
+                e.coefficient.clone(),
+                value(e.value),
+                format!("{:+.3}", e.growth_per_relative),
+                format!("{:+.2}", e.frequency_per_relative),
+                e.frequency_rank.to_string(),
+                match e.to_stabilize {
+                    Some(x) if x <= -1.0 => "< -100 %".into(),
+                    Some(x) if x.abs() <= 10.0 => format!("{:+.1} %", 100.0 * x),
+                    Some(x) if x > 0.0 => "raise > 10x".into(),
+                    Some(_) => "lower > 10x".into(),
+                    None => "-".into(),
+                },
+            ]);
+        }
+        out.push_str(&t.render(2));
+        if m.effects.len() > top {
+            let _ = writeln!(out, "  ... {} more (--top N)", m.effects.len() - top);
+        }
+    }
+    out
+}
+
+/// The JSON document of `squeal sensitivity --json`.
+#[derive(Serialize)]
+pub struct SensitivityJson {
+    /// The brake, as `name (source)`.
+    pub model: String,
+    /// The chosen modes with every coefficient's effect.
+    pub modes: Vec<ModeSensitivity>,
+}
+
+/// A coefficient value: plain when moderate, else in scientific notation.
+pub fn value(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}

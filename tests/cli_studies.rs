@@ -1,0 +1,218 @@
+//! End-to-end tests of the study commands: `squeal mechanisms`, `convergence`, `sensitivity`, `map`.
+
+use std::process::{Command, Output};
+
+fn squeal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args(args)
+        .output()
+        .expect("run squeal")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let o = squeal(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
+}
+
+#[test]
+fn mechanisms_kld_drives_the_squeal_kff_does_not() {
+    let o = squeal(&["mechanisms"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains(
+            "Unstable modes: 5 with all terms, 5 with K_FF (follower forces) removed, 0 with K_LD"
+        ),
+        "{text}"
+    );
+    let ratio: f64 = text
+        .split("||K_FF|| / ||K_LD|| = ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .expect("the norm ratio")
+        .parse()
+        .unwrap();
+    assert!((ratio / 1.18625e-4 - 1.0).abs() < 1e-4, "{ratio}");
+    assert!(text.contains("Conclusion: the lining-deformation moments K_LD cause the squeal"));
+
+    let doc = json(&["mechanisms", "--json"]);
+    let n = |k: &str| doc[k].as_array().unwrap().len();
+    assert_eq!(n("full"), 5);
+    assert_eq!(n("without_follower_force"), 5);
+    assert_eq!(n("without_lining_deformation"), 0);
+    let r = doc["norm_ratio"].as_f64().unwrap();
+    assert!((r / 1.18625e-4 - 1.0).abs() < 1e-4, "{r}");
+    let e = &doc["entries"];
+    assert!(e["mean"].as_f64().unwrap() < e["max"].as_f64().unwrap());
+    assert!(e["max"].as_f64().unwrap() < 1.0);
+}
+
+#[test]
+fn convergence_of_the_11_25_khz_mode_in_disc_functions() {
+    let o = squeal(&["convergence", "--body", "disc", "--counts", "20,30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    // The block of the mode near 11.25 kHz: its row at 30 functions has the change from 20.
+    let block = text
+        .split("\nMode at ")
+        .skip(1)
+        .find(|b| {
+            let f: f64 = b.split_whitespace().next().unwrap().parse().unwrap();
+            (f - 11_250.0).abs() < 150.0
+        })
+        .unwrap_or_else(|| panic!("no mode near 11.25 kHz:\n{text}"));
+    let row: Vec<&str> = block
+        .lines()
+        .find(|l| l.trim_start().starts_with("30 "))
+        .expect("the row at 30 functions")
+        .split_whitespace()
+        .collect();
+    // functions, frequency, change %, growth, change %
+    let change: f64 = row[2].parse().unwrap();
+    assert!(change.abs() < 0.05, "{change} % from 20 to 30: {block}");
+    let growth: f64 = row[3].parse().unwrap();
+    assert!(growth > 0.0, "{block}");
+
+    let doc = json(&[
+        "convergence",
+        "--body",
+        "disc",
+        "--counts",
+        "30,20",
+        "--json",
+    ]);
+    assert_eq!(doc["counts"], serde_json::json!([20, 30]));
+    assert_eq!(doc["dofs"][1], 76);
+    let m = doc["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| (m["frequency_hz"][1].as_f64().unwrap() - 11_250.0).abs() < 150.0)
+        .expect("the 11.25 kHz mode in JSON");
+    let f: Vec<f64> = m["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!((f[1] - f[0]).abs() / f[1] < 5e-4, "{f:?}");
+}
+
+#[test]
+fn convergence_rejects_unknown_bodies_and_odd_disc_counts() {
+    let o = squeal(&["convergence", "--body", "rotor", "--counts", "4"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("rotor"), "{}", stderr(&o));
+    let o = squeal(&["convergence", "--counts", "21"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn sensitivity_ranks_mu_for_the_6487_hz_mode() {
+    let o = squeal(&["sensitivity", "--mode", "6487"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("Mode "), "{text}");
+    assert!(text.contains("UNSTABLE"), "{text}");
+    let doc = json(&["sensitivity", "--mode", "6487", "--json"]);
+    let modes = doc["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 1);
+    let m = &modes[0];
+    assert!((m["frequency_hz"].as_f64().unwrap() - 6487.0).abs() < 50.0);
+    let effects = m["effects"].as_array().unwrap();
+    let names: Vec<&str> = effects
+        .iter()
+        .map(|e| e["coefficient"].as_str().unwrap())
+        .collect();
+    let mu = names.iter().position(|&n| n == "mu").expect("mu listed");
+    assert!(mu < 3, "mu ranks {} on growth: {names:?}", mu + 1);
+    // More friction, more growth.
+    assert!(effects[mu]["growth_per_relative"].as_f64().unwrap() > 0.0);
+
+    // Without --mode: every unstable mode.
+    let all = json(&["sensitivity", "--json"]);
+    assert_eq!(all["modes"].as_array().unwrap().len(), 5);
+}
+
+#[test]
+fn map_has_no_growth_without_friction() {
+    let o = squeal(&["map", "--x", "mu:0:0.35:3", "--y", "k_p6:1e9:3e9:2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("3 x 2 grid of mu (columns) and k_p6 (rows)"),
+        "{text}"
+    );
+    let o = squeal(&[
+        "map",
+        "--x",
+        "mu:0:0.35:3",
+        "--y",
+        "k_p6:1e9:3e9:2",
+        "--csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = stdout(&o);
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("mu,k_p6,max_growth,frequency_hz,unstable")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 6);
+    for r in &rows {
+        if r[0] == 0.0 {
+            assert!(r[2].abs() < 1e-3 && r[4] == 0.0, "{r:?}");
+        }
+        if r[0] == 0.35 {
+            assert!(r[2] > 100.0 && r[4] > 0.0, "{r:?}");
+        }
+    }
+}
+
+#[test]
+fn map_writes_a_heat_map() {
+    let dir = std::env::temp_dir().join(format!("squeal-cli-studies-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("map.svg");
+    let o = squeal(&[
+        "map",
+        "--x",
+        "mu:0.2:0.4:2",
+        "--y",
+        "k_p6:2e9:3e9:2",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("<rect"));
+    assert!(stdout(&o).contains("Heat map written to"));
+}
+
+#[test]
+fn map_rejects_bad_axes_naming_the_value() {
+    for (flag, bad) in [
+        ("--x", "mu:0:zero:3"),
+        ("--x", "mu:0:0.7"),
+        ("--y", "k_p6:1e9:3e9:0"),
+    ] {
+        let o = squeal(&["map", flag, bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains(bad), "{bad}: {}", stderr(&o));
+    }
+    let o = squeal(&["map", "--x", "nope:0:1:2", "--y", "mu:0:0.3:2"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("nope"), "{}", stderr(&o));
+}
