@@ -7,7 +7,9 @@
 //!   the standard road: no scaling, unpacking or normalization);
 //! - `faer_gen_right`: faer's generalized (QZ) solver on `(K, M)` (`generalized_eigen`); its
 //!   values-only path returns NaN on this pair (printed before timing), so it is not timed;
-//! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur) on the same `A`.
+//! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur) on the same `A`;
+//! - `fast_values`: `modes::fast::eigenvalues` (what the sweep solves at each point: the
+//!   standard form, nalgebra's Schur, `s` from `nu`, sorted).
 //!
 //! `SQUEAL_EXPORT_MATRICES=path cargo bench --bench eigen` writes `M`, `K` and faer's
 //! eigenvalues as JSON to `path` and exits (the input of `benches/scipy_eig.py`).
@@ -226,6 +228,9 @@ fn eigen(c: &mut Criterion) {
     });
     g.bench_function("modes_values_into", |b| {
         b.iter(|| black_box(ws.values(black_box(&m), black_box(&k)).unwrap().len()))
+    });
+    g.bench_function("fast_values", |b| {
+        b.iter(|| modes::fast::eigenvalues(black_box(&m), black_box(&k)).unwrap())
     });
     g.bench_function("modes_right", |b| {
         b.iter(|| modes::solve(black_box(&m), black_box(&k), RIGHT).unwrap())
