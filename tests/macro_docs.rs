@@ -6,19 +6,25 @@ fn collapse(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
+/// The first code block opened by `fence` after `anchor` in `doc`.
+fn block<'a>(doc: &'a str, anchor: &str, fence: &str) -> &'a str {
+    let at = doc.find(anchor).expect("the section");
+    let start = at + doc[at..].find(fence).expect("the example block") + fence.len();
+    let len = doc[start..].find("```").expect("end of the example");
+    &doc[start..start + len]
+}
+
+/// The compiled paper brake without its file docs.
+fn paper_brake() -> String {
+    let file = include_str!("../specs/src/heavy_vehicle_air_disc.rs");
+    let code: Vec<&str> = file.lines().filter(|l| !l.starts_with("//!")).collect();
+    collapse(&code.join("\n"))
+}
+
 #[test]
 fn grammar_example_is_the_compiled_paper_brake() {
     let docs = include_str!("../model-macros/GRAMMAR.md");
-    let start = docs.find("```ignore\n").expect("the example block") + "```ignore\n".len();
-    let len = docs[start..].find("```").expect("end of the example");
-    let example = &docs[start..start + len];
-    let file = include_str!("../specs/src/heavy_vehicle_air_disc.rs");
-    let code: String = file
-        .lines()
-        .filter(|l| !l.starts_with("//!"))
-        .collect::<Vec<_>>()
-        .join("\n");
-    assert_eq!(collapse(example), collapse(&code));
+    assert_eq!(collapse(block(docs, "", "```ignore\n")), paper_brake());
 }
 
 #[test]
