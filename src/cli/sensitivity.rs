@@ -246,6 +246,13 @@ pub fn value(v: f64) -> String {
     if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
         format!("{v:e}")
     } else {
-        format!("{v}")
+        // Nine decimals hide grid round-off (0.30000000000000004).
+        let s = format!("{v:.9}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".into()
+        } else {
+            s.to_string()
+        }
     }
 }
