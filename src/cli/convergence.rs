@@ -72,12 +72,12 @@ fn tracked(c: &Convergence) -> Vec<usize> {
     (0..modes.len()).filter(|&i| modes[i].unstable).collect()
 }
 
-/// Relative change from the previous count, percent, or `-` for the first.
+/// Change from the previous count relative to it, percent, or `-` for the first.
 fn change(v: &[f64], i: usize) -> String {
-    if i == 0 || v[i] == 0.0 {
+    if i == 0 || v[i - 1] == 0.0 {
         "-".into()
     } else {
-        format!("{:+.4}", 100.0 * (v[i] - v[i - 1]) / v[i].abs())
+        format!("{:+.4}", 100.0 * (v[i] - v[i - 1]) / v[i - 1].abs())
     }
 }
 
