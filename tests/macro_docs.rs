@@ -48,7 +48,6 @@ fn readme_example_is_the_compiled_paper_brake() {
 /// The README's usage snippet, as written there (with the brake from `specs`).
 #[test]
 #[allow(clippy::field_reassign_with_default)] // the README shows a field set after construction
-
 fn readme_usage_snippet_runs() -> Result<(), Box<dyn std::error::Error>> {
     use model_core::modes::complex_modes;
     use model_core::{Model, RuntimeModel};
