@@ -57,7 +57,7 @@ t=$(timed "cargo clean -p model-macros >/dev/null 2>&1" -- cargo build -p model-
 echo "model-macros from clean (dev):                  ${t} s"
 cargo build -p specs >/dev/null 2>&1
 
-nbrakes=$(grep -l 'brake_model!' specs/src/*.rs | wc -l)
+nbrakes=$(grep -l '^brake_model!' specs/src/*.rs | wc -l)
 t=$(timed "touch specs/src/lib.rs" -- cargo build -p specs)
 echo "specs re-build, ${nbrakes} brakes (dev):               ${t} s"
 t=$(timed "touch specs/src/lib.rs" -- cargo build -p specs --release)

@@ -103,11 +103,6 @@ fn faer_gen(k: &Mat<f64>, m: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec
         .collect()
 }
 
-fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
-    v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
-    v
-}
-
 /// Largest `|a_i - b_j| / max|b|` over the closest-pairs-first matching of `a` to `b`.
 fn max_rel(a: Vec<Complex64>, b: Vec<Complex64>) -> f64 {
     let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
