@@ -60,20 +60,7 @@ impl RuntimeModel {
     pub fn assemble(&self, part: Part) -> DMatrix<f64> {
         let n = self.checked.ndof();
         let mut m = DMatrix::zeros(n, n);
-        for term in self.plan.terms.iter().filter(|t| t.part == part) {
-            let coef = term.factor * term.slots.iter().map(|&s| self.values[s]).product::<f64>();
-            if coef == 0.0 {
-                continue;
-            }
-            let table = &self.tables[term.table];
-            let r0 = self.checked.bodies[term.row].offset;
-            let c0 = self.checked.bodies[term.col].offset;
-            for i in 0..table.rows {
-                for j in 0..table.cols {
-                    m[(r0 + i, c0 + j)] += coef * table.values[i * table.cols + j];
-                }
-            }
-        }
+        self.add_part(part, &mut m);
         m
     }
 }
@@ -158,7 +145,7 @@ impl RuntimeModel {
     }
 
     /// Adds the terms of one part into `m` (`n x n`, column-major), without bounds checks in the
-    /// inner loop: the same sums, in the same order, as [`Self::assemble`].
+    /// inner loop (what [`Self::assemble`] and [`Self::reassemble`] both sum with).
     fn add_part(&self, part: Part, m: &mut DMatrix<f64>) {
         let n = m.nrows();
         let out = m.as_mut_slice();
