@@ -374,6 +374,43 @@ fn tick(v: f64) -> String {
 }
 
 /// Three panels: frequency and growth rate against the coefficient, and the `s` plane.
+/// One panel of the root locus: a captioned chart with the shared axis styling.
+fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: String,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+) -> Result<
+    ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (plot::FAMILY, 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((plot::FAMILY, 14))
+        .axis_desc_style((plot::FAMILY, 16))
+        .light_line_style(RGBColor(238, 238, 238))
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
 fn draw_locus<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     s: &Sweep,
@@ -410,31 +447,16 @@ fn draw_locus<DB: DrawingBackend>(
     let (gmin, gmax) = growth
         .iter()
         .fold((0.0f64, 0.0f64), |(a, b), &g| (a.min(g), b.max(g)));
-    let label = (plot::FAMILY, 16);
     let axis = (plot::FAMILY, 14);
     let name = s.coefficient.as_str();
 
     // Frequency against the coefficient.
-    let mut chart = ChartBuilder::on(&panels[0])
-        .caption("frequency", (plot::FAMILY, 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(78)
-        .build_cartesian_2d(vmin..vmax, band.0..band.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(name)
-        .y_desc("frequency / Hz")
-        .label_style(axis)
-        .axis_desc_style(label)
-        .light_line_style(RGBColor(238, 238, 238))
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &panels[0],
+        "frequency".into(),
+        (vmin..vmax, band.0..band.1),
+        (name, "frequency / Hz"),
+    )?;
     for &t in shown.iter().filter(|&&t| colour_of(t).is_none()) {
         let pts = s.values.iter().copied().zip(s.tracks[t].frequencies_hz());
         chart
@@ -466,26 +488,12 @@ fn draw_locus<DB: DrawingBackend>(
     }
 
     // Growth rate against the coefficient.
-    let mut chart = ChartBuilder::on(&panels[1])
-        .caption("growth rate (> 0 squeals)", (plot::FAMILY, 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(78)
-        .build_cartesian_2d(vmin..vmax, padded(gmin, gmax))
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(name)
-        .y_desc("growth rate / (1/s)")
-        .label_style(axis)
-        .axis_desc_style(label)
-        .light_line_style(RGBColor(238, 238, 238))
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &panels[1],
+        "growth rate (> 0 squeals)".into(),
+        (vmin..vmax, padded(gmin, gmax)),
+        (name, "growth rate / (1/s)"),
+    )?;
     for &t in shown.iter().filter(|&&t| colour_of(t).is_none()) {
         let pts = s.values.iter().copied().zip(s.tracks[t].growth_rates());
         chart
@@ -502,29 +510,12 @@ fn draw_locus<DB: DrawingBackend>(
     }
 
     // The s plane: growth rate against frequency, a dot at the first value.
-    let mut chart = ChartBuilder::on(&panels[2])
-        .caption(
-            format!("s plane (dot: {name} = {})", s.values[0]),
-            (plot::FAMILY, 18),
-        )
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(78)
-        .build_cartesian_2d(padded(gmin, gmax), band.0..band.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("growth rate Re s / (1/s)")
-        .y_desc("frequency Im s / 2 pi / Hz")
-        .label_style(axis)
-        .axis_desc_style(label)
-        .light_line_style(RGBColor(238, 238, 238))
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &panels[2],
+        format!("s plane (dot: {name} = {})", s.values[0]),
+        (padded(gmin, gmax), band.0..band.1),
+        ("growth rate Re s / (1/s)", "frequency Im s / 2 pi / Hz"),
+    )?;
     for pass in [false, true] {
         for &t in &shown {
             let c = colour_of(t);
