@@ -22,6 +22,17 @@ impl StiffnessParts {
     }
 }
 
+/// Damping of a model, beside its stiffness (docs/model.md, damping): `s^2 M + s C + K = 0` with
+/// `K = K0 + K_FF + K_LD + i K_imag`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DampingParts {
+    /// Viscous damping `C` (Rayleigh, body modal ratios, dashpots), N s/m in dof units.
+    pub c: DMatrix<f64>,
+    /// Imaginary part of the stiffness from structural loss factors (`eta` times a body's own
+    /// stiffness block); zero when no body has a loss factor.
+    pub k_imag: DMatrix<f64>,
+}
+
 /// Kind of a body, as far as the dof layout needs to know.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BodyTag {
@@ -107,8 +118,14 @@ pub trait Model: Send + Sync {
     fn stiffness(&self) -> DMatrix<f64> {
         self.stiffness_parts().total()
     }
-    /// The model as a runtime spec, with the current coefficient values.
-    fn spec(&self) -> Spec;
+    /// Damping `C` and structural `K_imag`; `None` when the model declares no damping at all (then
+    /// the undamped n-size eigen road runs, bit for bit as without damping support).
+    fn damping_parts(&self) -> Option<DampingParts> {
+        None
+    }
+    /// The model as a runtime spec, with the current coefficient values; `None` for a model that is
+    /// not a beam brake (e.g. one given as matrices), so studies that rebuild the brake say so.
+    fn spec(&self) -> Option<Spec>;
     /// Every runtime coefficient (named parameters, then literal fields by path).
     fn coefficients(&self) -> Vec<Coefficient>;
     /// Sets a runtime coefficient by name.

@@ -577,8 +577,8 @@ pub fn emit(
                     let (k0, kff, kld) = #name::stiffness_parts(self);
                     ::model_core::StiffnessParts { k0: __bm_dense(&k0), kff: __bm_dense(&kff), kld: __bm_dense(&kld) }
                 }
-                fn spec(&self) -> ::model_core::spec::Spec {
-                    #name::spec(self)
+                fn spec(&self) -> ::core::option::Option<::model_core::spec::Spec> {
+                    ::core::option::Option::Some(#name::spec(self))
                 }
                 fn coefficients(&self) -> ::std::vec::Vec<::model_core::check::Coefficient> {
                     Self::COEFFICIENT_NAMES

@@ -56,7 +56,7 @@ impl<M: Model> Model for Counted<M> {
         }
         self.inner.stiffness()
     }
-    fn spec(&self) -> Spec {
+    fn spec(&self) -> Option<Spec> {
         self.inner.spec()
     }
     fn coefficients(&self) -> Vec<Coefficient> {

@@ -194,8 +194,8 @@ impl Model for RuntimeModel {
         }
     }
 
-    fn spec(&self) -> Spec {
-        spec_with_values(&self.checked, &self.values)
+    fn spec(&self) -> Option<Spec> {
+        Some(spec_with_values(&self.checked, &self.values))
     }
 
     fn coefficients(&self) -> Vec<Coefficient> {

@@ -91,7 +91,11 @@ pub fn convergence<M: Model>(
             "a convergence study needs bodies and counts".into(),
         ));
     }
-    let base = model.spec();
+    let base = model.spec().ok_or_else(|| {
+        StudyError::Invalid(
+            "a convergence study rebuilds the brake with other test-function counts; this model is given as matrices and has none".into(),
+        )
+    })?;
     let points: Vec<ConvergencePoint> = counts
         .par_iter()
         .map(|&count| -> Result<ConvergencePoint, StudyError> {

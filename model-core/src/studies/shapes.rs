@@ -71,8 +71,13 @@ pub fn deflection_shapes<M: Model>(
     points: usize,
     phases: usize,
 ) -> Result<DeflectionShape, StudyError> {
+    let spec = model.spec().ok_or_else(|| {
+        StudyError::Invalid(
+            "deflection shapes need the bodies' test functions; this model is given as matrices and has none".into(),
+        )
+    })?;
     let checked = check_with(
-        &model.spec(),
+        &spec,
         CheckOptions {
             require_held: false,
         },
