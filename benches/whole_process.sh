@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Whole-process timing of `squeal` against the NumPy/SciPy peers (benches/peers/), issue 9.
+#
+#   benches/whole_process.sh            # 5 alternating runs of each command
+#   RUNS=9 benches/whole_process.sh     # more runs
+#   SQUEAL=path/to/squeal benches/whole_process.sh   # time that binary, build nothing
+#
+# Builds squeal in release, makes a virtual environment with numpy and scipy from PyPI
+# (under the target directory; VENV=path to use another), writes the built-in brake with
+# `squeal spec`, then times each job as a whole process (start-up, reading, assembly, solves,
+# printing) pinned to one core with `taskset -c 0`, squeal and peer runs alternating so that
+# drift on a shared machine hits both alike. Prints medians and peer/squeal ratios, and a
+# two-core run of squeal's sweep and map (`taskset -c 0,1`). Output goes to /dev/null.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+TARGET="${CARGO_TARGET_DIR:-$ROOT/target}"
+VENV="${VENV:-$TARGET/peers-venv}"
+RUNS="${RUNS:-5}"
+PEERS="$ROOT/benches/peers"
+
+for tool in taskset python3 cargo; do
+    command -v "$tool" >/dev/null || { echo "whole_process.sh: needs $tool" >&2; exit 2; }
+done
+# (before OMP_NUM_THREADS is set below: GNU nproc obeys it)
+CORES="$(nproc)"
+if [ "$CORES" -lt 2 ]; then
+    echo "whole_process.sh: only one core: the two-core rows will equal the one-core ones" >&2
+fi
+
+if [ -z "${SQUEAL:-}" ]; then
+    echo "building squeal (release)..." >&2
+    (cd "$ROOT" && cargo build --release --quiet --bin squeal)
+    SQUEAL="$TARGET/release/squeal"
+fi
+
+if ! "$VENV/bin/python" -c "import numpy, scipy" 2>/dev/null; then
+    echo "making $VENV with numpy and scipy from PyPI..." >&2
+    python3 -m venv "$VENV"
+    "$VENV/bin/pip" install --quiet --disable-pip-version-check numpy scipy
+fi
+PY="$VENV/bin/python"
+# LAPACK on one thread, like squeal pinned to one core (the peers also set this themselves).
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
+
+WORK="$(mktemp -d)"
+trap 'rm -rf "$WORK"' EXIT
+SPEC="$WORK/brake.toml"
+"$SQUEAL" spec >"$SPEC"
+
+# Check first that the peer sees the same brake: the unstable frequencies of `analyze`.
+"$PY" "$PEERS/analyze.py" "$SPEC" >"$WORK/peer_analyze.txt"
+"$SQUEAL" analyze -u >"$WORK/squeal_analyze.txt"
+echo "peer analyze (unstable modes):" >&2
+sed 's/^/  /' "$WORK/peer_analyze.txt" >&2
+
+# seconds of one run of "$@" (wall clock, bash's microsecond clock)
+elapsed() {
+    local t0 t1
+    t0=$EPOCHREALTIME
+    "$@" >/dev/null
+    t1=$EPOCHREALTIME
+    echo "$t1 - $t0" | awk '{ printf "%.6f\n", $1 - $3 }'
+}
+
+median() { sort -g | awk '{ a[NR] = $1 } END { if (NR % 2) print a[(NR + 1) / 2]; else printf "%.6f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
+
+# job NAME -- SQUEAL_ARGS... -- PEER_SCRIPT: alternating one-core runs, then medians.
+declare -A MED
+job() {
+    local name="$1"; shift
+    local sargs=() peer
+    shift # the first --
+    while [ "$1" != "--" ]; do sargs+=("$1"); shift; done
+    shift
+    peer="$1"
+    : >"$WORK/$name.squeal"
+    : >"$WORK/$name.peer"
+    # one warm-up of each (page cache, Python bytecode)
+    elapsed taskset -c 0 "$SQUEAL" "${sargs[@]}" >/dev/null
+    elapsed taskset -c 0 "$PY" "$PEERS/$peer" "$SPEC" >/dev/null
+    for _ in $(seq "$RUNS"); do
+        elapsed taskset -c 0 "$SQUEAL" "${sargs[@]}" >>"$WORK/$name.squeal"
+        elapsed taskset -c 0 "$PY" "$PEERS/$peer" "$SPEC" >>"$WORK/$name.peer"
+    done
+    MED["$name.squeal"]=$(median <"$WORK/$name.squeal")
+    MED["$name.peer"]=$(median <"$WORK/$name.peer")
+}
+
+two_cores() {
+    local name="$1"; shift
+    : >"$WORK/$name.two"
+    for _ in $(seq "$RUNS"); do
+        elapsed taskset -c 0,1 "$SQUEAL" "$@" >>"$WORK/$name.two"
+    done
+    MED["$name.two"]=$(median <"$WORK/$name.two")
+}
+
+echo "timing, $RUNS alternating runs each..." >&2
+job analyze -- analyze -- analyze.py
+job sweep -- sweep --steps 701 -- sweep.py
+job naive -- sweep --steps 701 -- sweep_naive.py
+job map -- map -- map.py
+two_cores sweep sweep --steps 701
+two_cores map map
+
+echo
+echo "Whole process, median of $RUNS runs, one core (taskset -c 0); $CORES cores, $(uname -m)"
+echo "$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ //')"
+echo "numpy $("$PY" -c 'import numpy; print(numpy.__version__)'), scipy $("$PY" -c 'import scipy; print(scipy.__version__)'), $("$PY" --version)"
+echo
+printf "%-28s %10s %10s %12s %12s\n" "job" "squeal s" "peer s" "peer/squeal" "squeal 2c s"
+row() {
+    local name="$1" label="$2" two="${3:-}"
+    local s="${MED[$name.squeal]}" p="${MED[$name.peer]}"
+    local t="-"
+    [ -n "$two" ] && t="$(printf "%.3f" "${MED[$two.two]}")"
+    printf "%-28s %10.3f %10.3f %12.2f %12s\n" "$label" "$s" "$p" "$(awk -v a="$p" -v b="$s" 'BEGIN { print a / b }')" "$t"
+}
+row analyze "analyze / analyze.py"
+row sweep "sweep 701 / sweep.py" sweep
+row naive "sweep 701 / sweep_naive.py"
+row map "map 15x9 / map.py" map
+echo
+awk -v a="${MED[sweep.squeal]}" -v b="${MED[sweep.two]}" -v c="${MED[map.squeal]}" -v d="${MED[map.two]}" \
+    'BEGIN { printf "two cores over one: sweep %.2fx, map %.2fx\n", a / b, c / d }'
