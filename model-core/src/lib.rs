@@ -15,6 +15,8 @@ pub mod brakes;
 pub mod check;
 pub mod integrals;
 #[cfg(feature = "linalg")]
+pub mod matrix_model;
+#[cfg(feature = "linalg")]
 pub mod model;
 #[cfg(feature = "linalg")]
 pub mod modes;

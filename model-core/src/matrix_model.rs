@@ -1,0 +1,878 @@
+//! Brakes given as matrices: mass, damping and stiffness exported from a finite-element tool,
+//! with named coefficient-affine parts, read from a TOML manifest of Matrix Market files.
+//!
+//! The model is `s^2 M + s C + K = 0` with
+//!
+//! ```text
+//! K = K0 + sum_i p_i K_i,    C = C0 + sum_i p_i C_i
+//! ```
+//!
+//! where each part `i` has a runtime coefficient `p_i` (e.g. the friction coefficient `mu`), so
+//! every study (sweeps, maps, sensitivities, onsets) runs on it. As [`Model::stiffness_parts`]
+//! it reports `k0 = K0`, `kff = 0` and `kld = sum_i p_i K_i`: the coefficient parts of a reduced
+//! FE brake are its friction coupling (normal force times friction coefficient, as the lining
+//! deformation part of the beam model), and the mechanism study then reads "without lining
+//! deformation" as "without the coefficient parts". The model has no disc in its layout, so
+//! studies that need one (shapes, convergence) say so.
+//!
+//! A manifest (paths relative to the manifest's folder):
+//!
+//! ```toml
+//! name = "minimal"
+//! mass = "M.mtx"
+//! stiffness = "K0.mtx"
+//! damping = "C.mtx"            # optional
+//! [[parts]]
+//! coefficient = "mu"
+//! value = 0.3
+//! stiffness = "K_mu.mtx"       # K = K0 + mu * K_mu
+//! # damping = "C_mu.mtx"       # optional
+//! ```
+//!
+//! Files are read by `nalgebra-sparse`'s Matrix Market reader; before it, a guard pass over the
+//! lines rejects what that reader would panic on (indices or sizes that overflow) and names the
+//! line of every non-finite value, which the reader accepts (`inf`, `NaN`, `1e999`) without a
+//! line number. Symmetric-storage files expand to both triangles; duplicate coordinate entries
+//! are summed, as FE exports expect.
+
+use crate::check::MAX_DOFS;
+use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId, Rule};
+use crate::model::{DampingParts, Layout, Model, StiffnessParts};
+use crate::spec::Spec;
+use nalgebra::DMatrix;
+use nalgebra_sparse::io::load_coo_from_matrix_market_str;
+use serde::Deserialize;
+use std::fmt;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// Largest Matrix Market file read, in bytes (a dense 3,000-dof matrix in text is about 200 MB).
+pub const MAX_MATRIX_FILE_BYTES: u64 = 200 * 1024 * 1024;
+/// Largest manifest read, in bytes.
+pub const MAX_MANIFEST_BYTES: u64 = 1024 * 1024;
+/// `|M_ij - M_ji|` above this fraction of the largest `|M|` entry makes `M` unsymmetric.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
+
+/// What is wrong with a matrix model or its files. `file` is the path as given (or, for
+/// matrices built in memory, which matrix it is).
+#[derive(Debug, thiserror::Error)]
+pub enum MatrixModelError {
+    /// A file could not be opened or read.
+    #[error("{file}: cannot read: {message}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The operating system's reason.
+        message: String,
+    },
+    /// A path that is not a regular file (a folder, a device such as /dev/zero, a pipe).
+    #[error("{file}: not a regular file")]
+    NotRegular {
+        /// The file.
+        file: String,
+    },
+    /// A file above the size limit.
+    #[error("{file}: {size} bytes, more than the limit of {limit} bytes")]
+    TooLarge {
+        /// The file.
+        file: String,
+        /// Its size.
+        size: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// The manifest is not valid TOML or has a wrong, missing or unknown field.
+    #[error("{file}: {message}")]
+    Manifest {
+        /// The manifest.
+        file: String,
+        /// The TOML reader's message (names the key, line and column).
+        message: String,
+    },
+    /// A coefficient named twice in the manifest.
+    #[error("{file}: coefficient `{name}` is given by more than one part")]
+    DuplicateCoefficient {
+        /// The manifest.
+        file: String,
+        /// The name.
+        name: String,
+    },
+    /// A coefficient name that studies could not take (empty, or with `:`, `,` or spaces).
+    #[error("{file}: coefficient name `{name}` {reason}")]
+    BadCoefficientName {
+        /// The manifest.
+        file: String,
+        /// The name.
+        name: String,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A coefficient value that is NaN or infinite.
+    #[error("{file}: coefficient `{name}` has value {value}, which is not finite")]
+    NonFiniteValue {
+        /// The manifest.
+        file: String,
+        /// The coefficient.
+        name: String,
+        /// The value.
+        value: f64,
+    },
+    /// A part with neither a stiffness nor a damping matrix.
+    #[error("{file}: part `{name}` gives neither `stiffness` nor `damping`")]
+    EmptyPart {
+        /// The manifest.
+        file: String,
+        /// Its coefficient.
+        name: String,
+    },
+    /// The Matrix Market reader rejected the file.
+    #[error("{file}: not a valid Matrix Market file: {message}")]
+    MatrixMarket {
+        /// The file.
+        file: String,
+        /// The reader's message.
+        message: String,
+    },
+    /// A size line or an index that is not a number or is too large to hold.
+    #[error("{file}, line {line}: {message}")]
+    BadLine {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A matrix with more rows or columns than the model takes.
+    #[error("{file}: {rows} x {cols} is larger than the limit of {limit} dofs")]
+    TooManyDofs {
+        /// The file.
+        file: String,
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A matrix with no rows or no columns.
+    #[error("{file}: the matrix is empty ({rows} x {cols})")]
+    Empty {
+        /// The file.
+        file: String,
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+    },
+    /// A matrix that is not square.
+    #[error("{file}: the matrix is {rows} x {cols}, not square")]
+    NotSquare {
+        /// The file.
+        file: String,
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+    },
+    /// A matrix whose size differs from the mass matrix's.
+    #[error("{file}: the matrix is {size} x {size}, but the mass matrix {mass_file} is {expected} x {expected}")]
+    SizeMismatch {
+        /// The file.
+        file: String,
+        /// Its size.
+        size: usize,
+        /// The mass matrix's file.
+        mass_file: String,
+        /// The mass matrix's size.
+        expected: usize,
+    },
+    /// A NaN or infinite entry (`line` when it was read from a file line as such).
+    #[error("{file}{}: entry ({row}, {col}) is {value}, which is not finite", line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    NonFinite {
+        /// The file.
+        file: String,
+        /// 1-based line, when known.
+        line: Option<usize>,
+        /// 1-based row.
+        row: usize,
+        /// 1-based column.
+        col: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A mass matrix that is not symmetric.
+    #[error("{file}: the mass matrix is not symmetric: entry ({row}, {col}) is {a} but ({col}, {row}) is {b}")]
+    MassNotSymmetric {
+        /// The file.
+        file: String,
+        /// 1-based row.
+        row: usize,
+        /// 1-based column.
+        col: usize,
+        /// `M_row,col`.
+        a: f64,
+        /// `M_col,row`.
+        b: f64,
+    },
+    /// A mass matrix that is not positive definite.
+    #[error("{file}: the mass matrix is not positive definite ({detail})")]
+    MassNotPositive {
+        /// The file.
+        file: String,
+        /// Which entry or why.
+        detail: String,
+    },
+}
+
+/// One coefficient-affine part: `p K_i` in the stiffness, `p C_i` in the damping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MatrixPart {
+    /// Coefficient name, e.g. `mu`.
+    pub coefficient: String,
+    /// Coefficient value.
+    pub value: f64,
+    /// `K_i` (N/m in dof units), if the part enters the stiffness.
+    pub stiffness: Option<DMatrix<f64>>,
+    /// `C_i` (N s/m in dof units), if the part enters the damping.
+    pub damping: Option<DMatrix<f64>>,
+}
+
+/// Nonzero entries `(row, col, value)` of a part's matrix: adding them is `O(nnz)`, not `O(n^2)`.
+#[derive(Clone, Debug, PartialEq)]
+struct Sparse(Vec<(usize, usize, f64)>);
+
+impl Sparse {
+    fn of(m: &DMatrix<f64>) -> Sparse {
+        let mut v = Vec::new();
+        for j in 0..m.ncols() {
+            for i in 0..m.nrows() {
+                if m[(i, j)] != 0.0 {
+                    v.push((i, j, m[(i, j)]));
+                }
+            }
+        }
+        Sparse(v)
+    }
+
+    fn add_to(&self, target: &mut DMatrix<f64>, factor: f64) {
+        for &(i, j, x) in &self.0 {
+            target[(i, j)] += factor * x;
+        }
+    }
+
+    fn dense(&self, n: usize) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(n, n);
+        self.add_to(&mut m, 1.0);
+        m
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Part {
+    coefficient: String,
+    value: f64,
+    stiffness: Option<Sparse>,
+    damping: Option<Sparse>,
+}
+
+/// A brake given as matrices: `M`, `C = C0 + sum p_i C_i`, `K = K0 + sum p_i K_i`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MatrixModel {
+    name: String,
+    mass: DMatrix<f64>,
+    k0: DMatrix<f64>,
+    c0: Option<DMatrix<f64>>,
+    parts: Vec<Part>,
+}
+
+/// The manifest file, as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Manifest {
+    /// Model name; the manifest's file stem when absent.
+    name: Option<String>,
+    mass: PathBuf,
+    stiffness: PathBuf,
+    damping: Option<PathBuf>,
+    #[serde(default)]
+    parts: Vec<ManifestPart>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestPart {
+    coefficient: String,
+    value: f64,
+    stiffness: Option<PathBuf>,
+    damping: Option<PathBuf>,
+}
+
+impl MatrixModel {
+    /// Builds a model from matrices in memory, with the checks [`MatrixModel::load`] applies
+    /// (errors name the matrix: `mass`, `stiffness`, `damping`, `parts.mu.stiffness`, ...).
+    pub fn new(
+        name: impl Into<String>,
+        mass: DMatrix<f64>,
+        stiffness: DMatrix<f64>,
+        damping: Option<DMatrix<f64>>,
+        parts: Vec<MatrixPart>,
+    ) -> Result<MatrixModel, MatrixModelError> {
+        let labelled = parts
+            .into_iter()
+            .map(|p| {
+                let c = p.coefficient.clone();
+                LabelledPart {
+                    coefficient: p.coefficient,
+                    value: p.value,
+                    stiffness: p.stiffness.map(|m| (format!("parts.{c}.stiffness"), m)),
+                    damping: p.damping.map(|m| (format!("parts.{c}.damping"), m)),
+                }
+            })
+            .collect();
+        build(
+            "model",
+            name.into(),
+            ("mass".into(), mass),
+            ("stiffness".into(), stiffness),
+            damping.map(|d| ("damping".to_string(), d)),
+            labelled,
+        )
+    }
+
+    /// Reads a model from a TOML manifest of Matrix Market files (paths relative to the
+    /// manifest's folder); every error names the file and, where it can, the line or entry.
+    pub fn load(manifest: impl AsRef<Path>) -> Result<MatrixModel, MatrixModelError> {
+        let path = manifest.as_ref();
+        let file = path.display().to_string();
+        let text = read_limited(path, MAX_MANIFEST_BYTES)?;
+        let m: Manifest = toml::from_str(&text).map_err(|e| MatrixModelError::Manifest {
+            file: file.clone(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        // Manifest-level checks first: a duplicate or bad name is reported before any matrix
+        // is read.
+        check_names(&file, m.parts.iter().map(|p| (&p.coefficient, p.value)))?;
+        for p in &m.parts {
+            if p.stiffness.is_none() && p.damping.is_none() {
+                return Err(MatrixModelError::EmptyPart {
+                    file,
+                    name: p.coefficient.clone(),
+                });
+            }
+        }
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let read = |p: &Path| -> Result<(String, DMatrix<f64>), MatrixModelError> {
+            let full = dir.join(p);
+            let matrix = read_matrix_market(&full)?;
+            Ok((full.display().to_string(), matrix))
+        };
+        let mass = read(&m.mass)?;
+        let stiffness = read(&m.stiffness)?;
+        let damping = m.damping.as_deref().map(read).transpose()?;
+        let mut parts = Vec::with_capacity(m.parts.len());
+        for p in m.parts {
+            parts.push(LabelledPart {
+                stiffness: p.stiffness.as_deref().map(read).transpose()?,
+                damping: p.damping.as_deref().map(read).transpose()?,
+                coefficient: p.coefficient,
+                value: p.value,
+            });
+        }
+        let name = m.name.unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "matrices".into())
+        });
+        build(&file, name, mass, stiffness, damping, parts)
+    }
+
+    /// The model's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// `K0`, the stiffness without the coefficient parts.
+    pub fn base_stiffness(&self) -> &DMatrix<f64> {
+        &self.k0
+    }
+
+    /// `C0`, the damping without the coefficient parts, if the manifest gives one.
+    pub fn base_damping(&self) -> Option<&DMatrix<f64>> {
+        self.c0.as_ref()
+    }
+
+    /// The coefficient-affine parts, with their current values.
+    pub fn parts(&self) -> Vec<MatrixPart> {
+        let n = self.mass.nrows();
+        self.parts
+            .iter()
+            .map(|p| MatrixPart {
+                coefficient: p.coefficient.clone(),
+                value: p.value,
+                stiffness: p.stiffness.as_ref().map(|s| s.dense(n)),
+                damping: p.damping.as_ref().map(|s| s.dense(n)),
+            })
+            .collect()
+    }
+
+    /// Whether any damping is declared (`C0` or a part's `C_i`), even if zero.
+    pub fn is_damped(&self) -> bool {
+        self.c0.is_some() || self.parts.iter().any(|p| p.damping.is_some())
+    }
+}
+
+/// A part whose matrices carry the label (file) errors name.
+struct LabelledPart {
+    coefficient: String,
+    value: f64,
+    stiffness: Option<(String, DMatrix<f64>)>,
+    damping: Option<(String, DMatrix<f64>)>,
+}
+
+/// Coefficient names: unique (O(n log n)), usable on a command line, values finite.
+fn check_names<'a>(
+    file: &str,
+    parts: impl Iterator<Item = (&'a String, f64)>,
+) -> Result<(), MatrixModelError> {
+    let mut seen = std::collections::BTreeSet::new();
+    for (name, value) in parts {
+        let reason = if name.is_empty() {
+            Some("is empty")
+        } else if name
+            .chars()
+            .any(|c| c.is_whitespace() || c == ':' || c == ',' || c == '=')
+        {
+            Some("holds a space, `:`, `,` or `=` (command lines split on them)")
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            return Err(MatrixModelError::BadCoefficientName {
+                file: file.into(),
+                name: name.clone(),
+                reason,
+            });
+        }
+        if !seen.insert(name.as_str()) {
+            return Err(MatrixModelError::DuplicateCoefficient {
+                file: file.into(),
+                name: name.clone(),
+            });
+        }
+        if !value.is_finite() {
+            return Err(MatrixModelError::NonFiniteValue {
+                file: file.into(),
+                name: name.clone(),
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks sizes, finiteness and the mass matrix, and builds the model.
+fn build(
+    manifest: &str,
+    name: String,
+    (mass_file, mass): (String, DMatrix<f64>),
+    (k_file, k0): (String, DMatrix<f64>),
+    damping: Option<(String, DMatrix<f64>)>,
+    parts: Vec<LabelledPart>,
+) -> Result<MatrixModel, MatrixModelError> {
+    check_names(manifest, parts.iter().map(|p| (&p.coefficient, p.value)))?;
+    for p in &parts {
+        if p.stiffness.is_none() && p.damping.is_none() {
+            return Err(MatrixModelError::EmptyPart {
+                file: manifest.into(),
+                name: p.coefficient.clone(),
+            });
+        }
+    }
+    let (rows, cols) = mass.shape();
+    if rows == 0 || cols == 0 {
+        return Err(MatrixModelError::Empty {
+            file: mass_file,
+            rows,
+            cols,
+        });
+    }
+    if rows > MAX_DOFS || cols > MAX_DOFS {
+        return Err(MatrixModelError::TooManyDofs {
+            file: mass_file,
+            rows,
+            cols,
+            limit: MAX_DOFS,
+        });
+    }
+    let n = rows;
+    let mut all: Vec<(&str, &DMatrix<f64>)> = vec![(&mass_file, &mass), (&k_file, &k0)];
+    if let Some((f, m)) = &damping {
+        all.push((f, m));
+    }
+    for p in &parts {
+        for (f, m) in p.stiffness.iter().chain(p.damping.iter()) {
+            all.push((f, m));
+        }
+    }
+    for (file, m) in &all {
+        let (r, c) = m.shape();
+        if r != c {
+            return Err(MatrixModelError::NotSquare {
+                file: file.to_string(),
+                rows: r,
+                cols: c,
+            });
+        }
+        if r != n {
+            return Err(MatrixModelError::SizeMismatch {
+                file: file.to_string(),
+                size: r,
+                mass_file: mass_file.clone(),
+                expected: n,
+            });
+        }
+        if let Some(((i, j), &x)) = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .map(|ij| (ij, &m[ij]))
+            .find(|(_, x)| !x.is_finite())
+        {
+            return Err(MatrixModelError::NonFinite {
+                file: file.to_string(),
+                line: None,
+                row: i + 1,
+                col: j + 1,
+                value: x,
+            });
+        }
+    }
+    let mass = checked_mass(&mass_file, mass)?;
+    Ok(MatrixModel {
+        name,
+        mass,
+        k0,
+        c0: damping.map(|(_, c)| c),
+        parts: parts
+            .into_iter()
+            .map(|p| Part {
+                coefficient: p.coefficient,
+                value: p.value,
+                stiffness: p.stiffness.map(|(_, m)| Sparse::of(&m)),
+                damping: p.damping.map(|(_, m)| Sparse::of(&m)),
+            })
+            .collect(),
+    })
+}
+
+/// `M` symmetric (to [`SYMMETRY_TOLERANCE`], then symmetrised so the eigen-solver's Cholesky
+/// factor, which reads one triangle, sees the matrix the file gives) and positive definite.
+fn checked_mass(file: &str, mass: DMatrix<f64>) -> Result<DMatrix<f64>, MatrixModelError> {
+    let n = mass.nrows();
+    let scale = mass.amax();
+    for j in 0..n {
+        for i in (j + 1)..n {
+            let (a, b) = (mass[(i, j)], mass[(j, i)]);
+            if (a - b).abs() > SYMMETRY_TOLERANCE * scale {
+                return Err(MatrixModelError::MassNotSymmetric {
+                    file: file.into(),
+                    row: i + 1,
+                    col: j + 1,
+                    a,
+                    b,
+                });
+            }
+        }
+    }
+    if let Some(i) = (0..n).find(|&i| mass[(i, i)] <= 0.0) {
+        return Err(MatrixModelError::MassNotPositive {
+            file: file.into(),
+            detail: format!("diagonal entry ({}, {}) is {}", i + 1, i + 1, mass[(i, i)]),
+        });
+    }
+    let sym = (&mass + mass.transpose()) * 0.5;
+    if nalgebra::Cholesky::new(sym.clone()).is_none() {
+        return Err(MatrixModelError::MassNotPositive {
+            file: file.into(),
+            detail: "its Cholesky factorisation fails: some combination of dofs has no mass".into(),
+        });
+    }
+    Ok(sym)
+}
+
+/// Reads a regular file of at most `limit` bytes as UTF-8 text.
+fn read_limited(path: &Path, limit: u64) -> Result<String, MatrixModelError> {
+    let file = path.display().to_string();
+    let read_err = |e: std::io::Error| MatrixModelError::Read {
+        file: file.clone(),
+        message: e.to_string(),
+    };
+    let meta = std::fs::metadata(path).map_err(read_err)?;
+    if !meta.is_file() {
+        return Err(MatrixModelError::NotRegular { file });
+    }
+    if meta.len() > limit {
+        return Err(MatrixModelError::TooLarge {
+            file,
+            size: meta.len(),
+            limit,
+        });
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // `take` bounds the read should the file grow after the size check.
+    std::fs::File::open(path)
+        .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
+        .map_err(read_err)?;
+    if bytes.len() as u64 > limit {
+        return Err(MatrixModelError::TooLarge {
+            file,
+            size: bytes.len() as u64,
+            limit,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| MatrixModelError::Read {
+        file,
+        message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+    })
+}
+
+/// Reads one Matrix Market file into a dense matrix (symmetric storage expanded, duplicate
+/// entries summed).
+pub fn read_matrix_market(path: &Path) -> Result<DMatrix<f64>, MatrixModelError> {
+    let file = path.display().to_string();
+    let text = read_limited(path, MAX_MATRIX_FILE_BYTES)?;
+    guard(&file, &text)?;
+    let coo = load_coo_from_matrix_market_str::<f64>(&text).map_err(|e| {
+        MatrixModelError::MatrixMarket {
+            file: file.clone(),
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    let (rows, cols) = (coo.nrows(), coo.ncols());
+    let mut m = DMatrix::zeros(rows, cols);
+    for (i, j, &x) in coo.triplet_iter() {
+        m[(i, j)] += x;
+    }
+    Ok(m)
+}
+
+/// Storage of a Matrix Market file, as far as the guard needs it.
+#[derive(Clone, Copy, PartialEq)]
+enum Storage {
+    General,
+    Symmetric,
+    Skew,
+}
+
+/// What the reader would panic on or report without a line: a size line that overflows or
+/// exceeds [`MAX_DOFS`], an index of more than nine digits (the reader multiplies row by
+/// column in `usize`), an empty matrix, and non-finite values (reported with their line).
+/// Anything else malformed is left to the reader, whose message names the line and column.
+fn guard(file: &str, text: &str) -> Result<(), MatrixModelError> {
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
+    let Some((_, header)) = lines.by_ref().find(|(_, l)| !l.is_empty()) else {
+        return Ok(()); // the reader reports the missing header
+    };
+    let words: Vec<String> = header
+        .split_whitespace()
+        .map(|w| w.to_ascii_lowercase())
+        .collect();
+    if words.len() < 5 || words[0] != "%%matrixmarket" {
+        return Ok(());
+    }
+    let array = words[2] == "array";
+    let storage = match words[4].as_str() {
+        "symmetric" | "hermitian" => Storage::Symmetric,
+        "skew-symmetric" => Storage::Skew,
+        _ => Storage::General,
+    };
+    let mut data = lines.filter(|(_, l)| !l.is_empty() && !l.starts_with('%'));
+    let Some((size_line, size)) = data.next() else {
+        return Ok(());
+    };
+    let mut dims = Vec::new();
+    for w in size.split_whitespace() {
+        if !w.bytes().all(|b| b.is_ascii_digit()) {
+            return Ok(()); // not a size line: the reader says so
+        }
+        dims.push(w.parse::<usize>().map_err(|_| MatrixModelError::BadLine {
+            file: file.into(),
+            line: size_line,
+            message: format!("size `{w}` is too large"),
+        })?);
+    }
+    let (rows, cols) = match dims.as_slice() {
+        [r, c] | [r, c, _] => (*r, *c),
+        _ => return Ok(()),
+    };
+    if rows > MAX_DOFS || cols > MAX_DOFS {
+        return Err(MatrixModelError::TooManyDofs {
+            file: file.into(),
+            rows,
+            cols,
+            limit: MAX_DOFS,
+        });
+    }
+    if rows == 0 || cols == 0 {
+        return Err(MatrixModelError::Empty {
+            file: file.into(),
+            rows,
+            cols,
+        });
+    }
+    // Column-major position of the next array entry, as the format orders them.
+    let (mut r, mut c) = (if storage == Storage::Skew { 1 } else { 0 }, 0usize);
+    for (line, l) in data {
+        let words: Vec<&str> = l.split_whitespace().collect();
+        let (row, col, value) = if array {
+            let Some(v) = words.first() else { continue };
+            let at = (r + 1, c + 1);
+            r += 1;
+            if r >= rows {
+                c += 1;
+                r = match storage {
+                    Storage::General => 0,
+                    Storage::Symmetric => c,
+                    Storage::Skew => c + 1,
+                };
+            }
+            (at.0, at.1, *v)
+        } else {
+            if words.len() < 3 {
+                continue; // pattern entries or malformed lines: the reader's business
+            }
+            let index = |w: &str| -> Result<usize, MatrixModelError> {
+                let digits = w.trim_start_matches('0');
+                if w.bytes().all(|b| b.is_ascii_digit()) && digits.len() > 9 {
+                    return Err(MatrixModelError::BadLine {
+                        file: file.into(),
+                        line,
+                        message: format!("index `{w}` is out of range (at most {MAX_DOFS})"),
+                    });
+                }
+                Ok(w.parse().unwrap_or(0))
+            };
+            (index(words[0])?, index(words[1])?, words[2])
+        };
+        if let Ok(x) = value.parse::<f64>() {
+            if !x.is_finite() {
+                return Err(MatrixModelError::NonFinite {
+                    file: file.into(),
+                    line: Some(line),
+                    row,
+                    col,
+                    value: x,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+impl MatrixModel {
+    fn total_damping(&self) -> DMatrix<f64> {
+        let n = self.mass.nrows();
+        let mut c = self.c0.clone().unwrap_or_else(|| DMatrix::zeros(n, n));
+        for p in &self.parts {
+            if let Some(ci) = &p.damping {
+                ci.add_to(&mut c, p.value);
+            }
+        }
+        c
+    }
+}
+
+impl Model for MatrixModel {
+    fn ndof(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    fn dof_labels(&self) -> Vec<String> {
+        (1..=self.ndof())
+            .map(|i| format!("{}: dof {i}", self.name))
+            .collect()
+    }
+
+    /// No bodies: a matrix model has no disc (studies that need one say so).
+    fn layout(&self) -> Layout {
+        Layout::default()
+    }
+
+    fn mass(&self) -> DMatrix<f64> {
+        self.mass.clone()
+    }
+
+    fn stiffness_parts(&self) -> StiffnessParts {
+        let n = self.ndof();
+        let mut kld = DMatrix::zeros(n, n);
+        for p in &self.parts {
+            if let Some(ki) = &p.stiffness {
+                ki.add_to(&mut kld, p.value);
+            }
+        }
+        StiffnessParts {
+            k0: self.k0.clone(),
+            kff: DMatrix::zeros(n, n),
+            kld,
+        }
+    }
+
+    fn stiffness(&self) -> DMatrix<f64> {
+        // One copy of K0 and sparse adds: the sweep's per-point cost.
+        let mut k = self.k0.clone();
+        for p in &self.parts {
+            if let Some(ki) = &p.stiffness {
+                ki.add_to(&mut k, p.value);
+            }
+        }
+        k
+    }
+
+    fn damping_parts(&self) -> Option<DampingParts> {
+        self.is_damped().then(|| {
+            let n = self.ndof();
+            DampingParts {
+                c: self.total_damping(),
+                k_imag: DMatrix::zeros(n, n),
+            }
+        })
+    }
+
+    fn spec(&self) -> Option<Spec> {
+        None
+    }
+
+    fn coefficients(&self) -> Vec<Coefficient> {
+        self.parts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Coefficient {
+                id: CoefficientId::Param(i),
+                name: p.coefficient.clone(),
+                value: p.value,
+                rule: Rule::Finite,
+            })
+            .collect()
+    }
+
+    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
+        // The shared lookup: unknown names get a did-you-mean, non-finite values are refused.
+        let i = find_checked(
+            self.parts.iter().map(|p| p.coefficient.as_str()),
+            |_| Rule::Finite,
+            name,
+            value,
+        )?;
+        self.parts[i].value = value;
+        Ok(())
+    }
+}
+
+impl fmt::Display for MatrixModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({} dofs, matrices", self.name, self.ndof())?;
+        for p in &self.parts {
+            write!(f, ", {} = {}", p.coefficient, p.value)?;
+        }
+        write!(f, ")")
+    }
+}
