@@ -23,6 +23,8 @@ pub mod modes;
 pub mod spec;
 #[cfg(feature = "linalg")]
 pub mod studies;
+pub mod units;
+pub mod variant;
 
 #[cfg(feature = "linalg")]
 pub use assembly::RuntimeModel;
