@@ -834,11 +834,57 @@ struct ParamDim {
     origin: String,
 }
 
-/// The state of one normalisation pass.
+/// The dimension of each named parameter, from its own unit or its first use: one record
+/// shared by the TOML pass and `brake_model!`.
+#[derive(Default)]
+pub struct ParamDimensions(std::collections::HashMap<String, ParamDim>);
+
+impl ParamDimensions {
+    /// A parameter whose value was written with a unit (at `path`, e.g. `params.k_l`).
+    pub fn declare(&mut self, name: &str, dimension: Dimension, path: &str) {
+        let origin = format!("its value at {path} is in {dimension}");
+        self.0
+            .insert(name.to_string(), ParamDim { dimension, origin });
+    }
+
+    /// A use of parameter `name` at `path`, where `kind` is expected: an error naming both
+    /// dimensions when an earlier use or the parameter's own unit says otherwise.
+    pub fn use_at(&mut self, name: &str, kind: FieldKind, path: &str) -> Result<(), String> {
+        let d = kind.dimension();
+        match self.0.get(name) {
+            Some(p) if p.dimension != d => Err(format!(
+                "parameter `{name}` is used here as {}, but {}",
+                kind.describe(),
+                p.origin
+            )),
+            Some(_) => Ok(()),
+            None => {
+                let origin = format!("as {} at {path}", kind.describe());
+                self.0.insert(
+                    name.to_string(),
+                    ParamDim {
+                        dimension: d,
+                        origin,
+                    },
+                );
+                Ok(())
+            }
+        }
+    }
+
+    /// The dimension known for `name`, if any.
+    pub fn get(&self, name: &str) -> Option<Dimension> {
+        self.0.get(name).map(|p| p.dimension)
+    }
+}
+
+/// The state of one pass over a spec document.
 #[derive(Default)]
 struct Normalizer {
-    params: std::collections::HashMap<String, ParamDim>,
+    params: ParamDimensions,
     problems: Vec<UnitProblem>,
+    /// The reverse pass ([`with_units`]): numbers become strings with their SI unit.
+    annotate: bool,
 }
 
 impl Normalizer {
@@ -871,33 +917,19 @@ impl Normalizer {
                 Err(e) => self.problem(path, e.to_string()),
             },
             toml::Value::String(name) => self.use_param(path, kind, name.clone()),
+            toml::Value::Float(_) | toml::Value::Integer(_) if self.annotate => {
+                if let Some(text) = number(v).and_then(|x| annotated(x, kind.dimension())) {
+                    *v = toml::Value::String(text);
+                }
+            }
             _ => {}
         }
     }
 
     /// A parameter used where `kind` is expected: its dimension must agree with earlier uses.
     fn use_param(&mut self, path: &str, kind: FieldKind, name: String) {
-        let d = kind.dimension();
-        match self.params.get(&name) {
-            Some(p) if p.dimension != d => {
-                let m = format!(
-                    "parameter `{name}` is used here as {}, but {}",
-                    kind.describe(),
-                    p.origin
-                );
-                self.problem(path, m);
-            }
-            Some(_) => {}
-            None => {
-                let origin = format!("as {} at {path}", kind.describe());
-                self.params.insert(
-                    name,
-                    ParamDim {
-                        dimension: d,
-                        origin,
-                    },
-                );
-            }
+        if let Err(m) = self.params.use_at(&name, kind, path) {
+            self.problem(path, m);
         }
     }
 
@@ -933,20 +965,106 @@ impl Normalizer {
             match parse(s) {
                 Ok(q) => {
                     if let (Some(d), Some(n)) = (q.dimension, &name) {
-                        let origin = format!("its value at {path} is in {d}");
-                        self.params.insert(
-                            n.clone(),
-                            ParamDim {
-                                dimension: d,
-                                origin,
-                            },
-                        );
+                        self.params.declare(n, d, &path);
                     }
                     t.insert("value".into(), toml::Value::Float(q.value));
                 }
                 Err(e) => self.problem(&path, e.to_string()),
             }
         }
+    }
+}
+
+impl Normalizer {
+    /// Walks every quantity field outside `[[params]]`: bodies, linings, springs, damping.
+    fn uses(&mut self, doc: &mut toml::Table) {
+        let n = self;
+        if let Some(toml::Value::Array(bodies)) = doc.get_mut("bodies") {
+            for (i, b) in bodies.iter_mut().enumerate() {
+                let Some(t) = b.as_table_mut() else { continue };
+                let path = match t.get("name").and_then(|n| n.as_str()) {
+                    Some(name) => format!("bodies.{name}"),
+                    None => format!("bodies[{i}]"),
+                };
+                // An unknown or missing kind is reported when the spec is read.
+                let kind = t.get("kind").and_then(|k| k.as_str()).unwrap_or("");
+                if let Some(section) = Section::of_body(kind) {
+                    n.table(&path, section, t);
+                }
+            }
+        }
+        for (key, section) in [("linings", Section::Lining), ("springs", Section::Spring)] {
+            if let Some(toml::Value::Array(items)) = doc.get_mut(key) {
+                for (i, item) in items.iter_mut().enumerate() {
+                    if let Some(t) = item.as_table_mut() {
+                        n.table(&format!("{key}[{i}]"), section, t);
+                    }
+                }
+            }
+        }
+        if let Some(toml::Value::Table(t)) = doc.get_mut("damping") {
+            n.table("damping", Section::Damping, t);
+        }
+    }
+}
+
+/// A number as an SI quantity string (`"0.25 m"`, `"4.09e9 N/m"`); `None` when dimensionless.
+fn annotated(x: f64, d: Dimension) -> Option<String> {
+    if d == Dimension::NONE {
+        return None;
+    }
+    // Both forms are shortest round-trip, so the string reads back to the same f64.
+    let a = x.abs();
+    let num = if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    };
+    Some(format!("{num} {d}"))
+}
+
+/// A number bare in TOML, as `f64`.
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(x) => Some(*x),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+/// The reverse of [`normalize_units`]: every number of a quantity field becomes a string with
+/// its SI unit (`length = "0.25 m"`), parameters by the dimension of their first use;
+/// dimensionless values stay bare. For `squeal spec --units`; reads back to the same spec.
+pub fn with_units(value: &mut toml::Value) -> Result<(), Vec<UnitProblem>> {
+    let Some(doc) = value.as_table_mut() else {
+        return Err(vec![UnitProblem {
+            path: String::new(),
+            message: "a spec is a table of fields".into(),
+        }]);
+    };
+    let mut n = Normalizer {
+        annotate: true,
+        ..Normalizer::default()
+    };
+    n.uses(doc);
+    if let Some(toml::Value::Array(params)) = doc.get_mut("params") {
+        for p in params.iter_mut().filter_map(toml::Value::as_table_mut) {
+            let name = p.get("name").and_then(|n| n.as_str()).unwrap_or("");
+            let dim = n.params.get(name);
+            let text = p
+                .get("value")
+                .and_then(number)
+                .zip(dim)
+                .and_then(|(x, d)| annotated(x, d));
+            if let Some(text) = text {
+                p.insert("value".into(), toml::Value::String(text));
+            }
+        }
+    }
+    if n.problems.is_empty() {
+        Ok(())
+    } else {
+        Err(n.problems)
     }
 }
 
@@ -967,32 +1085,7 @@ pub fn normalize_units(value: &mut toml::Value) -> Result<(), Vec<UnitProblem>> 
     if let Some(toml::Value::Array(params)) = doc.get_mut("params") {
         n.params(params);
     }
-    if let Some(toml::Value::Array(bodies)) = doc.get_mut("bodies") {
-        for (i, b) in bodies.iter_mut().enumerate() {
-            let Some(t) = b.as_table_mut() else { continue };
-            let path = match t.get("name").and_then(|n| n.as_str()) {
-                Some(name) => format!("bodies.{name}"),
-                None => format!("bodies[{i}]"),
-            };
-            // An unknown or missing kind is reported when the spec is read.
-            let kind = t.get("kind").and_then(|k| k.as_str()).unwrap_or("");
-            if let Some(section) = Section::of_body(kind) {
-                n.table(&path, section, t);
-            }
-        }
-    }
-    for (key, section) in [("linings", Section::Lining), ("springs", Section::Spring)] {
-        if let Some(toml::Value::Array(items)) = doc.get_mut(key) {
-            for (i, item) in items.iter_mut().enumerate() {
-                if let Some(t) = item.as_table_mut() {
-                    n.table(&format!("{key}[{i}]"), section, t);
-                }
-            }
-        }
-    }
-    if let Some(toml::Value::Table(t)) = doc.get_mut("damping") {
-        n.table("damping", Section::Damping, t);
-    }
+    n.uses(doc);
     if n.problems.is_empty() {
         Ok(())
     } else {

@@ -40,6 +40,8 @@ use thiserror::Error;
 
 /// Longest chain of `base` links followed (a file, its base, that base's base, ...).
 pub const MAX_BASE_DEPTH: usize = 8;
+/// Largest spec file read, in bytes (as the CLI's limit).
+pub const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
 
 /// Why a variant could not be resolved.
 #[derive(Debug, Error)]
@@ -126,7 +128,7 @@ pub fn resolve(path: &Path) -> Result<Resolved, VariantError> {
         if chain.len() > MAX_BASE_DEPTH {
             return Err(VariantError::TooDeep { chain: names(0) });
         }
-        let text = std::fs::read_to_string(&p).map_err(io)?;
+        let text = read_limited(&p)?;
         let mut table: toml::Table = toml::from_str(&text).map_err(|e| VariantError::Parse {
             path: p.clone(),
             message: e.to_string().trim_end().to_string(),
@@ -152,6 +154,27 @@ pub fn resolve(path: &Path) -> Result<Resolved, VariantError> {
         value: toml::Value::Table(acc),
         files,
     })
+}
+
+/// Reads a file of at most [`MAX_FILE_BYTES`] (never more, even if it grows meanwhile).
+fn read_limited(path: &Path) -> Result<String, VariantError> {
+    use std::io::Read;
+    let io = |source| VariantError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(io(std::io::Error::other(format!(
+            "larger than the limit of {MAX_FILE_BYTES} bytes"
+        ))));
+    }
+    Ok(text)
 }
 
 /// The arrays of tables a variant merges entry by entry.
@@ -560,13 +583,35 @@ pub fn load_spec(path: &Path) -> Result<Spec, LoadError> {
     })?;
     if before.as_ref() == Some(&value) {
         // Nothing merged or converted: read the text itself so errors keep line and column.
-        let text = std::fs::read_to_string(path).map_err(|source| VariantError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        return toml::from_str(&text).map_err(invalid);
+        return toml::from_str(&read_limited(path)?).map_err(invalid);
     }
     value.try_into().map_err(invalid)
+}
+
+/// The TOML text a spec reader should read for the file at `path` whose text is `text`: the
+/// text itself when it has no `base` and no unit strings (so messages keep its lines), else the
+/// merged document with every quantity in SI. Text that is not TOML comes back as it is, for
+/// the reader to report.
+pub fn prepare_text(path: &Path, text: &str) -> Result<String, LoadError> {
+    let Ok(table) = toml::from_str::<toml::Table>(text) else {
+        return Ok(text.to_string());
+    };
+    let mut value = if table.contains_key("base") {
+        resolve(path)?.value
+    } else {
+        toml::Value::Table(table.clone())
+    };
+    units::normalize_units(&mut value).map_err(|problems| LoadError::Units {
+        path: path.to_path_buf(),
+        problems,
+    })?;
+    if value == toml::Value::Table(table) {
+        return Ok(text.to_string());
+    }
+    toml::to_string(&value).map_err(|e| LoadError::Spec {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
 }
 
 /// Reads a spec from TOML text (no `base`: it has no file to be relative to), units converted.

@@ -597,3 +597,33 @@ fn damping_fields_have_their_dimensions() {
         ["damping.alpha: expects a mass-proportional damping rate (1/s), got s"]
     );
 }
+
+#[test]
+fn with_units_is_the_reverse_of_normalize() {
+    let mut v = doc(SI);
+    with_units(&mut v).unwrap();
+    let outer = &v["bodies"][1];
+    assert_eq!(outer["length"].as_str(), Some("0.25 m"));
+    assert_eq!(outer["ei"].as_str(), Some("1179 N m^2"));
+    assert_eq!(outer["mass"].as_str(), Some("7.873 kg/m"));
+    assert_eq!(
+        v["bodies"][0]["foundation"].as_str(),
+        Some("1.3653e9 N/m^2")
+    );
+    assert_eq!(v["bodies"][5]["mass"].as_str(), Some("18 kg"));
+    assert_eq!(
+        v["springs"][0]["stiffness"][3].as_str(),
+        Some("4.09e12 N/m")
+    );
+    assert_eq!(v["springs"][0]["at"][0].as_str(), Some("-0.0325 m"));
+    // Parameters take the unit of their use; friction stays a bare number.
+    let param = |i: usize| v["params"][i]["value"].clone();
+    assert_eq!(param(0).as_float(), Some(0.35));
+    assert_eq!(param(2).as_str(), Some("1.215e10 N/m^2"));
+    assert_eq!(param(3).as_str(), Some("0.0214711 m"));
+    assert_eq!(param(4).as_str(), Some("3e9 N/m"));
+    normalize_units(&mut v).unwrap();
+    let back: crate::spec::Spec = v.try_into().unwrap();
+    let si: crate::spec::Spec = toml::from_str(SI).unwrap();
+    assert_eq!(format!("{back:?}"), format!("{si:?}"));
+}

@@ -392,3 +392,29 @@ fn spec_errors_keep_their_line_without_a_base() {
     assert!(spec_from_str(SI).is_ok());
     assert!(spec_from_str("base = \"x.toml\"").is_err());
 }
+
+#[test]
+fn prepared_text_reads_as_the_merged_spec() {
+    let d = dir(
+        "prepare",
+        &[(
+            "v.toml",
+            "base = \"base.toml\"\n[[bodies]]\nname = \"outer\"\nlength = \"200 mm\"\n",
+        )],
+    );
+    // No base, no units: the very text (its line numbers stay right).
+    assert_eq!(prepare_text(&d.join("base.toml"), SI).unwrap(), SI);
+    assert_eq!(
+        prepare_text(&d.join("x.toml"), "not [toml").unwrap(),
+        "not [toml"
+    );
+    let v = d.join("v.toml");
+    let text = prepare_text(&v, &std::fs::read_to_string(&v).unwrap()).unwrap();
+    let got: Spec = toml::from_str(&text).unwrap();
+    let mut want = paper();
+    set_pad_length(&mut want, "outer", 0.2);
+    assert_eq!(got, want);
+    let units = SI.replacen("length = 0.25", "length = \"25 cm\"", 1);
+    let text = prepare_text(&d.join("u.toml"), &units).unwrap();
+    assert_eq!(toml::from_str::<Spec>(&text).unwrap(), paper());
+}
