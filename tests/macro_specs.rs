@@ -39,12 +39,27 @@ fn eigen_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
 /// Generated and runtime models agree: M, K0, K_FF, K_LD to 1e-10 (Frobenius), eigenvalues to
 /// 1e-9, and the same dofs, labels, layout and coefficients.
 fn cross_check(generated: &mut dyn Model) {
-    let runtime = RuntimeModel::new(&generated.spec()).expect("a generated model's spec is valid");
+    let spec = generated.spec().expect("a beam brake");
+    let runtime = RuntimeModel::new(&spec).expect("a generated model's spec is valid");
     assert_eq!(generated.ndof(), runtime.ndof());
     assert_eq!(generated.dof_labels(), runtime.dof_labels());
     assert_eq!(generated.layout(), runtime.layout());
     assert_eq!(generated.coefficients(), runtime.coefficients());
-    let name = generated.spec().name;
+    let name = spec.name.clone();
+    match (generated.damping_parts(), runtime.damping_parts()) {
+        (None, None) => {}
+        (Some(g), Some(r)) => {
+            for (part, a, b) in [("C", &g.c, &r.c), ("K_imag", &g.k_imag, &r.k_imag)] {
+                let e = rel(a, b);
+                assert!(e < 1e-10, "{name}: {part} differs by {e:e}");
+            }
+        }
+        (g, r) => panic!(
+            "{name}: damping declared on one road only ({:?} vs {:?})",
+            g.is_some(),
+            r.is_some()
+        ),
+    }
     let (gm, rm) = (generated.mass(), runtime.mass());
     assert!(
         rel(&gm, &rm) < 1e-10,
@@ -280,4 +295,71 @@ fn generated_paper_brake_squeals_at_6452_hz_with_6_nodal_diameters() {
         m.direction().expect("disc wave") > 0.5,
         "travels forward: {m}"
     );
+}
+
+#[test]
+fn damped_brake_matches_runtime() {
+    let m = specs::HeavyVehicleAirDiscDamped::default();
+    assert!(specs::HeavyVehicleAirDiscDamped::DAMPED);
+    let d = Model::damping_parts(&m).expect("declared damping");
+    // Every kind of damping is there: C is not diagonal (dashpots), K_imag is not zero.
+    assert!(d.c.norm() > 0.0 && d.k_imag.norm() > 0.0);
+    let n = d.c.nrows();
+    assert!((0..n).any(|i| (0..n).any(|j| i != j && d.c[(i, j)] != 0.0)));
+    cross_check(&mut specs::HeavyVehicleAirDiscDamped::default());
+    // Damping coefficients are runtime coefficients on both roads alike.
+    let mut m = specs::HeavyVehicleAirDiscDamped {
+        zeta_pad: 0.01,
+        damping_alpha: 0.0,
+        ..Default::default()
+    };
+    m.set_coefficient("linings[0].damping", 5.0e4)
+        .expect("known");
+    assert_eq!(m.outer_lining_damping, 5.0e4);
+    cross_check(&mut m);
+}
+
+#[test]
+fn undamped_brakes_have_no_damping_parts() {
+    assert!(!specs::HeavyVehicleAirDisc::DAMPED);
+    assert!(Model::damping_parts(&specs::HeavyVehicleAirDisc::default()).is_none());
+    let runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
+    assert!(runtime.damping_parts().is_none());
+}
+
+/// Both roads refuse the same values with the same typed error.
+#[test]
+fn set_coefficient_is_validated_alike_on_both_roads() {
+    let mut generated = specs::HeavyVehicleAirDisc::default();
+    let mut runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
+    for (name, value) in [
+        ("mu", -0.2),
+        ("mu", f64::NAN),
+        ("bodies.disc.ei", 0.0),
+        ("k_l", -1.0),
+        ("springs[6].stiffness[0]", f64::INFINITY),
+        ("bodies.housing.mass", 0.0),
+        ("muu", 0.3),
+        ("bodies.disc.e", 1.0),
+    ] {
+        let g = generated.set_coefficient(name, value).unwrap_err();
+        let r = runtime.set_coefficient(name, value).unwrap_err();
+        // NaN != NaN: compare the messages, which name the coefficient, value and rule.
+        assert_eq!(g.to_string(), r.to_string(), "{name} = {value}");
+        assert_eq!(
+            std::mem::discriminant(&g),
+            std::mem::discriminant(&r),
+            "{name}"
+        );
+        assert!(g.to_string().contains(name), "{g}");
+    }
+    // Nothing was changed by the refused values.
+    assert_eq!(generated, specs::HeavyVehicleAirDisc::default());
+    assert_eq!(generated.mu, 0.35);
+    generated
+        .set_coefficient("mu", 0.0)
+        .expect("zero friction is valid");
+    runtime
+        .set_coefficient("mu", 0.0)
+        .expect("zero friction is valid");
 }

@@ -1,6 +1,6 @@
 //! The built-in brake of the paper: the heavy-vehicle air disc brake, in two parameter sets.
 //!
-//! Every value is MODEL.md section 6. Appendix B of the paper gives the disc, pad, lining and
+//! Every value is docs/model.md section 6. Appendix B of the paper gives the disc, pad, lining and
 //! spring data; it never lists the mounting foundation `k_m`, the friction-surface offset `t`,
 //! the piston and caliper data, so those are the values MODEL.md chose (fitted to Table 1 and
 //! eq. 15, or assumed for a heavy-vehicle brake). The `calibrated` set replaces Appendix B's
@@ -8,7 +8,7 @@
 
 use crate::spec::*;
 
-/// Which parameter set of MODEL.md section 6.
+/// Which parameter set of docs/model.md section 6.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ParameterSet {
     /// `EI1` fitted to Table 1, stiffer pistons (`k_p6 = 3e9`), `m4 = m5 = 1.0`: the default.
@@ -56,6 +56,8 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
             mass: 7.873.into(),
             offset: "t".into(),
             functions: 20,
+            damping_ratio: None,
+            loss_factor: None,
         })
     };
     let rigid = |mass: f64, pitch: bool| {
@@ -83,6 +85,7 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
         rotation: Rotation::Forward,
         lining_deformation: true,
         follower_force: true,
+        damping: None,
     };
     let springs = |a: &str, b: &str, at: Vec<f64>, stiffness: Vec<Value>| Spring {
         a: a.into(),
@@ -90,6 +93,7 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
         at,
         at_b: None,
         stiffness,
+        damping: None,
     };
     let profile: Vec<Value> = CONTACT_PROFILE.iter().map(|&k| k.into()).collect();
     let neg = |xs: &[f64]| xs.iter().map(|x| -x).collect::<Vec<_>>();
@@ -98,7 +102,8 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
             ParameterSet::Calibrated => "HeavyVehicleAirDisc".into(),
             ParameterSet::AppendixB => "HeavyVehicleAirDiscAppendixB".into(),
         },
-        doc: "Heavy-vehicle air disc brake of Flint & Hulten (2002), MODEL.md section 6.".into(),
+        doc: "Heavy-vehicle air disc brake of Flint & Hulten (2002), docs/model.md section 6."
+            .into(),
         params: vec![
             param("mu", 0.35),
             param("n0", 1.0e5),
@@ -116,6 +121,8 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
                     thickness: 0.045.into(),
                     foundation: 1.3653e9.into(),
                     functions: 20,
+                    damping_ratio: None,
+                    loss_factor: None,
                 }),
             ),
             body("outer", pad(Side::Plus)),
@@ -138,6 +145,7 @@ pub fn heavy_vehicle(set: ParameterSet) -> Spec {
             springs("piston_a", "housing", vec![-0.055], vec!["k_p6".into()]),
             springs("piston_b", "housing", vec![0.055], vec!["k_p6".into()]),
         ],
+        damping: None,
     }
 }
 

@@ -1,6 +1,6 @@
 //! The one trait every model implements, generated (`brake_model!`) or assembled at run time.
 
-use crate::check::Coefficient;
+use crate::coefficient::{Coefficient, CoefficientError};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
 
@@ -70,7 +70,7 @@ impl Layout {
         use crate::basis::Basis;
         Layout {
             bodies: c
-                .bodies
+                .bodies()
                 .iter()
                 .map(|b| BodyDofs {
                     name: b.name.clone(),
@@ -90,16 +90,6 @@ impl Layout {
     pub fn disc(&self) -> Option<&BodyDofs> {
         self.bodies.iter().find(|b| b.tag == BodyTag::Disc)
     }
-}
-
-/// An unknown coefficient name given to [`Model::set_coefficient`].
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown coefficient `{name}`; known: {known}")]
-pub struct UnknownCoefficient {
-    /// The name asked for.
-    pub name: String,
-    /// Comma-separated known names.
-    pub known: String,
 }
 
 /// A brake model: its dofs, matrices and runtime coefficients.
@@ -128,18 +118,12 @@ pub trait Model: Send + Sync {
     fn spec(&self) -> Option<Spec>;
     /// Every runtime coefficient (named parameters, then literal fields by path).
     fn coefficients(&self) -> Vec<Coefficient>;
-    /// Sets a runtime coefficient by name.
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), UnknownCoefficient>;
+    /// Sets a runtime coefficient by name once the value obeys the coefficient's rule (the rule
+    /// table of spec validation: finite; friction >= 0; stiffness, mass, length, EI > 0; ...).
+    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError>;
 }
 
-/// The error for a coefficient name that `known` does not contain.
-pub fn unknown_coefficient(name: &str, known: &[Coefficient]) -> UnknownCoefficient {
-    UnknownCoefficient {
-        name: name.to_string(),
-        known: known
-            .iter()
-            .map(|c| c.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", "),
-    }
+/// The error for a coefficient name that `known` does not contain (with a did-you-mean).
+pub fn unknown_coefficient(name: &str, known: &[Coefficient]) -> CoefficientError {
+    crate::coefficient::unknown(name, known.iter().map(|c| c.name.as_str()))
 }

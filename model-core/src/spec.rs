@@ -26,6 +26,21 @@ pub struct Spec {
     /// Point springs and spring arrays.
     #[serde(default)]
     pub springs: Vec<Spring>,
+    /// Global Rayleigh damping `C += alpha M + beta K0` (docs/model.md, damping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<Damping>,
+}
+
+/// Global Rayleigh damping: `C += alpha M + beta K0`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// Mass factor `alpha`, 1/s.
+    #[serde(default = "zero_value")]
+    pub alpha: Value,
+    /// Stiffness factor `beta`, s (times the zero-friction stiffness `K0`).
+    #[serde(default = "zero_value")]
+    pub beta: Value,
 }
 
 /// A named runtime coefficient with its default value.
@@ -101,6 +116,12 @@ pub struct Disc {
     pub foundation: Value,
     /// Number of test functions `N1` (even: a sin/cos pair per nodal-diameter count).
     pub functions: usize,
+    /// Modal damping ratio `zeta`: `c_ii = 2 zeta sqrt(k_ii m_ii)` on the disc's own blocks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<Value>,
+    /// Structural loss factor `eta`: the disc's own stiffness block times `i eta`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loss_factor: Option<Value>,
 }
 
 fn zero_value() -> Value {
@@ -137,6 +158,12 @@ pub struct Pad {
     pub offset: Value,
     /// Number of test functions `Np` (>= 2: translation, rotation, then free-free modes).
     pub functions: usize,
+    /// Modal damping ratio `zeta` on the pad's own blocks (its rigid functions stay undamped).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<Value>,
+    /// Structural loss factor `eta`: the pad's own stiffness block times `i eta`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loss_factor: Option<Value>,
 }
 
 /// A rigid body: translation, and pitch when `pitch` is given.
@@ -164,7 +191,7 @@ pub struct Pitch {
     pub inertia: Option<Value>,
 }
 
-/// How the lining's distributed friction moment enters the Galerkin equations (MODEL.md 3).
+/// How the lining's distributed friction moment enters the Galerkin equations (docs/model.md, section 3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MomentForm {
@@ -225,6 +252,9 @@ pub struct Lining {
     /// Include the follower forces (`K_FF`).
     #[serde(default = "yes")]
     pub follower_force: bool,
+    /// Normal dashpot per length `c_l`, N s/m/m (the normal-term blocks of `k_l` with `c_l`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<Value>,
 }
 
 fn yes() -> bool {
@@ -246,12 +276,28 @@ pub struct Spring {
     pub at_b: Option<Vec<f64>>,
     /// Stiffness of each spring, N/m: one value for all, or one per position.
     pub stiffness: Vec<Value>,
+    /// Dashpot beside each spring, N s/m: one value for all, or one per position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<Vec<Value>>,
 }
 
 /// The reserved body name for the fixed frame.
 pub const GROUND: &str = "ground";
 
 impl Spec {
+    /// Whether the spec declares any damping at all (even zero): then models carry
+    /// `DampingParts`, otherwise the undamped road runs.
+    pub fn declares_damping(&self) -> bool {
+        self.damping.is_some()
+            || self.linings.iter().any(|l| l.damping.is_some())
+            || self.springs.iter().any(|s| s.damping.is_some())
+            || self.bodies.iter().any(|b| match &b.kind {
+                BodyKind::Disc(d) => d.damping_ratio.is_some() || d.loss_factor.is_some(),
+                BodyKind::Pad(p) => p.damping_ratio.is_some() || p.loss_factor.is_some(),
+                BodyKind::Rigid(_) => false,
+            })
+    }
+
     /// Looks up a body by name.
     pub fn body(&self, name: &str) -> Option<&Body> {
         self.bodies.iter().find(|b| b.name == name)

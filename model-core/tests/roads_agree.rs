@@ -86,3 +86,91 @@ proptest! {
         prop_assert!(rel(&pq.kld, &pe.kld) < 1e-11, "K_LD {:e}", rel(&pq.kld, &pe.kld));
     }
 }
+
+/// Damping terms are the declared multiples of the model's own blocks (docs/model.md, damping),
+/// checked against the undamped matrices: Rayleigh `alpha M + beta K0`, a loss factor times the
+/// body's own stiffness, a modal ratio `2 zeta sqrt(k_jj m_jj)` on the body's own diagonal, and
+/// declared zero damping adds nothing.
+#[test]
+fn damping_terms_are_the_declared_multiples_of_the_blocks() {
+    use model_core::check::CheckOptions;
+    let plain = RuntimeModel::new(&brakes::calibrated()).unwrap();
+    let m = plain.mass();
+    let k = plain.stiffness_parts();
+    assert!(plain.damping_parts().is_none());
+
+    // Zero declared: same M and K bit for bit, C and K_imag exactly zero.
+    let mut s = brakes::calibrated();
+    s.damping = Some(Damping {
+        alpha: 0.0.into(),
+        beta: 0.0.into(),
+    });
+    let zero = RuntimeModel::new(&s).unwrap();
+    let d = zero.damping_parts().expect("declared");
+    assert_eq!(zero.mass(), m);
+    assert_eq!(zero.stiffness_parts(), k);
+    assert!(d.c.iter().all(|&x| x == 0.0) && d.k_imag.iter().all(|&x| x == 0.0));
+
+    // Rayleigh.
+    let (alpha, beta) = (3.0, 2.0e-6);
+    s.damping = Some(Damping {
+        alpha: alpha.into(),
+        beta: beta.into(),
+    });
+    let d = RuntimeModel::new(&s).unwrap().damping_parts().unwrap();
+    let expected = &m * alpha + &k.k0 * beta;
+    assert!(rel(&d.c, &expected) < 1e-14, "{:e}", rel(&d.c, &expected));
+
+    // Loss factor on the outer pad: its own stiffness block (bending only) times eta.
+    let mut s = brakes::calibrated();
+    let eta = 0.05;
+    let outer = s.bodies.iter().position(|b| b.name == "outer").unwrap();
+    if let BodyKind::Pad(p) = &mut s.bodies[outer].kind {
+        p.loss_factor = Some(eta.into());
+    }
+    let damped = RuntimeModel::new(&s).unwrap();
+    let layout = damped.layout();
+    let o = &layout.bodies[outer];
+    let ki = damped.damping_parts().unwrap().k_imag;
+    // The pad's own K0 block without lining and springs: the bare pad's K0.
+    let mut bare = brakes::calibrated();
+    bare.bodies.retain(|b| b.name == "outer");
+    bare.linings.clear();
+    bare.springs.clear();
+    let bare = RuntimeModel::with(
+        &bare,
+        CheckOptions {
+            require_held: false,
+        },
+        Method::Quadrature,
+    )
+    .unwrap();
+    let own = bare.stiffness_parts().k0;
+    let block = ki.view((o.offset, o.offset), (o.len, o.len)).clone_owned();
+    assert!(rel(&block, &(&own * eta)) < 1e-14);
+    assert_eq!(ki.norm(), block.norm(), "nothing outside the pad's block");
+
+    // Modal ratio on the bare disc: 2 zeta sqrt(k_jj m_jj) on the diagonal, nothing else.
+    let zeta = 0.01;
+    let mut disc = brakes::calibrated();
+    disc.bodies.truncate(1);
+    disc.linings.clear();
+    disc.springs.clear();
+    let undamped = RuntimeModel::new(&disc).unwrap();
+    if let BodyKind::Disc(d) = &mut disc.bodies[0].kind {
+        d.damping_ratio = Some(zeta.into());
+    }
+    let damped = RuntimeModel::new(&disc).unwrap();
+    let c = damped.damping_parts().unwrap().c;
+    let (mm, kk) = (undamped.mass(), undamped.stiffness());
+    for i in 0..c.nrows() {
+        for j in 0..c.ncols() {
+            let expected = if i == j {
+                2.0 * zeta * (kk[(i, i)] * mm[(i, i)]).sqrt()
+            } else {
+                0.0
+            };
+            assert!((c[(i, j)] - expected).abs() <= 1e-12 * expected.abs().max(1.0));
+        }
+    }
+}

@@ -22,7 +22,7 @@ fn deflection_shapes_reconstruct_the_mode_and_travel_forward() {
     assert_eq!(disc.x.len(), 261);
     assert_eq!(disc.w.len(), 16);
     // Phase 0 is Re q . phi: check one point against a direct sum.
-    let layout_disc = &brake.checked().bodies[0];
+    let layout_disc = &brake.checked().bodies()[0];
     let x = disc.x[37];
     let direct: f64 = (0..20)
         .map(|j| (m.vector[j] * layout_disc.basis.eval(j, 0, x)).re)

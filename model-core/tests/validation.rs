@@ -280,3 +280,146 @@ fn one_bad_length_is_one_problem() {
     assert_eq!(all.len(), 1, "{all:#?}");
     assert!(all[0].starts_with("bodies.outer.length:"));
 }
+
+/// `set_coefficient` applies the spec's own rules (one rule table) on the runtime road.
+#[test]
+fn set_coefficient_validates_with_the_spec_rules() {
+    use model_core::coefficient::Rule;
+    use model_core::{CoefficientError, Model, RuntimeModel};
+    let mut m = RuntimeModel::new(&brakes::calibrated()).unwrap();
+    // `mu` is used only as a friction coefficient: its rule is friction's.
+    match m.set_coefficient("mu", -0.2) {
+        Err(CoefficientError::Invalid { name, value, rule }) => {
+            assert_eq!((name.as_str(), value, rule), ("mu", -0.2, Rule::Friction));
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = m.set_coefficient("mu", -0.2).unwrap_err().to_string();
+    assert!(text.contains("mu") && text.contains("-0.2"), "{text}");
+    assert!(text.contains("`rotation`"), "{text}");
+    assert_eq!(m.set_coefficient("mu", 0.0), Ok(()));
+    // Zero bending stiffness is refused (it made sweeps run for minutes).
+    let e = m.set_coefficient("bodies.disc.ei", 0.0).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            CoefficientError::Invalid {
+                rule: Rule::Positive,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("must be > 0, got 0"), "{e}");
+    for bad in [f64::NAN, f64::INFINITY] {
+        let e = m.set_coefficient("k_l", bad).unwrap_err();
+        assert!(e.to_string().contains("must be finite"), "{e}");
+    }
+    // Literal fields by path; preload may be zero, stiffness may not.
+    assert_eq!(m.set_coefficient("n0", 0.0), Ok(()));
+    assert!(m.set_coefficient("springs[6].stiffness[0]", -1.0).is_err());
+    assert_eq!(m.set_coefficient("springs[6].stiffness[0]", 6.0e8), Ok(()));
+    // A refused value leaves the model as it was.
+    let before = m.coefficients();
+    assert!(m.set_coefficient("k_p6", -3.0).is_err());
+    assert_eq!(m.coefficients(), before);
+    match m.set_coefficient("muu", 0.3) {
+        Err(CoefficientError::Unknown {
+            name,
+            suggestion,
+            known,
+        }) => {
+            assert_eq!(name, "muu");
+            assert!(suggestion.contains("`mu`"), "{suggestion}");
+            assert!(known.contains("bodies.disc.ei"), "{known}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Every coefficient has a typed id whose text form parses back to it.
+#[test]
+fn coefficient_ids_render_and_parse_back() {
+    use model_core::{CoefficientId, Model, RuntimeModel};
+    let spec = brakes::calibrated();
+    let m = RuntimeModel::new(&spec).unwrap();
+    let coefs = m.coefficients();
+    assert!(coefs.len() > 40);
+    for c in &coefs {
+        assert_eq!(c.id.render(&spec), c.name);
+        assert_eq!(
+            CoefficientId::parse(&spec, &c.name),
+            Some(c.id),
+            "{}",
+            c.name
+        );
+    }
+    assert_eq!(CoefficientId::parse(&spec, "bodies.disc.eii"), None);
+    assert_eq!(
+        CoefficientId::parse(&spec, "springs[99].stiffness[0]"),
+        None
+    );
+    assert_eq!(CoefficientId::parse(&spec, "linings[0].friction]"), None);
+}
+
+/// Duplicate checks are hashed, not quadratic: a quarter of a million parameters (50 s before)
+/// check, and the one duplicate among them is found.
+#[test]
+fn many_parameters_are_checked_and_a_duplicate_found() {
+    let mut s = brakes::calibrated();
+    for i in 0..245_000 {
+        s.params.push(Param {
+            name: format!("p{i}"),
+            value: 1.0,
+        });
+    }
+    assert!(check(&s).is_ok());
+    s.params.push(Param {
+        name: "p7".into(),
+        value: 2.0,
+    });
+    let all = problems(&s);
+    assert_eq!(all.len(), 1, "{all:?}");
+    assert!(all[0].contains("duplicate parameter `p7`"), "{}", all[0]);
+}
+
+/// Damping in TOML: every field validated with its path, unknown fields named.
+#[test]
+fn damping_fields_are_validated() {
+    let base = toml::to_string(&brakes::calibrated()).unwrap();
+    let with = |extra: &str| -> Spec { toml::from_str(&format!("{base}\n{extra}")).unwrap() };
+    let s = with("[damping]\nalpha = -1.0\nbeta = nan");
+    assert_problem(&s, "damping.alpha", &["must be >= 0", "-1"]);
+    assert_problem(&s, "damping.beta", &["must be finite", "NaN"]);
+    let err = toml::from_str::<Spec>(&format!("{base}\n[damping]\ngamma = 1.0\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("gamma"), "{err}");
+    let mut s = brakes::calibrated();
+    pad_mut(&mut s, "outer").damping_ratio = Some((-0.01).into());
+    disc_mut(&mut s).loss_factor = Some(f64::INFINITY.into());
+    s.linings[1].damping = Some((-5.0).into());
+    s.springs[0].damping = Some(vec![1.0.into(), 2.0.into()]);
+    s.springs[4].damping = Some(vec!["mu".into()]);
+    s.params[0].value = -0.1; // `mu`, now also a damping: both rules named
+    let all = problems(&s);
+    for path in [
+        "bodies.outer.damping_ratio",
+        "bodies.disc.loss_factor",
+        "linings[1].damping",
+        "springs[0].damping",
+        "springs[4].damping[0]",
+    ] {
+        assert!(all.iter().any(|p| p.starts_with(path)), "{path}: {all:#?}");
+    }
+    // Declared zero damping is valid and declares damping.
+    let mut s = brakes::calibrated();
+    assert!(!s.declares_damping());
+    s.damping = Some(Damping {
+        alpha: 0.0.into(),
+        beta: 0.0.into(),
+    });
+    assert!(check(&s).is_ok() && s.declares_damping());
+    let back: Spec = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
+    assert_eq!(back, s);
+}

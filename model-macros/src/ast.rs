@@ -31,8 +31,18 @@ pub enum Item {
     Body(BodyDecl),
     /// `lining DISC ~ PAD { field: value, ... }`.
     Lining(LiningDecl),
-    /// `spring A [at X] -- B [at Y] stiffness K;`.
+    /// `spring A [at X] -- B [at Y] stiffness K [damping C];`.
     Spring(SpringDecl),
+    /// `damping { alpha: A, beta: B }`: global Rayleigh damping.
+    Damping(DampingDecl),
+}
+
+/// `damping { alpha: ..., beta: ... }`.
+pub struct DampingDecl {
+    /// The `damping` keyword.
+    pub keyword: Ident,
+    /// Fields.
+    pub fields: Vec<Field>,
 }
 
 /// `name = number` in `params`.
@@ -124,6 +134,8 @@ pub struct SpringDecl {
     pub at_b: Option<Val>,
     /// Stiffness: a value or a list.
     pub stiffness: Val,
+    /// Dashpot beside each spring: a value or a list, when given.
+    pub damping: Option<Val>,
 }
 
 impl Parse for ModelDecl {
@@ -147,8 +159,8 @@ impl Parse for ModelDecl {
 }
 
 /// The statement keywords, for did-you-mean.
-const STATEMENTS: [&str; 7] = [
-    "params", "disc", "pad", "rigid", "lining", "spring", "springs",
+const STATEMENTS: [&str; 8] = [
+    "params", "disc", "pad", "rigid", "lining", "spring", "springs", "damping",
 ];
 
 impl Parse for Item {
@@ -215,6 +227,18 @@ impl Parse for Item {
                     ));
                 }
                 let stiffness = parse_val(input)?;
+                let damping = if input.peek(Ident) {
+                    let kw3 = input.call(Ident::parse_any)?;
+                    if kw3 != "damping" {
+                        return Err(syn::Error::new(
+                            kw3.span(),
+                            format!("expected `damping` or `;`, got `{kw3}`"),
+                        ));
+                    }
+                    Some(parse_val(input)?)
+                } else {
+                    None
+                };
                 input.parse::<Token![;]>()?;
                 return Ok(Item::Spring(SpringDecl {
                     keyword: kw,
@@ -223,14 +247,22 @@ impl Parse for Item {
                     b,
                     at_b,
                     stiffness,
+                    damping,
                 }));
+            }
+            "damping" => {
+                let fields = parse_fields(input)?;
+                Item::Damping(DampingDecl {
+                    keyword: kw,
+                    fields,
+                })
             }
             other => {
                 return Err(syn::Error::new(
                     kw.span(),
                     format!(
-                        "expected a statement (`params`, `disc`, `pad`, `rigid`, `lining` or `spring`), got `{other}`{}",
-                        model_core::check::did_you_mean(other, &STATEMENTS)
+                        "expected a statement (`params`, `disc`, `pad`, `rigid`, `lining`, `spring` or `damping`), got `{other}`{}",
+                        model_core::__private::did_you_mean(other, &STATEMENTS)
                     ),
                 ))
             }

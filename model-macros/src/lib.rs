@@ -1,11 +1,15 @@
 #![doc = include_str!("../GRAMMAR.md")]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod ast;
 mod diagnose;
 mod emit;
-mod integrate;
+mod errors;
+mod fields;
 mod lower;
 
+use model_core::__private::{bake, Method, Plan};
 use proc_macro2::TokenStream;
 
 /// Declares a brake model; see the crate docs for the grammar.
@@ -14,8 +18,9 @@ pub fn brake_model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()
 }
 
-/// The whole pipeline on `proc_macro2` tokens: parse, lower, check, integrate, emit. Every
-/// problem becomes a `compile_error!` on its token; all of a model's problems come out together.
+/// The whole pipeline on `proc_macro2` tokens: parse, lower, check, name the fields, integrate,
+/// emit. Every problem becomes a `compile_error!` on its token; all of a model's problems come
+/// out together.
 fn expand(input: TokenStream) -> TokenStream {
     match try_expand(input) {
         Ok(t) => t,
@@ -25,23 +30,25 @@ fn expand(input: TokenStream) -> TokenStream {
 
 fn try_expand(input: TokenStream) -> syn::Result<TokenStream> {
     let decl: ast::ModelDecl = syn::parse2(input)?;
-    let mut errors = diagnose::Errors::default();
+    let mut errors = errors::Errors::default();
     let lowered = lower::lower(&decl, &mut errors);
+    // A stage that returns nothing has said why; the fallback only guards that promise.
+    let failed = || syn::Error::new_spanned(&decl.name, "brake_model!: the model is invalid");
     if !lowered.complete {
-        errors.into_result()?;
-        unreachable!("an incomplete model always has an error");
+        return Err(errors.into_error(failed()));
     }
     let checked = diagnose::check(&lowered, &mut errors);
-    let Some(checked) = checked else {
-        errors.into_result()?;
-        unreachable!("a failed check always has an error");
+    let fields = checked
+        .as_ref()
+        .and_then(|c| fields::name_fields(c, &lowered, &mut errors));
+    let (Some(checked), Some(fields)) = (checked, fields) else {
+        return Err(errors.into_error(failed()));
     };
     errors.into_result()?;
-    let baked = integrate::bake(&checked);
-    let mut errors = diagnose::Errors::default();
-    let out = emit::emit(&lowered, &checked, &baked, &mut errors);
-    errors.into_result()?;
-    Ok(out)
+    // Exact integrals on the shared plan: the same engine data the runtime road builds by
+    // quadrature.
+    let baked = bake(&checked, &Plan::new(&checked), Method::Exact);
+    Ok(emit::emit(&lowered, &checked, &fields, &baked))
 }
 
 #[cfg(test)]

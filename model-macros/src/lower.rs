@@ -4,32 +4,30 @@
 //! Grammar-level mistakes (unknown, duplicate or missing fields, a value of the wrong kind) are
 //! reported here; everything about the physics is left to model-core's validation.
 
-use crate::ast::{BodyDecl, Field, Item, LiningDecl, ModelDecl, Num, SpringDecl, Val};
-use crate::diagnose::Errors;
-use model_core::check::did_you_mean;
+use crate::ast::{BodyDecl, DampingDecl, Field, Item, LiningDecl, ModelDecl, Num, SpringDecl, Val};
+use crate::errors::Errors;
+use model_core::__private::did_you_mean;
 use model_core::spec::*;
 use proc_macro2::TokenStream;
 use quote::ToTokens;
+use std::collections::HashMap;
 
-/// Field path -> tokens, in insertion order (deterministic).
+/// Field path -> tokens (the first tokens recorded for a path win).
 pub struct Spans {
-    map: Vec<(String, TokenStream)>,
+    map: HashMap<String, TokenStream>,
     fallback: TokenStream,
 }
 
 impl Spans {
     fn insert(&mut self, path: impl Into<String>, tokens: TokenStream) {
-        let path = path.into();
-        if !self.map.iter().any(|(p, _)| *p == path) {
-            self.map.push((path, tokens));
-        }
+        self.map.entry(path.into()).or_insert(tokens);
     }
 
     /// The tokens of `path`, or of its closest recorded ancestor (`a.b[2]` -> `a.b` -> `a`).
     pub fn locate(&self, path: &str) -> &TokenStream {
         let mut p = path;
         loop {
-            if let Some((_, t)) = self.map.iter().find(|(q, _)| q == p) {
+            if let Some(t) = self.map.get(p) {
                 return t;
             }
             match p.rfind(['.', '[']) {
@@ -76,7 +74,7 @@ pub fn lower(decl: &ModelDecl, errors: &mut Errors) -> Lowered {
         .to_string();
     let mut cx = Cx {
         spans: Spans {
-            map: Vec::new(),
+            map: HashMap::new(),
             fallback: decl.name.to_token_stream(),
         },
         errors,
@@ -90,6 +88,7 @@ pub fn lower(decl: &ModelDecl, errors: &mut Errors) -> Lowered {
         bodies: Vec::new(),
         linings: Vec::new(),
         springs: Vec::new(),
+        damping: None,
     };
     for item in &decl.items {
         match item {
@@ -117,6 +116,16 @@ pub fn lower(decl: &ModelDecl, errors: &mut Errors) -> Lowered {
             Item::Spring(s) => {
                 let spring = cx.spring(s, spec.springs.len());
                 spec.springs.push(spring);
+            }
+            Item::Damping(d) => {
+                if spec.damping.is_some() {
+                    cx.errors.push(syn::Error::new_spanned(
+                        &d.keyword,
+                        "`damping` given twice; give one `damping { alpha: ..., beta: ... }`",
+                    ));
+                } else {
+                    spec.damping = Some(cx.damping(d));
+                }
             }
         }
     }
@@ -238,6 +247,12 @@ impl<'f> Fields<'f> {
         }
     }
 
+    /// An optional runtime coefficient (damping): absent means not declared.
+    fn optional(&mut self, cx: &mut Cx, name: &str, hint: &str) -> Option<Value> {
+        self.take(cx, name)
+            .map(|v| value_of(self, cx, name, v, hint))
+    }
+
     fn count(&mut self, cx: &mut Cx, name: &str) -> usize {
         match self.take(cx, name) {
             Some(Val::Num(Num {
@@ -328,15 +343,17 @@ fn value_of(fs: &Fields, cx: &mut Cx, name: &str, v: &Val, hint: &str) -> Value 
     }
 }
 
-const DISC_FIELDS: [&str; 6] = [
+const DISC_FIELDS: [&str; 8] = [
     "length",
     "ei",
     "mass",
     "thickness",
     "foundation",
     "functions",
+    "damping_ratio",
+    "loss_factor",
 ];
-const PAD_FIELDS: [&str; 7] = [
+const PAD_FIELDS: [&str; 9] = [
     "side",
     "length",
     "centre",
@@ -344,9 +361,11 @@ const PAD_FIELDS: [&str; 7] = [
     "mass",
     "offset",
     "functions",
+    "damping_ratio",
+    "loss_factor",
 ];
 const RIGID_FIELDS: [&str; 4] = ["mass", "centre", "pitch", "inertia"];
-const LINING_FIELDS: [&str; 8] = [
+const LINING_FIELDS: [&str; 9] = [
     "stiffness",
     "friction",
     "preload",
@@ -355,7 +374,11 @@ const LINING_FIELDS: [&str; 8] = [
     "rotation",
     "lining_deformation",
     "follower_force",
+    "damping",
 ];
+const DAMPING_FIELDS: [&str; 2] = ["alpha", "beta"];
+const ZETA: &str = "modal damping ratio zeta";
+const ETA: &str = "structural loss factor eta";
 
 impl Cx<'_> {
     fn body(&mut self, b: &BodyDecl, index: usize) -> Body {
@@ -388,6 +411,8 @@ impl Cx<'_> {
                         "foundation stiffness, N/m/m",
                     ),
                     functions: f.count(self, "functions"),
+                    damping_ratio: f.optional(self, "damping_ratio", ZETA),
+                    loss_factor: f.optional(self, "loss_factor", ETA),
                 };
                 f.finish(self, &DISC_FIELDS);
                 BodyKind::Disc(d)
@@ -428,6 +453,8 @@ impl Cx<'_> {
                     mass: f.value(self, "mass", None, "mass per length, kg/m"),
                     offset: f.value(self, "offset", None, "friction-surface offset t, m"),
                     functions: f.count(self, "functions"),
+                    damping_ratio: f.optional(self, "damping_ratio", ZETA),
+                    loss_factor: f.optional(self, "loss_factor", ETA),
                 };
                 f.finish(self, &PAD_FIELDS);
                 BodyKind::Pad(p)
@@ -522,6 +549,7 @@ impl Cx<'_> {
         };
         let lining_deformation = f.boolean(self, "lining_deformation", true);
         let follower_force = f.boolean(self, "follower_force", true);
+        let damping = f.optional(self, "damping", "lining dashpot c_l, N s/m/m");
         f.finish(self, &LINING_FIELDS);
         Lining {
             disc: l.disc.to_string(),
@@ -534,7 +562,22 @@ impl Cx<'_> {
             rotation,
             lining_deformation,
             follower_force,
+            damping,
         }
+    }
+
+    fn damping(&mut self, d: &DampingDecl) -> Damping {
+        self.spans.insert("damping", d.keyword.to_token_stream());
+        let mut f = Fields::new(
+            "damping".to_string(),
+            d.keyword.to_token_stream(),
+            "damping".to_string(),
+            &d.fields,
+        );
+        let alpha = f.value(self, "alpha", Some(0.0), "Rayleigh mass factor alpha, 1/s");
+        let beta = f.value(self, "beta", Some(0.0), "Rayleigh stiffness factor beta, s");
+        f.finish(self, &DAMPING_FIELDS);
+        Damping { alpha, beta }
     }
 
     fn spring(&mut self, s: &SpringDecl, i: usize) -> Spring {
@@ -554,38 +597,58 @@ impl Cx<'_> {
             (Some(a), None) | (None, Some(a)) => {
                 (self.positions(a, &format!("springs[{i}].at")), None)
             }
-            (None, None) => unreachable!("the parser requires positions"),
-        };
-        let path = format!("springs[{i}].stiffness");
-        self.spans.insert(path.clone(), s.stiffness.tokens());
-        let items = match &s.stiffness {
-            Val::List(items, _) => items.clone(),
-            v => vec![v.clone()],
-        };
-        let mut stiffness = Vec::new();
-        for (j, v) in items.iter().enumerate() {
-            self.spans.insert(format!("{path}[{j}]"), v.tokens());
-            match v {
-                Val::Num(n) => stiffness.push(Value::Num(n.value)),
-                Val::Ident(p) => stiffness.push(Value::Param(p.to_string())),
-                v => {
-                    self.complete = false;
-                    self.errors.push(syn::Error::new_spanned(
-                        v.tokens(),
-                        format!(
-                            "{path}[{j}]: expected a stiffness, N/m (a number or a parameter name)"
-                        ),
-                    ));
-                }
+            (None, None) => {
+                // The parser requires positions; say so rather than assume it.
+                self.complete = false;
+                self.errors.push(syn::Error::new_spanned(
+                    &s.keyword,
+                    format!("springs[{i}]: expected `at x` or `at [x1, x2, ...]`"),
+                ));
+                (Vec::new(), None)
             }
-        }
+        };
+        let stiffness = self.values(
+            &s.stiffness,
+            &format!("springs[{i}].stiffness"),
+            "a stiffness, N/m",
+        );
+        let damping = s
+            .damping
+            .as_ref()
+            .map(|d| self.values(d, &format!("springs[{i}].damping"), "a dashpot, N s/m"));
         Spring {
             a: s.a.to_string(),
             b: s.b.to_string(),
             at,
             at_b,
             stiffness,
+            damping,
         }
+    }
+
+    /// One runtime value or a list of them (a spring array's stiffness or damping).
+    fn values(&mut self, v: &Val, path: &str, what: &str) -> Vec<Value> {
+        self.spans.insert(path, v.tokens());
+        let items = match v {
+            Val::List(items, _) => items.clone(),
+            v => vec![v.clone()],
+        };
+        let mut out = Vec::new();
+        for (j, v) in items.iter().enumerate() {
+            self.spans.insert(format!("{path}[{j}]"), v.tokens());
+            match v {
+                Val::Num(n) => out.push(Value::Num(n.value)),
+                Val::Ident(p) => out.push(Value::Param(p.to_string())),
+                v => {
+                    self.complete = false;
+                    self.errors.push(syn::Error::new_spanned(
+                        v.tokens(),
+                        format!("{path}[{j}]: expected {what} (a number or a parameter name)"),
+                    ));
+                }
+            }
+        }
+        out
     }
 
     fn positions(&mut self, v: &Val, path: &str) -> Vec<f64> {

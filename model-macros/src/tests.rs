@@ -33,7 +33,7 @@ fn expansion_size_of_the_paper_brake() {
         text.len(),
         text.matches("static __BM_D").count(),
         text.matches("static __BM_V").count(),
-        text.matches("__BmTerm { part").count()
+        text.matches("BakedTerm { part").count()
     );
     assert!(text.len() < 400_000, "{} bytes", text.len());
 }
@@ -105,4 +105,50 @@ fn a_parameter_colliding_with_a_generated_field_is_an_error() {
     let errors = errors_of(&src);
     assert_eq!(errors.len(), 1, "{errors:?}");
     assert!(errors[0].contains("`disc_ei`"));
+}
+
+/// The generated code has no summing loop of its own: every matrix comes from model-core's
+/// engine. The only `for` tokens are the two trait impls' `impl ... for`.
+#[test]
+fn the_expansion_has_no_loop_of_its_own() {
+    let text = expand(paper_brake()).to_string();
+    let fors = text.matches(" for ").count();
+    let impls = text.matches("Default for ").count() + text.matches("Model for ").count();
+    assert_eq!(fors, impls, "a loop in the expansion");
+    for word in [
+        " while ",
+        " loop ",
+        ". product",
+        ". sum",
+        ". fold",
+        "chunks_exact",
+    ] {
+        assert!(!text.contains(word), "`{word}` in the expansion");
+    }
+    assert!(text.contains("__BM_TABLES . add_part"));
+}
+
+#[test]
+fn damping_declarations_expand() {
+    let src = RIG
+        .replace("preload: 1.0e5 }", "preload: 1.0e5, damping: 1.0e3 }")
+        .replace(
+            "functions: 4 }\n    pad",
+            "functions: 4, damping_ratio: 0.001 }\n    pad",
+        )
+        + "damping { alpha: 1.0, beta: 1.0e-6 }";
+    assert!(errors_of(&src).is_empty(), "{:?}", errors_of(&src));
+    let text = expand(src.parse().expect("tokens")).to_string();
+    assert!(text.contains("DAMPED : bool = true"));
+    assert!(text.contains("pub damping_alpha : f64"));
+    assert!(text.contains("pub outer_lining_damping : f64"));
+    assert!(text.contains("pub disc_damping_ratio : f64"));
+}
+
+#[test]
+fn a_negative_damping_is_an_error_on_its_token() {
+    let src = RIG.to_string() + "damping { alpha: -1.0 }";
+    let errors = errors_of(&src);
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].starts_with("damping.alpha: must be >= 0, got -1"));
 }

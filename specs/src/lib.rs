@@ -1,4 +1,6 @@
 //! Declared brake variants of brake-squeal, one `brake_model!` invocation per file.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 //!
 //! Each type is generated at compile time (see the `model-macros` crate docs for the grammar):
 //! its matrices combine Galerkin integrals evaluated in closed form with runtime coefficients,
@@ -20,6 +22,7 @@
 pub use model_macros::brake_model;
 
 mod abutment_other_end;
+mod damped;
 mod heavy_vehicle_air_disc;
 mod heavy_vehicle_air_disc_appendix_b;
 mod offset_pads;
@@ -29,6 +32,7 @@ mod simple_beam;
 mod single_pad_rig;
 
 pub use abutment_other_end::AbutmentOtherEnd;
+pub use damped::HeavyVehicleAirDiscDamped;
 pub use heavy_vehicle_air_disc::HeavyVehicleAirDisc;
 pub use heavy_vehicle_air_disc_appendix_b::HeavyVehicleAirDiscAppendixB;
 pub use offset_pads::OffsetPads;

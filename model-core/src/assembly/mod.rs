@@ -1,11 +1,13 @@
-//! From a checked spec to matrices: the shared plan, table evaluation, and the runtime assembler.
+//! From a checked spec to matrices: the shared plan, table evaluation, the one summing engine,
+//! and the runtime assembler.
 
-pub mod plan;
+pub(crate) mod engine;
+pub(crate) mod plan;
 #[cfg(feature = "linalg")]
 pub mod runtime;
-pub mod tables;
+pub(crate) mod tables;
 
-pub use plan::{Integrand, Part, Plan, Term};
+pub use plan::Part;
 #[cfg(feature = "linalg")]
 pub use runtime::RuntimeModel;
 pub use tables::{Method, Table};

@@ -1,19 +1,23 @@
-//! The generic runtime assembler: a [`Model`] built from a [`Spec`] at run time by quadrature.
+//! The generic runtime assembler: a [`Model`] built from a [`Spec`] at run time by quadrature,
+//! summed by the shared engine ([`super::engine`]) that generated models call too.
 
+use super::engine::{rebuild_spec, Baked};
 use super::plan::{Part, Plan};
-use super::tables::{self, Method, Table};
-use crate::check::{self, for_each_value_mut, CheckOptions, CheckedSpec, Coefficient, Problems};
-use crate::model::{unknown_coefficient, Layout, Model, StiffnessParts, UnknownCoefficient};
-use crate::spec::{Spec, Value};
+use super::tables::{self, Method};
+use crate::check::{self, CheckOptions, CheckedSpec, Problems};
+use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId};
+use crate::model::{DampingParts, Layout, Model, StiffnessParts};
+use crate::spec::Spec;
 use nalgebra::DMatrix;
 
-/// A model assembled at run time: the plan, its tables (cached) and the coefficient values.
+/// A model assembled at run time: the checked spec, its baked tables and the coefficient values.
 #[derive(Clone, Debug)]
 pub struct RuntimeModel {
     checked: CheckedSpec,
     plan: Plan,
-    tables: Vec<Table>,
+    baked: Baked,
     values: Vec<f64>,
+    damped: bool,
 }
 
 impl RuntimeModel {
@@ -26,13 +30,15 @@ impl RuntimeModel {
     pub fn with(spec: &Spec, options: CheckOptions, method: Method) -> Result<Self, Problems> {
         let checked = check::check_with(spec, options)?;
         let plan = Plan::new(&checked);
-        let tables = tables::evaluate(&checked, &plan, method);
-        let values = checked.coefficients.iter().map(|c| c.value).collect();
+        let baked = tables::bake(&checked, &plan, method);
+        let values = checked.coefficients().iter().map(|c| c.value).collect();
+        let damped = spec.declares_damping();
         Ok(RuntimeModel {
             checked,
             plan,
-            tables,
+            baked,
             values,
+            damped,
         })
     }
 
@@ -41,26 +47,20 @@ impl RuntimeModel {
         &self.checked
     }
 
-    /// The assembly plan.
-    pub fn plan(&self) -> &Plan {
-        &self.plan
-    }
-
-    /// The evaluated tables, in plan order.
-    pub fn tables(&self) -> &[Table] {
-        &self.tables
-    }
-
     /// Re-evaluates every table by quadrature (what a from-scratch assembly costs).
     pub fn recompute_tables(&mut self) {
-        self.tables = tables::evaluate(&self.checked, &self.plan, Method::Quadrature);
+        self.baked = tables::bake(&self.checked, &self.plan, Method::Quadrature);
     }
 
-    /// Sums the terms of one part into a dense matrix.
+    /// Sums the terms of one part into a dense matrix (for `C`, the modal ratios too).
     pub fn assemble(&self, part: Part) -> DMatrix<f64> {
         let n = self.checked.ndof();
         let mut m = DMatrix::zeros(n, n);
-        self.add_part(part, &mut m);
+        let t = self.baked.tables();
+        t.add_part(part, &self.values, m.as_mut_slice(), n);
+        if part == Part::Damping {
+            t.add_modal(&self.values, m.as_mut_slice(), n);
+        }
         m
     }
 }
@@ -117,9 +117,7 @@ impl RuntimeModel {
                 None => true,
                 Some(old) => {
                     old.len() != self.values.len()
-                        || self.plan.terms.iter().any(|t| {
-                            t.part == part && t.slots.iter().any(|&s| old[s] != self.values[s])
-                        })
+                        || self.baked.tables().part_changed(part, old, &self.values)
                 }
             };
             if !stale {
@@ -135,37 +133,15 @@ impl RuntimeModel {
             } else {
                 m.fill(0.0);
             }
-            self.add_part(part, m);
+            self.baked
+                .tables()
+                .add_part(part, &self.values, m.as_mut_slice(), n);
             match &mut r.summed[k] {
                 Some(old) if old.len() == self.values.len() => old.copy_from_slice(&self.values),
                 slot => *slot = Some(self.values.clone()),
             }
         }
         &r.parts
-    }
-
-    /// Adds the terms of one part into `m` (`n x n`, column-major), without bounds checks in the
-    /// inner loop (what [`Self::assemble`] and [`Self::reassemble`] both sum with).
-    fn add_part(&self, part: Part, m: &mut DMatrix<f64>) {
-        let n = m.nrows();
-        let out = m.as_mut_slice();
-        for term in self.plan.terms.iter().filter(|t| t.part == part) {
-            let coef = term.factor * term.slots.iter().map(|&s| self.values[s]).product::<f64>();
-            if coef == 0.0 {
-                continue;
-            }
-            let table = &self.tables[term.table];
-            let r0 = self.checked.bodies[term.row].offset;
-            let c0 = self.checked.bodies[term.col].offset;
-            assert!(r0 + table.rows <= n && c0 + table.cols <= n);
-            for (i, row) in table.values.chunks_exact(table.cols.max(1)).enumerate() {
-                // Column j of the block starts at out[(c0 + j) * n + r0 + i].
-                let base = &mut out[c0 * n + r0 + i..];
-                for (j, x) in row.iter().enumerate() {
-                    base[j * n] += coef * x;
-                }
-            }
-        }
     }
 }
 
@@ -194,13 +170,25 @@ impl Model for RuntimeModel {
         }
     }
 
+    fn damping_parts(&self) -> Option<DampingParts> {
+        self.damped.then(|| DampingParts {
+            c: self.assemble(Part::Damping),
+            k_imag: self.assemble(Part::KImag),
+        })
+    }
+
     fn spec(&self) -> Option<Spec> {
-        Some(spec_with_values(&self.checked, &self.values))
+        let ids: Vec<CoefficientId> = self.checked.coefficients().iter().map(|c| c.id).collect();
+        Some(rebuild_spec(
+            self.checked.spec().clone(),
+            &ids,
+            &self.values,
+        ))
     }
 
     fn coefficients(&self) -> Vec<Coefficient> {
         self.checked
-            .coefficients
+            .coefficients()
             .iter()
             .zip(&self.values)
             .map(|(c, &v)| Coefficient {
@@ -210,38 +198,17 @@ impl Model for RuntimeModel {
             .collect()
     }
 
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), UnknownCoefficient> {
-        match self.checked.coefficient_index(name) {
-            Some(i) => {
-                self.values[i] = value;
-                Ok(())
-            }
-            None => Err(unknown_coefficient(name, &self.checked.coefficients)),
-        }
+    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
+        let known = self.checked.coefficients();
+        let i = find_checked(
+            known.iter().map(|c| c.name.as_str()),
+            |i| known[i].rule,
+            name,
+            value,
+        )?;
+        self.values[i] = value;
+        Ok(())
     }
-}
-
-/// The checked spec with every coefficient set to `values` (parameters by name, literals by path).
-pub fn spec_with_values(c: &CheckedSpec, values: &[f64]) -> Spec {
-    let mut spec = c.spec.clone();
-    for (coef, &v) in c.coefficients.iter().zip(values) {
-        if coef.is_param {
-            spec.set_param(&coef.name, v);
-        }
-    }
-    let literal = |path: &str| {
-        c.coefficients
-            .iter()
-            .zip(values)
-            .find(|(k, _)| !k.is_param && k.name == path)
-            .map(|(_, v)| *v)
-    };
-    for_each_value_mut(&mut spec, |path, v| {
-        if let (Value::Num(x), Some(new)) = (&mut *v, literal(path)) {
-            *x = new;
-        }
-    });
-    spec
 }
 
 #[cfg(test)]

@@ -1,9 +1,11 @@
 //! Evaluating a plan's tables: exactly (closed forms) or by Gauss-Legendre quadrature.
 
+use super::engine::{Baked, BakedModal, BakedTerm, Block};
 use super::plan::{Integrand, Plan, TableKey};
 use crate::basis::Basis;
 use crate::check::CheckedSpec;
 use crate::integrals::{exact, gauss};
+use std::collections::HashMap;
 
 /// How to evaluate `Integrand::Product` tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,18 +27,10 @@ pub struct Table {
     pub values: Vec<f64>,
 }
 
-/// Evaluates every table of a plan.
-pub fn evaluate(c: &CheckedSpec, plan: &Plan, method: Method) -> Vec<Table> {
-    plan.tables
-        .iter()
-        .map(|key| evaluate_one(c, key, method))
-        .collect()
-}
-
 /// Evaluates one table.
 pub fn evaluate_one(c: &CheckedSpec, key: &TableKey, method: Method) -> Table {
-    let rb = &c.bodies[key.row].basis;
-    let cb = &c.bodies[key.col].basis;
+    let rb = &c.bodies()[key.row].basis;
+    let cb = &c.bodies()[key.col].basis;
     let (rows, cols) = (rb.len(), cb.len());
     let mut values = vec![0.0; rows * cols];
     match key.integrand {
@@ -88,4 +82,72 @@ pub fn evaluate_one(c: &CheckedSpec, key: &TableKey, method: Method) -> Table {
 
 fn max_rate(b: &Basis) -> f64 {
     (0..b.len()).map(|j| b.wavenumber(j)).fold(0.0, f64::max)
+}
+
+/// The engine data of a plan: dense tables evaluated with `method`, spring points as vectors of
+/// test-function values (deduplicated per body and position), terms with block offsets.
+pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
+    let mut baked = Baked::default();
+    let mut dense_of: Vec<Option<usize>> = vec![None; plan.tables.len()];
+    let mut vector_of: HashMap<(usize, u64), usize> = HashMap::new();
+    let bodies = c.bodies();
+    for t in &plan.terms {
+        let key = &plan.tables[t.table];
+        let mut vector = |body: usize, x: f64| -> usize {
+            *vector_of.entry((body, x.to_bits())).or_insert_with(|| {
+                let basis = &bodies[body].basis;
+                baked
+                    .vectors
+                    .push((0..basis.len()).map(|j| basis.eval(j, 0, x)).collect());
+                baked.vectors.len() - 1
+            })
+        };
+        let block = match key.integrand {
+            Integrand::Product { .. } => {
+                let table = match dense_of[t.table] {
+                    Some(i) => i,
+                    None => {
+                        baked.dense.push(evaluate_one(c, key, method).values);
+                        dense_of[t.table] = Some(baked.dense.len() - 1);
+                        baked.dense.len() - 1
+                    }
+                };
+                Block::Dense {
+                    table,
+                    cols: bodies[t.col].basis.len(),
+                }
+            }
+            Integrand::Point { x_row, x_col } => Block::Outer {
+                row: vector(key.row, x_row),
+                col: vector(key.col, x_col),
+            },
+            Integrand::Entry { i, j } => Block::Entry { i, j },
+        };
+        baked.terms.push(BakedTerm {
+            part: t.part,
+            r0: bodies[t.row].offset,
+            c0: bodies[t.col].offset,
+            factor: t.factor,
+            slot_start: baked.slots.len(),
+            slot_len: t.slots.len(),
+            block,
+        });
+        baked.slots.extend_from_slice(&t.slots);
+    }
+    for m in &plan.modal {
+        let mass_start = baked.modal_terms.len();
+        baked.modal_terms.extend_from_slice(&m.mass_terms);
+        let stiffness_start = baked.modal_terms.len();
+        baked.modal_terms.extend_from_slice(&m.stiffness_terms);
+        baked.modal.push(BakedModal {
+            zeta: m.zeta,
+            offset: bodies[m.body].offset,
+            len: bodies[m.body].basis.len(),
+            mass_start,
+            mass_len: m.mass_terms.len(),
+            stiffness_start,
+            stiffness_len: m.stiffness_terms.len(),
+        });
+    }
+    baked
 }

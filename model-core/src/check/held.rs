@@ -7,11 +7,18 @@
 //! ground outwards until nothing changes; what is left is reported.
 
 use super::Problem;
-use crate::spec::{BodyKind, Spec, GROUND};
+use crate::spec::{BodyKind, Spec};
+use std::collections::HashMap;
 
 pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
     let n = spec.bodies.len();
-    let index = |name: &str| spec.bodies.iter().position(|b| b.name == name);
+    let names: HashMap<&str, usize> = spec
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| (b.name.as_str(), i))
+        .collect();
+    let index = |name: &str| names.get(name).copied();
     let rigid_motions: Vec<usize> = spec
         .bodies
         .iter()
@@ -22,41 +29,49 @@ pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
         })
         .collect();
     let mut held: Vec<bool> = rigid_motions.iter().map(|&m| m == 0).collect();
-    let mut lined = vec![false; n];
     for l in &spec.linings {
         if let Some(p) = index(&l.pad) {
-            lined[p] = true;
+            held[p] = true;
         }
     }
-    loop {
+    // Each spring side: (body, other body or None for ground, positions on the body).
+    let mut sides: Vec<(usize, Option<usize>, &[f64])> = Vec::new();
+    for s in &spec.springs {
+        let positions_b = s.at_b.as_deref().unwrap_or(&s.at);
+        let (a, b) = (index(&s.a), index(&s.b));
+        if let Some(a) = a {
+            sides.push((a, b, &s.at));
+        }
+        if let Some(b) = b {
+            sides.push((b, a, positions_b));
+        }
+    }
+    // Holding spreads by at least one body per round, so at most `n` rounds of one pass over
+    // the springs each: O(n * springs), with n bounded by `MAX_DOFS`.
+    let mut points: Vec<Vec<f64>> = vec![Vec::new(); n];
+    for _round in 0..=n {
+        for p in &mut points {
+            p.clear();
+        }
+        for &(me, other, xs) in &sides {
+            if !held[me] && other.is_none_or(|o| held[o]) {
+                points[me].extend_from_slice(xs);
+            }
+        }
         let mut changed = false;
         for i in 0..n {
             if held[i] {
                 continue;
             }
-            let mut points: Vec<f64> = Vec::new();
-            for s in &spec.springs {
-                let positions_b = s.at_b.as_ref().unwrap_or(&s.at);
-                let sides = [(&s.a, &s.b, &s.at), (&s.b, &s.a, positions_b)];
-                for (me, other, xs) in sides {
-                    if index(me) != Some(i) {
-                        continue;
-                    }
-                    let other_held = other == GROUND || index(other).is_some_and(|o| held[o]);
-                    if other_held {
-                        points.extend(xs.iter().copied());
-                    }
-                }
-            }
-            points.sort_by(f64::total_cmp);
-            points.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-            let translating_only = rigid_motions[i] == 1;
-            let enough = if translating_only {
-                !points.is_empty()
+            let p = &mut points[i];
+            p.sort_by(f64::total_cmp);
+            p.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+            let enough = if rigid_motions[i] == 1 {
+                !p.is_empty()
             } else {
-                points.len() >= rigid_motions[i]
+                p.len() >= rigid_motions[i]
             };
-            if lined[i] || enough {
+            if enough {
                 held[i] = true;
                 changed = true;
             }

@@ -6,12 +6,15 @@
 //! token it came from, so a wrong brake does not compile.
 
 mod held;
-mod rules;
+pub(crate) mod rules;
 
-pub use rules::{did_you_mean, edit_distance};
+pub use crate::coefficient::{for_each_value_mut, value_fields, Coefficient};
+pub(crate) use rules::did_you_mean;
 
 use crate::basis::{Basis, CyclicBasis, FreeFreeBasis, RigidBasis};
+use crate::coefficient::{CoefficientId, Field, Owner, Rule};
 use crate::spec::{BodyKind, Spec, Value};
+use std::collections::HashMap;
 use std::fmt;
 
 /// At most this many test functions on one body.
@@ -62,17 +65,6 @@ impl Default for CheckOptions {
     }
 }
 
-/// A runtime coefficient: a named parameter or a literal value at a field path.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Coefficient {
-    /// Parameter name, or the field path of a literal.
-    pub name: String,
-    /// Value.
-    pub value: f64,
-    /// Whether it is a named parameter (rather than a literal field).
-    pub is_param: bool,
-}
-
 /// A body with its basis and its place among the degrees of freedom.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedBody {
@@ -85,17 +77,34 @@ pub struct CheckedBody {
 }
 
 /// A spec that passed validation, with bases, dof layout and runtime coefficients resolved.
+/// Only [`check`] and [`check_with`] make one, so holding one proves the spec is valid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedSpec {
-    /// The spec as given.
-    pub spec: Spec,
-    /// Bodies in spec order.
-    pub bodies: Vec<CheckedBody>,
-    /// Runtime coefficients: parameters first, then literal fields in spec order.
-    pub coefficients: Vec<Coefficient>,
+    spec: Spec,
+    bodies: Vec<CheckedBody>,
+    coefficients: Vec<Coefficient>,
+    /// The coefficient each field resolves to (its literal, or the parameter it names).
+    slots: HashMap<(Owner, Field), usize>,
+    /// Body index by name.
+    body_names: HashMap<String, usize>,
 }
 
 impl CheckedSpec {
+    /// The spec as given.
+    pub fn spec(&self) -> &Spec {
+        &self.spec
+    }
+
+    /// Bodies in spec order, with bases and dof offsets.
+    pub fn bodies(&self) -> &[CheckedBody] {
+        &self.bodies
+    }
+
+    /// Runtime coefficients: parameters first, then literal fields in spec order.
+    pub fn coefficients(&self) -> &[Coefficient] {
+        &self.coefficients
+    }
+
     /// Total degrees of freedom.
     pub fn ndof(&self) -> usize {
         self.bodies.iter().map(|b| b.basis.len()).sum()
@@ -103,7 +112,7 @@ impl CheckedSpec {
 
     /// Index of a body by name.
     pub fn body_index(&self, name: &str) -> Option<usize> {
-        self.bodies.iter().position(|b| b.name == name)
+        self.body_names.get(name).copied()
     }
 
     /// The disc body, if the model has one.
@@ -123,16 +132,10 @@ impl CheckedSpec {
             .collect()
     }
 
-    /// Index of the coefficient a value stands for (parameter name or literal path).
-    pub fn slot(&self, value: &Value, path: &str) -> usize {
-        let key = match value {
-            Value::Num(_) => path,
-            Value::Param(name) => name.as_str(),
-        };
-        self.coefficients
-            .iter()
-            .position(|c| c.name == key)
-            .expect("checked specs resolve every value")
+    /// Index into [`Self::coefficients`] of the coefficient `owner`'s `field` stands for (its
+    /// literal or the parameter it names); `None` when the spec has no such field.
+    pub fn slot(&self, owner: Owner, field: Field) -> Option<usize> {
+        self.slots.get(&(owner, field)).copied()
     }
 
     /// Index of a coefficient by name.
@@ -183,77 +186,65 @@ pub fn check_with(spec: &Spec, options: CheckOptions) -> Result<CheckedSpec, Pro
             body
         })
         .collect();
+    let (coefficients, slots) = coefficients(spec);
+    let body_names = spec
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| (b.name.clone(), i))
+        .collect();
     Ok(CheckedSpec {
         spec: spec.clone(),
         bodies,
-        coefficients: coefficients(spec),
+        coefficients,
+        slots,
+        body_names,
     })
 }
 
-/// Every coefficient-valued field with its path, in spec order.
-pub fn value_fields(spec: &Spec) -> Vec<(String, Value)> {
-    let mut out = Vec::new();
-    let mut copy = spec.clone();
-    for_each_value_mut(&mut copy, |path, v| out.push((path.to_string(), v.clone())));
-    out
-}
-
-/// Calls `f` on every coefficient-valued field with its path in spec order.
-pub fn for_each_value_mut(spec: &mut Spec, mut f: impl FnMut(&str, &mut Value)) {
-    for b in &mut spec.bodies {
-        let p = |x: &str| format!("bodies.{}.{x}", b.name);
-        match &mut b.kind {
-            BodyKind::Disc(d) => {
-                f(&p("ei"), &mut d.ei);
-                f(&p("mass"), &mut d.mass);
-                f(&p("thickness"), &mut d.thickness);
-                f(&p("foundation"), &mut d.foundation);
+/// The runtime coefficients of a valid spec (parameters, then literals in spec order) and the
+/// coefficient every field resolves to. A parameter's rule is the strictest of its uses.
+fn coefficients(spec: &Spec) -> (Vec<Coefficient>, HashMap<(Owner, Field), usize>) {
+    let mut out: Vec<Coefficient> = spec
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Coefficient {
+            id: CoefficientId::Param(i),
+            name: p.name.clone(),
+            value: p.value,
+            rule: Rule::Finite,
+        })
+        .collect();
+    let params: HashMap<&str, usize> = spec
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.as_str(), i))
+        .collect();
+    let mut slots = HashMap::new();
+    for (owner, field, v) in value_fields(spec) {
+        match v {
+            Value::Num(x) => {
+                let id = CoefficientId::Field { owner, field };
+                slots.insert((owner, field), out.len());
+                out.push(Coefficient {
+                    id,
+                    name: id.render(spec),
+                    value: x,
+                    rule: field.rule(),
+                });
             }
-            BodyKind::Pad(pad) => {
-                f(&p("ei"), &mut pad.ei);
-                f(&p("mass"), &mut pad.mass);
-                f(&p("offset"), &mut pad.offset);
-            }
-            BodyKind::Rigid(r) => {
-                f(&p("mass"), &mut r.mass);
-                if let Some(j) = r.pitch.as_mut().and_then(|p| p.inertia.as_mut()) {
-                    f(&p("pitch.inertia"), j);
+            Value::Param(name) => {
+                // Validation has resolved every name.
+                if let Some(&i) = params.get(name.as_str()) {
+                    out[i].rule = out[i].rule.and(field.rule());
+                    slots.insert((owner, field), i);
                 }
             }
         }
     }
-    for (i, l) in spec.linings.iter_mut().enumerate() {
-        f(&format!("linings[{i}].stiffness"), &mut l.stiffness);
-        f(&format!("linings[{i}].friction"), &mut l.friction);
-        f(&format!("linings[{i}].preload"), &mut l.preload);
-    }
-    for (i, s) in spec.springs.iter_mut().enumerate() {
-        for (j, k) in s.stiffness.iter_mut().enumerate() {
-            f(&format!("springs[{i}].stiffness[{j}]"), k);
-        }
-    }
-}
-
-fn coefficients(spec: &Spec) -> Vec<Coefficient> {
-    let mut out: Vec<Coefficient> = spec
-        .params
-        .iter()
-        .map(|p| Coefficient {
-            name: p.name.clone(),
-            value: p.value,
-            is_param: true,
-        })
-        .collect();
-    for (path, v) in value_fields(spec) {
-        if let Value::Num(x) = v {
-            out.push(Coefficient {
-                name: path,
-                value: x,
-                is_param: false,
-            });
-        }
-    }
-    out
+    (out, slots)
 }
 
 /// Resolves a value to a number (parameters by name); `None` for an unknown parameter.

@@ -1,7 +1,9 @@
 //! The field-by-field rules of a valid spec.
 
-use super::{resolve, Problem, MAX_DOFS, MAX_FUNCTIONS};
+use super::{Problem, MAX_DOFS, MAX_FUNCTIONS};
+use crate::coefficient::{CoefficientId, Field, Owner};
 use crate::spec::{BodyKind, Spec, Value, GROUND};
+use std::collections::HashMap;
 
 /// Slack on span checks, so that a spring at a pad's end (`x = l/2`) is inside.
 const SPAN_TOL: f64 = 1e-9;
@@ -29,30 +31,58 @@ impl Out<'_> {
         }
     }
 
-    /// A coefficient: a known parameter or a finite literal, `> 0` (or `>= 0` when `zero_ok`).
-    fn value(&mut self, spec: &Spec, path: &str, v: &Value, zero_ok: bool) {
-        let Some(x) = resolve(spec, v) else {
-            let Value::Param(name) = v else {
-                unreachable!()
-            };
-            let names: Vec<&str> = spec.params.iter().map(|p| p.name.as_str()).collect();
-            self.push(
-                path,
-                format!("unknown parameter `{name}`{}", did_you_mean(name, &names)),
-            );
-            return;
+    /// A coefficient field: a known parameter or a literal, obeying the field's rule (the
+    /// rule table `set_coefficient` applies too).
+    fn value(&mut self, cx: &Cx, owner: Owner, field: Field, v: &Value) {
+        let path = CoefficientId::Field { owner, field }.render(cx.spec);
+        let (x, via) = match v {
+            Value::Num(x) => (*x, String::new()),
+            Value::Param(name) => match cx.params.get(name.as_str()) {
+                Some(&i) => (cx.spec.params[i].value, format!(" (parameter `{name}`)")),
+                None => {
+                    let names: Vec<&str> = cx.spec.params.iter().map(|p| p.name.as_str()).collect();
+                    self.push(
+                        path,
+                        format!("unknown parameter `{name}`{}", did_you_mean(name, &names)),
+                    );
+                    return;
+                }
+            },
         };
-        let via = match v {
-            Value::Param(n) => format!(" (parameter `{n}`)"),
-            Value::Num(_) => String::new(),
-        };
-        if !x.is_finite() {
-            self.push(path, format!("must be finite, got {x}{via}"));
-        } else if zero_ok && x < 0.0 {
-            self.push(path, format!("must be >= 0, got {x}{via}"));
-        } else if !zero_ok && x <= 0.0 {
-            self.push(path, format!("must be > 0, got {x}{via}"));
+        if let Some(why) = field.rule().violation(x) {
+            self.push(path, format!("{why}{via}"));
         }
+    }
+}
+
+/// What the rules look things up in: the spec, and its parameters and bodies by name (so that
+/// checks over long lists stay O(n log n)).
+struct Cx<'s> {
+    spec: &'s Spec,
+    params: HashMap<&'s str, usize>,
+    bodies: HashMap<&'s str, usize>,
+}
+
+impl<'s> Cx<'s> {
+    fn new(spec: &'s Spec) -> Self {
+        // First occurrence wins, as in `Spec::body`; duplicates are reported separately.
+        let mut params = HashMap::new();
+        for (i, p) in spec.params.iter().enumerate() {
+            params.entry(p.name.as_str()).or_insert(i);
+        }
+        let mut bodies = HashMap::new();
+        for (i, b) in spec.bodies.iter().enumerate() {
+            bodies.entry(b.name.as_str()).or_insert(i);
+        }
+        Cx {
+            spec,
+            params,
+            bodies,
+        }
+    }
+
+    fn body(&self, name: &str) -> Option<&'s BodyKind> {
+        self.bodies.get(name).map(|&i| &self.spec.bodies[i].kind)
     }
 }
 
@@ -104,10 +134,12 @@ fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
 
 pub(super) fn check_all(spec: &Spec, problems: &mut Vec<Problem>) {
     let mut out = Out(problems);
-    check_params(spec, &mut out);
-    check_bodies(spec, &mut out);
-    check_linings(spec, &mut out);
-    check_springs(spec, &mut out);
+    let cx = Cx::new(spec);
+    check_params(&cx, &mut out);
+    check_bodies(&cx, &mut out);
+    check_linings(&cx, &mut out);
+    check_springs(&cx, &mut out);
+    check_damping(&cx, &mut out);
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -116,7 +148,8 @@ fn is_identifier(s: &str) -> bool {
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
 }
 
-fn check_params(spec: &Spec, out: &mut Out) {
+fn check_params(cx: &Cx, out: &mut Out) {
+    let spec = cx.spec;
     for (i, p) in spec.params.iter().enumerate() {
         let path = format!("params.{}", p.name);
         if !is_identifier(&p.name) {
@@ -125,7 +158,7 @@ fn check_params(spec: &Spec, out: &mut Out) {
                 format!("must be an identifier, got `{}`", p.name),
             );
         }
-        if spec.params[..i].iter().any(|q| q.name == p.name) {
+        if cx.params.get(p.name.as_str()) != Some(&i) {
             out.push(
                 format!("params[{i}].name"),
                 format!("duplicate parameter `{}`", p.name),
@@ -137,7 +170,8 @@ fn check_params(spec: &Spec, out: &mut Out) {
     }
 }
 
-fn check_bodies(spec: &Spec, out: &mut Out) {
+fn check_bodies(cx: &Cx, out: &mut Out) {
+    let spec = cx.spec;
     let mut discs = 0;
     let mut ndof = 0usize;
     for (i, b) in spec.bodies.iter().enumerate() {
@@ -152,13 +186,14 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
                 "`ground` is reserved for the fixed frame",
             );
         }
-        if spec.bodies[..i].iter().any(|c| c.name == b.name) {
+        if cx.bodies.get(b.name.as_str()) != Some(&i) {
             out.push(
                 format!("bodies[{i}].name"),
                 format!("duplicate body name `{}`", b.name),
             );
         }
         let p = |f: &str| format!("bodies.{}.{f}", b.name);
+        let o = Owner::Body(i);
         match &b.kind {
             BodyKind::Disc(d) => {
                 discs += 1;
@@ -169,10 +204,11 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
                     );
                 }
                 out.number(&p("length"), d.length, true);
-                out.value(spec, &p("ei"), &d.ei, false);
-                out.value(spec, &p("mass"), &d.mass, false);
-                out.value(spec, &p("thickness"), &d.thickness, false);
-                out.value(spec, &p("foundation"), &d.foundation, true);
+                out.value(cx, o, Field::Ei, &d.ei);
+                out.value(cx, o, Field::Mass, &d.mass);
+                out.value(cx, o, Field::Thickness, &d.thickness);
+                out.value(cx, o, Field::Foundation, &d.foundation);
+                body_damping(cx, out, o, &d.damping_ratio, &d.loss_factor);
                 if d.functions == 0 || d.functions % 2 == 1 {
                     out.push(
                         p("functions"),
@@ -185,9 +221,10 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
             BodyKind::Pad(pad) => {
                 out.number(&p("length"), pad.length, true);
                 out.number(&p("centre"), pad.centre, false);
-                out.value(spec, &p("ei"), &pad.ei, false);
-                out.value(spec, &p("mass"), &pad.mass, false);
-                out.value(spec, &p("offset"), &pad.offset, true);
+                out.value(cx, o, Field::Ei, &pad.ei);
+                out.value(cx, o, Field::Mass, &pad.mass);
+                out.value(cx, o, Field::Offset, &pad.offset);
+                body_damping(cx, out, o, &pad.damping_ratio, &pad.loss_factor);
                 if pad.functions < 2 {
                     out.push(
                         p("functions"),
@@ -201,13 +238,13 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
                 ndof = ndof.saturating_add(pad.functions);
             }
             BodyKind::Rigid(r) => {
-                out.value(spec, &p("mass"), &r.mass, false);
+                out.value(cx, o, Field::Mass, &r.mass);
                 out.number(&p("centre"), r.centre, false);
                 ndof = ndof.saturating_add(1 + usize::from(r.pitch.is_some()));
                 if let Some(pitch) = &r.pitch {
                     out.number(&p("pitch.length"), pitch.length, true);
                     if let Some(j) = &pitch.inertia {
-                        out.value(spec, &p("pitch.inertia"), j, false);
+                        out.value(cx, o, Field::PitchInertia, j);
                     }
                 }
             }
@@ -221,6 +258,16 @@ fn check_bodies(spec: &Spec, out: &mut Out) {
     }
 }
 
+/// A body's optional modal damping ratio and loss factor.
+fn body_damping(cx: &Cx, out: &mut Out, o: Owner, zeta: &Option<Value>, eta: &Option<Value>) {
+    if let Some(z) = zeta {
+        out.value(cx, o, Field::DampingRatio, z);
+    }
+    if let Some(e) = eta {
+        out.value(cx, o, Field::LossFactor, e);
+    }
+}
+
 fn functions_limit(out: &mut Out, path: &str, n: usize) {
     if n > MAX_FUNCTIONS {
         out.push(path, format!("must be <= {MAX_FUNCTIONS}, got {n}"));
@@ -228,9 +275,10 @@ fn functions_limit(out: &mut Out, path: &str, n: usize) {
 }
 
 /// The body a coupling names, or a problem naming the path and a close match.
-fn lookup<'s>(spec: &'s Spec, out: &mut Out, path: &str, name: &str) -> Option<&'s BodyKind> {
-    match spec.body(name) {
-        Some(b) => Some(&b.kind),
+fn lookup<'s>(cx: &Cx<'s>, out: &mut Out, path: &str, name: &str) -> Option<&'s BodyKind> {
+    let spec = cx.spec;
+    match cx.body(name) {
+        Some(kind) => Some(kind),
         None => {
             let mut names: Vec<&str> = spec.bodies.iter().map(|b| b.name.as_str()).collect();
             names.push(GROUND);
@@ -243,10 +291,11 @@ fn lookup<'s>(spec: &'s Spec, out: &mut Out, path: &str, name: &str) -> Option<&
     }
 }
 
-fn check_linings(spec: &Spec, out: &mut Out) {
+fn check_linings(cx: &Cx, out: &mut Out) {
+    let spec = cx.spec;
     for (i, l) in spec.linings.iter().enumerate() {
         let p = |f: &str| format!("linings[{i}].{f}");
-        let disc = match lookup(spec, out, &p("disc"), &l.disc) {
+        let disc = match lookup(cx, out, &p("disc"), &l.disc) {
             Some(BodyKind::Disc(d)) => Some(d),
             Some(_) => {
                 out.push(p("disc"), format!("`{}` is not a disc", l.disc));
@@ -277,7 +326,7 @@ fn check_linings(spec: &Spec, out: &mut Out) {
             if l.span.is_some() {
                 out.push(p("span"), format!("a lining to a pad covers the pad; drop the span or use `ground` instead of `{}`", l.pad));
             }
-            match lookup(spec, out, &p("pad"), &l.pad) {
+            match lookup(cx, out, &p("pad"), &l.pad) {
                 Some(kind @ BodyKind::Pad(_)) => span(kind),
                 Some(_) => {
                     out.push(p("pad"), format!("`{}` is not a pad", l.pad));
@@ -299,22 +348,18 @@ fn check_linings(spec: &Spec, out: &mut Out) {
                 }
             }
         }
-        out.value(spec, &p("stiffness"), &l.stiffness, false);
-        if let Some(mu) = resolve(spec, &l.friction) {
-            if mu.is_finite() && mu < 0.0 {
-                out.push(
-                    p("friction"),
-                    format!("friction coefficient must be >= 0, got {mu}"),
-                );
-                continue;
-            }
+        let o = Owner::Lining(i);
+        out.value(cx, o, Field::Stiffness, &l.stiffness);
+        out.value(cx, o, Field::Friction, &l.friction);
+        out.value(cx, o, Field::Preload, &l.preload);
+        if let Some(c) = &l.damping {
+            out.value(cx, o, Field::Damping, c);
         }
-        out.value(spec, &p("friction"), &l.friction, true);
-        out.value(spec, &p("preload"), &l.preload, true);
     }
 }
 
-fn check_springs(spec: &Spec, out: &mut Out) {
+fn check_springs(cx: &Cx, out: &mut Out) {
+    let spec = cx.spec;
     for (i, s) in spec.springs.iter().enumerate() {
         let p = |f: &str| format!("springs[{i}].{f}");
         if s.a == GROUND && s.b == GROUND {
@@ -330,7 +375,7 @@ fn check_springs(spec: &Spec, out: &mut Out) {
             if name == GROUND {
                 Some(None)
             } else {
-                lookup(spec, out, &p(f), name).map(Some)
+                lookup(cx, out, &p(f), name).map(Some)
             }
         };
         let ka = body(out, "a", &s.a);
@@ -357,7 +402,29 @@ fn check_springs(spec: &Spec, out: &mut Out) {
             );
         }
         for (j, k) in s.stiffness.iter().enumerate() {
-            out.value(spec, &format!("{}[{j}]", p("stiffness")), k, false);
+            let o = Owner::Spring {
+                spring: i,
+                position: j,
+            };
+            out.value(cx, o, Field::Stiffness, k);
+        }
+        if let Some(c) = &s.damping {
+            if c.len() != n && c.len() != 1 {
+                out.push(
+                    p("damping"),
+                    format!(
+                        "has {} values but `at` has {n} positions (give one value or one per position)",
+                        c.len()
+                    ),
+                );
+            }
+            for (j, v) in c.iter().enumerate() {
+                let o = Owner::Spring {
+                    spring: i,
+                    position: j,
+                };
+                out.value(cx, o, Field::Damping, v);
+            }
         }
         let positions_b = s.at_b.as_ref().unwrap_or(&s.at);
         for (field, xs, kind, name) in [("at", &s.at, ka, &s.a), ("at_b", positions_b, kb, &s.b)] {
@@ -382,5 +449,12 @@ fn check_springs(spec: &Spec, out: &mut Out) {
                 }
             }
         }
+    }
+}
+
+fn check_damping(cx: &Cx, out: &mut Out) {
+    if let Some(d) = &cx.spec.damping {
+        out.value(cx, Owner::Global, Field::Alpha, &d.alpha);
+        out.value(cx, Owner::Global, Field::Beta, &d.beta);
     }
 }

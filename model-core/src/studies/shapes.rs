@@ -94,7 +94,7 @@ pub fn deflection_shapes<M: Model>(
         .map(|k| 2.0 * PI * k as f64 / phases as f64)
         .collect();
     let bodies = checked
-        .bodies
+        .bodies()
         .iter()
         .map(|b| {
             let (lo, hi) = match &b.basis {

@@ -3,7 +3,7 @@
 
 use model_core::spec::*;
 
-/// The calibrated disc of MODEL.md 6 with `n` functions.
+/// The calibrated disc of docs/model.md section 6 with `n` functions.
 pub fn disc(n: usize) -> Body {
     Body {
         name: "disc".into(),
@@ -14,11 +14,13 @@ pub fn disc(n: usize) -> Body {
             thickness: 0.045.into(),
             foundation: 1.3653e9.into(),
             functions: n,
+            damping_ratio: None,
+            loss_factor: None,
         }),
     }
 }
 
-/// A pad of MODEL.md 6 with `n` functions.
+/// A pad of docs/model.md section 6 with `n` functions.
 pub fn pad(name: &str, n: usize) -> Body {
     Body {
         name: name.into(),
@@ -30,6 +32,8 @@ pub fn pad(name: &str, n: usize) -> Body {
             mass: 7.873.into(),
             offset: 0.0214711.into(),
             functions: n,
+            damping_ratio: None,
+            loss_factor: None,
         }),
     }
 }
@@ -47,6 +51,7 @@ pub fn ground_lining(span: [f64; 2], mu: f64, form: MomentForm) -> Lining {
         rotation: Rotation::Forward,
         lining_deformation: true,
         follower_force: true,
+        damping: None,
     }
 }
 
@@ -59,6 +64,7 @@ pub fn spec(bodies: Vec<Body>, linings: Vec<Lining>, springs: Vec<Spring>) -> Sp
         bodies,
         linings,
         springs,
+        damping: None,
     }
 }
 

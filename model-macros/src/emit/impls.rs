@@ -1,0 +1,167 @@
+//! The generated inherent API and `model_core::Model` impl: thin calls into
+//! `model_core::__private` over the baked `static`s (no loop of their own).
+
+use super::tables::private;
+use crate::fields::Fields;
+use model_core::check::CheckedSpec;
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+
+/// The impls (inside the `const _` block, beside the tables).
+pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
+    let bm = private();
+    let n = c.ndof();
+    let nc = c.coefficients().len();
+    let np = c.coefficients().iter().filter(|k| k.is_param()).count();
+    let na = quote!(#bm::nalgebra);
+    let mat = quote!(#na::SMatrix<f64, #n, #n>);
+    let coef_names = c.coefficients().iter().map(|k| k.name.as_str());
+    let reads: Vec<TokenStream> = fields
+        .access
+        .iter()
+        .map(|a| {
+            let f = &fields.fields[a.field].ident;
+            match a.index {
+                Some(i) => quote!(self.#f[#i]),
+                None => quote!(self.#f),
+            }
+        })
+        .collect();
+    let writes = reads
+        .iter()
+        .enumerate()
+        .map(|(i, r)| quote!(#i => #r = value,));
+    let labels = c.dof_labels();
+    let layout = c.bodies().iter().map(|b| {
+        let (bname, offset, len) = (&b.name, b.offset, b.basis.len());
+        let tag = match b.basis {
+            model_core::basis::Basis::Cyclic(_) => quote!(Disc),
+            model_core::basis::Basis::FreeFree(_) => quote!(Pad),
+            model_core::basis::Basis::Rigid(_) => quote!(Rigid),
+        };
+        quote!(::model_core::model::BodyDofs { name: ::std::string::String::from(#bname), tag: ::model_core::model::BodyTag::#tag, offset: #offset, len: #len })
+    });
+    let declared_spec = super::spec::tokens(c.spec());
+    let damped = c.spec().declares_damping();
+    quote! {
+        /// Sums one part through model-core's engine (the runtime assembler's loop).
+        fn __bm_sum(values: &[f64], part: #bm::Part) -> #mat {
+            let mut m = <#mat>::zeros();
+            __BM_TABLES.add_part(part, values, m.as_mut_slice(), #n);
+            if part == #bm::Part::Damping {
+                __BM_TABLES.add_modal(values, m.as_mut_slice(), #n);
+            }
+            m
+        }
+
+        fn __bm_dense(m: &#mat) -> #na::DMatrix<f64> {
+            #na::DMatrix::from_column_slice(#n, #n, m.as_slice())
+        }
+
+        impl #name {
+            /// Number of degrees of freedom.
+            pub const NDOF: usize = #n;
+            /// Label of every degree of freedom, `body: function`.
+            pub const DOF_LABELS: [&'static str; #n] = [#(#labels),*];
+            /// Runtime coefficient names, as the runtime road names them: parameters, then
+            /// literal fields by path.
+            pub const COEFFICIENT_NAMES: [&'static str; #nc] = [#(#coef_names),*];
+            /// How many of [`Self::COEFFICIENT_NAMES`] are named parameters (they come first).
+            pub const PARAMS: usize = #np;
+            /// Whether the declaration has any damping (then `damping_parts` is `Some`).
+            pub const DAMPED: bool = #damped;
+
+            /// Current coefficient values, in [`Self::COEFFICIENT_NAMES`] order.
+            pub fn coefficient_values(&self) -> [f64; #nc] {
+                [#(#reads),*]
+            }
+
+            /// Sets coefficient `i` of [`Self::COEFFICIENT_NAMES`] as a field assignment would
+            /// (no rule applied; no-op out of range). `Model::set_coefficient` validates.
+            pub fn set_coefficient_at(&mut self, i: usize, value: f64) {
+                match i {
+                    #(#writes)*
+                    _ => {}
+                }
+            }
+
+            /// Mass matrix `M`.
+            pub fn mass(&self) -> #mat {
+                __bm_sum(&self.coefficient_values(), #bm::Part::Mass)
+            }
+
+            /// Stiffness parts `(K0, K_FF, K_LD)` (paper eq. 14).
+            pub fn stiffness_parts(&self) -> (#mat, #mat, #mat) {
+                let c = self.coefficient_values();
+                (
+                    __bm_sum(&c, #bm::Part::K0),
+                    __bm_sum(&c, #bm::Part::Kff),
+                    __bm_sum(&c, #bm::Part::Kld),
+                )
+            }
+
+            /// Total stiffness `K = K0 + K_FF + K_LD`.
+            pub fn stiffness(&self) -> #mat {
+                let (k0, kff, kld) = self.stiffness_parts();
+                k0 + kff + kld
+            }
+
+            /// Viscous damping `C` and imaginary stiffness `K_imag` (zero without damping).
+            pub fn damping(&self) -> (#mat, #mat) {
+                let c = self.coefficient_values();
+                (__bm_sum(&c, #bm::Part::Damping), __bm_sum(&c, #bm::Part::KImag))
+            }
+
+            /// The model as a runtime spec, with the current field values.
+            pub fn spec(&self) -> ::model_core::spec::Spec {
+                #bm::rebuild_spec(#declared_spec, &__BM_IDS, &self.coefficient_values())
+            }
+        }
+
+        impl ::model_core::Model for #name {
+            fn ndof(&self) -> usize {
+                #n
+            }
+            fn dof_labels(&self) -> ::std::vec::Vec<::std::string::String> {
+                Self::DOF_LABELS.iter().map(|s| ::std::string::String::from(*s)).collect()
+            }
+            fn layout(&self) -> ::model_core::model::Layout {
+                ::model_core::model::Layout { bodies: ::std::vec![#(#layout),*] }
+            }
+            fn mass(&self) -> #na::DMatrix<f64> {
+                __bm_dense(&#name::mass(self))
+            }
+            fn stiffness_parts(&self) -> ::model_core::StiffnessParts {
+                let (k0, kff, kld) = #name::stiffness_parts(self);
+                ::model_core::StiffnessParts { k0: __bm_dense(&k0), kff: __bm_dense(&kff), kld: __bm_dense(&kld) }
+            }
+            fn damping_parts(&self) -> ::core::option::Option<::model_core::DampingParts> {
+                if !Self::DAMPED {
+                    return ::core::option::Option::None;
+                }
+                let (c, k_imag) = #name::damping(self);
+                ::core::option::Option::Some(::model_core::DampingParts { c: __bm_dense(&c), k_imag: __bm_dense(&k_imag) })
+            }
+            fn spec(&self) -> ::core::option::Option<::model_core::spec::Spec> {
+                ::core::option::Option::Some(#name::spec(self))
+            }
+            fn coefficients(&self) -> ::std::vec::Vec<::model_core::Coefficient> {
+                #bm::coefficient_list(&Self::COEFFICIENT_NAMES, &__BM_IDS, &__BM_RULES, &self.coefficient_values())
+            }
+            fn set_coefficient(
+                &mut self,
+                name: &str,
+                value: f64,
+            ) -> ::core::result::Result<(), ::model_core::CoefficientError> {
+                let i = #bm::find_checked(
+                    Self::COEFFICIENT_NAMES.iter().copied(),
+                    |i| __BM_RULES[i],
+                    name,
+                    value,
+                )?;
+                self.set_coefficient_at(i, value);
+                ::core::result::Result::Ok(())
+            }
+        }
+    }
+}

@@ -1,0 +1,326 @@
+//! Quantities with units in `brake_model!`: a number followed by unit tokens (`length: 250 mm`,
+//! `ei: 1.179e3 N m^2`, `stiffness: 1.215e10 N/m^2`, `preload: 100 kN/m`), read with
+//! model-core's one unit parser ([`model_core::units`]) and checked against its one dimension
+//! table, so the macro and the TOML loader cannot disagree. Values are SI from here on: the
+//! generated code never sees a unit.
+//!
+//! The unit is the literal's suffix (`250mm`) and the tokens after it: identifiers, `*`, `/`,
+//! `^` with an optionally signed integer, `1` before `/`, and parentheses. It ends at `,`, `]`,
+//! `}`, `;`, `--` and at the spring statement's words `at`, `stiffness` and `damping`.
+
+use crate::ast::{Item, ModelDecl, Val};
+use crate::errors::Errors;
+use model_core::units::{self, field_kind, Dimension, FieldKind, ParamDimensions, Section};
+use proc_macro2::TokenStream;
+use quote::ToTokens;
+use syn::ext::IdentExt;
+use syn::parse::ParseStream;
+use syn::{parenthesized, Ident, Lit, LitInt, Token};
+
+/// Identifiers that end a unit: the words that follow a value in a spring statement.
+const STOP: [&str; 3] = ["at", "stiffness", "damping"];
+
+/// Deepest parentheses read in a unit.
+const MAX_NESTING: usize = 8;
+
+/// Reads the unit tokens after a number literal, if there are any, and converts the number to
+/// SI: `Some((value, dimension))`. The unit tokens are appended to `tokens` (the quantity's
+/// span); a unit that does not parse is an error on the whole quantity.
+pub fn unit_after(
+    input: ParseStream,
+    lit: &Lit,
+    tokens: &mut TokenStream,
+) -> syn::Result<Option<(f64, Dimension)>> {
+    let (digits, suffix) = match lit {
+        Lit::Float(f) => (f.base10_digits().to_string(), f.suffix().to_string()),
+        Lit::Int(i) => (i.base10_digits().to_string(), i.suffix().to_string()),
+        _ => return Ok(None),
+    };
+    let mut text = if suffix == "f64" {
+        String::new()
+    } else {
+        suffix
+    };
+    unit_tokens(input, &mut text, tokens, 0)?;
+    if text.is_empty() {
+        return Ok(None);
+    }
+    match units::parse(&format!("{digits} {text}")) {
+        Ok(q) => Ok(Some((q.value, q.dimension.unwrap_or(Dimension::NONE)))),
+        Err(e) => Err(syn::Error::new_spanned(&*tokens, e.to_string())),
+    }
+}
+
+/// Appends the unit tokens at the front of `input` to `text` (as the unit parser reads them)
+/// and to `tokens`.
+fn unit_tokens(
+    input: ParseStream,
+    text: &mut String,
+    tokens: &mut TokenStream,
+    depth: usize,
+) -> syn::Result<()> {
+    // Whether the text ends in a unit factor, so that a next symbol is a product (`N m`).
+    let mut after_atom = !text.is_empty();
+    loop {
+        if input.peek(Ident::peek_any) {
+            let id = input.fork().call(Ident::parse_any)?;
+            if STOP.contains(&id.to_string().as_str()) {
+                return Ok(());
+            }
+            input.call(Ident::parse_any)?.to_tokens(tokens);
+            if after_atom {
+                text.push(' ');
+            }
+            text.push_str(&id.to_string());
+            after_atom = true;
+        } else if input.peek(Token![*]) {
+            input.parse::<Token![*]>()?.to_tokens(tokens);
+            text.push('*');
+            after_atom = false;
+        } else if input.peek(Token![/]) {
+            input.parse::<Token![/]>()?.to_tokens(tokens);
+            text.push('/');
+            after_atom = false;
+        } else if input.peek(Token![^]) {
+            input.parse::<Token![^]>()?.to_tokens(tokens);
+            text.push('^');
+            if input.peek(Token![-]) {
+                input.parse::<Token![-]>()?.to_tokens(tokens);
+                text.push('-');
+            } else if input.peek(Token![+]) {
+                input.parse::<Token![+]>()?.to_tokens(tokens);
+            }
+            // The parser says what is wrong when no integer follows (`m^x`).
+            if input.peek(LitInt) {
+                let p: LitInt = input.parse()?;
+                text.push_str(p.base10_digits());
+                p.to_tokens(tokens);
+            }
+            after_atom = true;
+        } else if input.peek(LitInt) && input.peek2(Token![/]) {
+            // `1/s`.
+            let one: LitInt = input.parse()?;
+            if after_atom {
+                text.push(' ');
+            }
+            text.push_str(one.base10_digits());
+            one.to_tokens(tokens);
+            after_atom = true;
+        } else if input.peek(syn::token::Paren) && !text.is_empty() {
+            if depth >= MAX_NESTING {
+                return Err(input.error("parentheses nested too deep in a unit"));
+            }
+            let content;
+            let paren = parenthesized!(content in input);
+            let mut inner = String::new();
+            let mut inner_tokens = TokenStream::new();
+            unit_tokens(&content, &mut inner, &mut inner_tokens, depth + 1)?;
+            if !content.is_empty() {
+                return Err(content.error("unexpected token in a unit"));
+            }
+            paren.surround(tokens, |t| t.extend(inner_tokens));
+            if after_atom {
+                text.push(' ');
+            }
+            text.push('(');
+            text.push_str(&inner);
+            text.push(')');
+            after_atom = true;
+        } else {
+            return Ok(());
+        }
+    }
+}
+
+/// Checks the dimension of every quantity written with a unit against its field, and that each
+/// parameter is used with one dimension (its own unit's, or its first use's). Errors go on the
+/// quantity or the parameter's use, with the field path the TOML road uses.
+pub fn check(decl: &ModelDecl, errors: &mut Errors) {
+    let mut params = ParamDimensions::default();
+    let mut c = Checker {
+        params: &mut params,
+        errors,
+    };
+    for item in &decl.items {
+        if let Item::Params(ps) = item {
+            for p in ps {
+                if let Some(d) = p.value.unit {
+                    c.params
+                        .declare(&p.name.to_string(), d, &format!("params.{}", p.name));
+                }
+            }
+        }
+    }
+    let (mut lining, mut spring) = (0, 0);
+    for item in &decl.items {
+        match item {
+            Item::Params(_) => {}
+            Item::Body(b) => {
+                let Some(section) = Section::of_body(&b.kind.to_string()) else {
+                    continue;
+                };
+                for f in &b.fields {
+                    let name = f.name.to_string();
+                    // A rigid body's `pitch` and `inertia` are the TOML `pitch` table's fields.
+                    let (kind, path) = match (section, name.as_str()) {
+                        (Section::Rigid, "pitch") => (
+                            field_kind(Section::Pitch, "length"),
+                            format!("bodies.{}.pitch.length", b.name),
+                        ),
+                        (Section::Rigid, "inertia") => (
+                            field_kind(Section::Pitch, "inertia"),
+                            format!("bodies.{}.pitch.inertia", b.name),
+                        ),
+                        _ => (
+                            field_kind(section, &name),
+                            format!("bodies.{}.{name}", b.name),
+                        ),
+                    };
+                    if let Some(kind) = kind {
+                        c.value(&path, kind, &f.value);
+                    }
+                }
+            }
+            Item::Lining(l) => {
+                for f in &l.fields {
+                    let name = f.name.to_string();
+                    if let Some(kind) = field_kind(Section::Lining, &name) {
+                        c.value(&format!("linings[{lining}].{name}"), kind, &f.value);
+                    }
+                }
+                lining += 1;
+            }
+            Item::Spring(s) => {
+                let at = |field: &str| format!("springs[{spring}].{field}");
+                // Positions after `b` are `at_b` only when `a` has its own.
+                let b_field = if s.at_a.is_some() { "at_b" } else { "at" };
+                for (v, field, kind) in [
+                    (s.at_a.as_ref(), "at", FieldKind::Length),
+                    (s.at_b.as_ref(), b_field, FieldKind::Length),
+                    (Some(&s.stiffness), "stiffness", FieldKind::SpringStiffness),
+                    (s.damping.as_ref(), "damping", FieldKind::Dashpot),
+                ] {
+                    if let Some(v) = v {
+                        c.value(&at(field), kind, v);
+                    }
+                }
+                spring += 1;
+            }
+            Item::Damping(d) => {
+                for f in &d.fields {
+                    let name = f.name.to_string();
+                    if let Some(kind) = field_kind(Section::Damping, &name) {
+                        c.value(&format!("damping.{name}"), kind, &f.value);
+                    }
+                }
+            }
+        }
+    }
+}
+
+struct Checker<'a> {
+    params: &'a mut ParamDimensions,
+    errors: &'a mut Errors,
+}
+
+impl Checker<'_> {
+    /// One field value: a quantity checked, a parameter use recorded, a list element-wise.
+    fn value(&mut self, path: &str, kind: FieldKind, v: &Val) {
+        match v {
+            Val::Num(n) => {
+                if let Some(d) = n.unit {
+                    if let Err(m) = kind.check(d) {
+                        self.errors
+                            .push(syn::Error::new_spanned(&n.tokens, format!("{path}: {m}")));
+                    }
+                }
+            }
+            Val::Ident(name) => {
+                if let Err(m) = self.params.use_at(&name.to_string(), kind, path) {
+                    self.errors
+                        .push(syn::Error::new_spanned(name, format!("{path}: {m}")));
+                }
+            }
+            Val::List(items, _) => {
+                for (i, item) in items.iter().enumerate() {
+                    self.value(&format!("{path}[{i}]"), kind, item);
+                }
+            }
+            Val::Side(..) | Val::Bool(..) => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use syn::parse::Parser;
+
+    /// Reads `number unit...` and returns the SI value, the dimension, the tokens taken and
+    /// what is left.
+    fn read(src: &str) -> syn::Result<(Option<(f64, Dimension)>, String, String)> {
+        let parser = |input: ParseStream| {
+            let lit: Lit = input.parse()?;
+            let mut tokens = lit.to_token_stream();
+            let q = unit_after(input, &lit, &mut tokens)?;
+            let rest: TokenStream = input.parse()?;
+            Ok((q, tokens.to_string(), rest.to_string()))
+        };
+        parser.parse_str(src)
+    }
+
+    fn si(src: &str) -> (f64, Dimension) {
+        read(src).unwrap().0.unwrap()
+    }
+
+    #[test]
+    fn quantities_as_tokens_read_as_the_strings_do() {
+        for text in [
+            "250 mm",
+            "1.179e3 N m^2",
+            "4.09e9 N/m",
+            "1.215e10 N/m^2",
+            "7.873 kg/m",
+            "100 kN/m",
+            "2e3 N s/m",
+            "3 N*m",
+            "1 s^-1",
+            "5 1/s",
+            "2 N/(m s)",
+            "12 kg m^2",
+        ] {
+            assert_eq!(si(text), units::parse_quantity(text).unwrap(), "{text}");
+        }
+        assert_eq!(si("250mm"), (0.25, Dimension::LENGTH));
+        assert_eq!(si("100kN/m").0, 1e5);
+        assert_eq!(si("32.5 mm").0.to_bits(), 0.0325f64.to_bits());
+    }
+
+    #[test]
+    fn the_unit_ends_where_the_grammar_goes_on() {
+        let (q, taken, rest) = read("0.125 m stiffness 4e8 N/m;").unwrap();
+        assert_eq!(q, Some((0.125, Dimension::LENGTH)));
+        assert_eq!(
+            (taken.as_str(), rest.as_str()),
+            ("0.125 m", "stiffness 4e8 N / m ;")
+        );
+        let (_, _, rest) = read("0.1 m -- b at 0.2 m").unwrap();
+        assert_eq!(rest, "-- b at 0.2 m");
+        let (_, _, rest) = read("250 mm, ei: 1.0").unwrap();
+        assert_eq!(rest, ", ei : 1.0");
+        let (q, _, rest) = read("0.35, n0 = 1").unwrap();
+        assert_eq!((q, rest.as_str()), (None, ", n0 = 1"));
+        assert_eq!(read("1.0f64").unwrap().0, None);
+    }
+
+    #[test]
+    fn bad_units_are_errors_on_the_quantity() {
+        let e = |src: &str| read(src).unwrap_err().to_string();
+        assert_eq!(e("3 Nm"), "unknown unit `Nm` (did you mean `N m`?)");
+        assert!(e("3 ^2").contains("a power needs a unit"));
+        assert!(e("3 mmm").contains("did you mean `mm`"));
+        assert!(e("1 N/m s").contains("ambiguous"));
+        assert!(e("1 m^x").contains("integer power"));
+        assert!(e("2 min").contains("minutes"));
+    }
+}
