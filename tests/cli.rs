@@ -316,3 +316,217 @@ fn shapes_of_the_6_diameter_squeal() {
     assert!(csv.starts_with("body,phase,x,w\n"));
     assert!(csv.lines().any(|l| l.starts_with("outer,")));
 }
+
+/// A fresh directory for one test's files.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("squeal-cli-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The example spec with the `n`-th (0-based) occurrence of `from` replaced by `to`.
+fn spec_with(n: usize, from: &str, to: &str) -> String {
+    let o = squeal(&["spec"]);
+    let text = stdout(&o);
+    let at = text
+        .match_indices(from)
+        .nth(n)
+        .unwrap_or_else(|| panic!("`{from}` #{n} not in the spec"))
+        .0;
+    format!("{}{to}{}", &text[..at], &text[at + from.len()..])
+}
+
+#[test]
+fn a_device_as_spec_ends_at_once_with_exit_2() {
+    let o = squeal(&["analyze", "--spec", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+    let dir = temp_dir("devzero");
+    let o = squeal(&["analyze", "--spec", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "a directory: {}", stderr(&o));
+}
+
+#[test]
+fn toml_type_errors_name_the_body_and_field_and_all_are_shown() {
+    // The second `functions = 20` is the outer pad's; the first `length = 0.25` a pad's too.
+    let text =
+        spec_with(1, "functions = 20", "functions = 20.5").replacen("thickness =", "thicknes =", 1);
+    let path = temp_file("typed.toml", &text);
+    let o = squeal(&["analyze", "--spec", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("bodies.outer.functions: expected an integer >= 0, got 20.5"),
+        "{err}"
+    );
+    // The unknown key in another body is reported in the same run, with a suggestion.
+    assert!(
+        err.contains("unknown field `thicknes` (did you mean `thickness`?)"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn unknown_top_level_keys_get_a_suggestion() {
+    let text = spec_with(0, "[[linings]]", "[[lining]]");
+    let path = temp_file("lining.toml", &text);
+    let o = squeal(&["analyze", "--spec", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("`lining` (did you mean `linings`?)"), "{err}");
+}
+
+#[test]
+fn plots_never_overwrite_without_force_and_never_an_input() {
+    let dir = temp_dir("overwrite");
+    let plot = dir.join("locus.svg");
+    std::fs::write(&plot, "mine").unwrap();
+    let p = plot.to_str().unwrap();
+    let o = squeal(&["sweep", "--steps", "3", "--to", "0.1", "--plot", p]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&plot).unwrap(), "mine");
+    let o = squeal(&[
+        "sweep", "--steps", "3", "--to", "0.1", "--plot", p, "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
+
+    // The spec itself, renamed .svg so only the input rule can refuse it, even with --force.
+    let spec = dir.join("brake.svg");
+    std::fs::write(&spec, stdout(&squeal(&["spec"]))).unwrap();
+    let s = spec.to_str().unwrap();
+    let o = squeal(&[
+        "sweep", "--spec", s, "--steps", "3", "--to", "0.1", "--plot", s, "--force",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("input"), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&spec)
+        .unwrap()
+        .contains("[[bodies]]"));
+}
+
+#[test]
+fn bad_plot_paths_are_refused_before_computing() {
+    let dir = temp_dir("badpath");
+    let missing = dir.join("no/such/dir/map.svg");
+    for args in [
+        vec!["map", "--plot", missing.to_str().unwrap()],
+        vec!["map", "--plot", "map.pdf"],
+        vec!["shapes", "--mode", "6452", "--plot", dir.to_str().unwrap()],
+    ] {
+        let o = squeal(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
+}
+
+#[test]
+fn negative_friction_in_a_sweep_is_refused_naming_the_value() {
+    let o = squeal(&["sweep", "--from", "-0.2", "--to", "0", "--steps", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("mu") && err.contains("-0.2"), "{err}");
+    assert!(err.contains("rotation"), "{err}");
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn zero_bending_stiffness_in_a_sweep_is_refused_naming_the_coefficient() {
+    let o = squeal(&[
+        "sweep",
+        "--param",
+        "bodies.disc.ei",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--steps",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("bodies.disc.ei") && err.contains("0"), "{err}");
+}
+
+#[test]
+fn unknown_sweep_coefficients_get_a_suggestion() {
+    let o = squeal(&["sweep", "--param", "k_p7", "--steps", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("did you mean `k_p6`?"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn flag_values_are_validated() {
+    for args in [
+        &["shapes", "--mode", "nan"][..],
+        &["shapes", "--mode", "-5"],
+        &["sensitivity", "--mode", "inf"],
+        &["analyze", "--mu", "nan"],
+        &["sweep", "--steps", "0"],
+        &["sweep", "--steps", "3", "--from", "0.2", "--to", "0.2"],
+        &["sweep", "--to", "inf"],
+        &["sweep", "--band", "5:1"],
+        &["spec", "--mu", "-1"],
+    ] {
+        let o = squeal(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{args:?}");
+        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+    }
+}
+
+#[test]
+fn analyze_csv_has_the_struct_header_and_one_row_per_mode() {
+    let o = squeal(&["analyze", "--csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("index,frequency_hz,growth_rate,damping_ratio,unstable,nodal_diameters,direction,wave,residual")
+    );
+    assert_eq!(lines.count(), 66);
+    let o = squeal(&["analyze", "--csv", "-u"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 5, "{text}");
+    assert!(
+        rows.iter().all(|r| r.split(',').nth(4) == Some("true")),
+        "{text}"
+    );
+}
+
+#[test]
+fn json_holds_no_null_where_a_number_is_documented() {
+    // Keys documented as "null when ...": everything else must be a number, string or bool.
+    const NULLABLE: [&str; 5] = ["mu", "nodal_diameters", "direction", "wave", "disc_share"];
+    fn walk(v: &serde_json::Value, key: &str, path: &str) {
+        match v {
+            serde_json::Value::Null => {
+                assert!(NULLABLE.contains(&key), "null at {path}")
+            }
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, x)| walk(x, key, &format!("{path}[{i}]"))),
+            serde_json::Value::Object(o) => o
+                .iter()
+                .for_each(|(k, x)| walk(x, k, &format!("{path}.{k}"))),
+            _ => {}
+        }
+    }
+    for args in [
+        &["analyze", "--json"][..],
+        &["analyze", "--mu", "0", "--json"],
+        &["mechanisms", "--json"],
+    ] {
+        walk(&json(args), "", "");
+    }
+}

@@ -167,16 +167,26 @@ fn map_has_no_growth_without_friction() {
         lines.next(),
         Some("mu,k_p6,max_growth,frequency_hz,unstable")
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+    // Stable cells have no frequency (an empty cell), unstable ones a number (issue 8: a stable
+    // cell used to get the bogus frequency of some round-off mode).
+    let rows: Vec<Vec<Option<f64>>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().ok()).collect())
         .collect();
     assert_eq!(rows.len(), 6);
     for r in &rows {
-        if r[0] == 0.0 {
-            assert!(r[2].abs() < 1e-3 && r[4] == 0.0, "{r:?}");
+        let [x, _, growth, freq, unstable] = r[..] else {
+            panic!("{r:?}")
+        };
+        let (x, growth, unstable) = (x.unwrap(), growth.unwrap(), unstable.unwrap());
+        if x == 0.0 {
+            assert!(growth.abs() < 1e-3 && unstable == 0.0, "{r:?}");
         }
-        if r[0] == 0.35 {
-            assert!(r[2] > 100.0 && r[4] > 0.0, "{r:?}");
+        if x == 0.35 {
+            assert!(growth > 100.0 && unstable > 0.0, "{r:?}");
+        }
+        assert_eq!(freq.is_some(), unstable > 0.0, "{r:?}");
+        if let Some(f) = freq {
+            assert!(f > 0.0 && f < 20_000.0, "{r:?}");
         }
     }
 }
@@ -215,4 +225,69 @@ fn map_rejects_bad_axes_naming_the_value() {
     let o = squeal(&["map", "--x", "nope:0:1:2", "--y", "mu:0:0.3:2"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("nope"), "{}", stderr(&o));
+}
+
+#[test]
+fn map_json_has_no_frequency_for_stable_cells() {
+    let doc = json(&[
+        "map",
+        "--x",
+        "mu:0:0.35:2",
+        "--y",
+        "k_p6:1e9:3e9:2",
+        "--json",
+    ]);
+    for c in doc["cells"].as_array().unwrap() {
+        assert!(c["max_growth"].is_f64(), "{c}");
+        let unstable = c["unstable"].as_u64().unwrap();
+        assert_eq!(c["frequency_hz"].is_null(), unstable == 0, "{c}");
+    }
+}
+
+#[test]
+fn studies_without_csv_or_plot_say_so() {
+    for args in [
+        &["mechanisms", "--csv"][..],
+        &["convergence", "--plot", "x.svg"],
+        &["sensitivity", "--plot", "x.svg"],
+        &["shapes", "--mode", "6452", "--json"],
+    ] {
+        let o = squeal(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
+}
+
+#[test]
+fn sensitivity_csv_has_a_header_and_one_row_per_coefficient() {
+    let o = squeal(&["sensitivity", "--mode", "6487", "--csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..4],
+        [
+            "mode",
+            "mode_frequency_hz",
+            "mode_growth_rate",
+            "coefficient"
+        ]
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert!(
+        rows.iter().any(|r| r.split(',').nth(3) == Some("mu")),
+        "{text}"
+    );
+    assert!(
+        rows.iter().all(|r| r.split(',').count() == header.len()),
+        "{text}"
+    );
+}
+
+#[test]
+fn map_refuses_invalid_coefficient_values_before_solving() {
+    let o = squeal(&["map", "--x", "mu:-0.2:0.2:3", "--y", "k_p6:1e9:3e9:2"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("-0.2"), "{}", stderr(&o));
 }

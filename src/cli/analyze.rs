@@ -1,13 +1,16 @@
 //! `squeal analyze`: the complex modes of a brake, unstable (squealing) ones first.
 
-use super::brake::{form_name, mu_summary, single_mu, Brake, BrakeArgs};
-use super::json::{modes_json, wave_name, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
+use super::brake::{form_text, mu_text, mu_value, params, BrakeArgs, Solved};
+use super::error::CliError;
+use super::format;
+use super::json::{modes_json, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
-use model_core::modes::{complex_modes, ComplexMode, Modes};
-use model_core::{Model, RuntimeModel};
+use model_core::modes::{wave_name, ComplexMode, Modes};
+use model_core::Model;
+use serde::Serialize;
 
 /// Options of `squeal analyze`.
 #[derive(Args, Clone, Debug)]
@@ -16,98 +19,89 @@ pub struct AnalyzeArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
-    /// Write every mode and a model summary as one JSON document instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    /// JSON or CSV instead of tables.
+    pub output: OutputArgs,
 
-    /// Print only the unstable modes (tables only).
+    /// Print only the unstable modes (tables and CSV).
     #[arg(short = 'u', long, conflicts_with = "json")]
     pub unstable_only: bool,
 }
 
-/// A brake's modes, solved.
-pub struct Analysis {
-    /// The brake.
-    pub brake: Brake,
-    /// Its degrees of freedom.
-    pub dofs: usize,
-    /// Its complex modes by frequency.
-    pub modes: Modes,
-}
-
-/// A brake, checked and assembled.
-pub struct Loaded {
-    /// The brake.
-    pub brake: Brake,
-    /// Its runtime model.
-    pub model: RuntimeModel,
-}
-
-/// Loads a brake (built-in or spec file, overrides applied), checks and assembles it.
-pub fn solve_brake(args: &BrakeArgs) -> Result<Loaded, CliError> {
-    let brake = args.load()?;
-    let model = RuntimeModel::new(&brake.spec).map_err(|problems| {
-        CliError::usage(format!(
-            "{}: {}",
-            brake.source,
-            problems.to_string().trim_end()
-        ))
-    })?;
-    Ok(Loaded { brake, model })
-}
-
-/// An analysis with the model it came from.
-pub struct AnalysisInput {
-    /// The solved modes.
-    pub analysis: Analysis,
-    /// The assembled model.
-    pub model: RuntimeModel,
-}
-
-/// Checks, assembles and solves a brake.
-pub fn solve(args: &BrakeArgs) -> Result<AnalysisInput, CliError> {
-    let Loaded { brake, model } = solve_brake(args)?;
-    let modes = complex_modes(&model)
-        .map_err(|e| CliError::failure(format!("{}: solving for the modes: {e}", brake.source)))?;
-    Ok(AnalysisInput {
-        analysis: Analysis {
-            dofs: model.ndof(),
-            brake,
-            modes,
-        },
-        model,
-    })
-}
-
 /// Runs `squeal analyze` and returns what goes to stdout.
 pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
-    let analysis = solve(&args.brake)?.analysis;
-    if args.json {
-        let mut text = serde_json::to_string_pretty(&report(&analysis))
-            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        Ok(text)
-    } else {
-        Ok(render(&analysis, args.unstable_only))
+    let out = args.output.check(
+        "analyze",
+        Supports {
+            csv: true,
+            plot: false,
+        },
+        &args.brake.inputs(),
+    )?;
+    let solved = args.brake.solve()?;
+    match out.mode {
+        Mode::Json => output::json(&report(&solved)),
+        Mode::Csv => output::csv(
+            numbered(&solved.modes)
+                .filter(|(_, m)| m.unstable || !args.unstable_only)
+                .map(|(i, m)| ModeRow::new(i, m)),
+            &[],
+        ),
+        Mode::Text => Ok(render(&solved, args.unstable_only)),
+    }
+}
+
+/// One CSV row of `squeal analyze --csv` (empty cells where the mode does not move the disc).
+#[derive(Debug, Default, Serialize)]
+pub struct ModeRow {
+    /// 1-based index in frequency order.
+    pub index: usize,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Growth rate `Re s`, 1/s.
+    pub growth_rate: f64,
+    /// `-Re s / |s|`.
+    pub damping_ratio: f64,
+    /// Whether the mode squeals.
+    pub unstable: bool,
+    /// Dominant nodal-diameter count of the disc wave.
+    pub nodal_diameters: Option<usize>,
+    /// Travelling direction `D` of that wave.
+    pub direction: Option<f64>,
+    /// `forward`, `backward` or `standing`.
+    pub wave: Option<&'static str>,
+    /// Relative residual.
+    pub residual: f64,
+}
+
+impl ModeRow {
+    /// The row of mode `index` (1-based).
+    pub fn new(index: usize, m: &ComplexMode) -> ModeRow {
+        ModeRow {
+            index,
+            frequency_hz: m.frequency_hz,
+            growth_rate: m.growth_rate,
+            damping_ratio: m.damping_ratio,
+            unstable: m.unstable,
+            nodal_diameters: m.nodal_diameters(),
+            direction: m.direction(),
+            wave: m.direction().map(wave_name),
+            residual: m.residual,
+        }
     }
 }
 
 /// The JSON document of an analysis.
-pub fn report(a: &Analysis) -> Report {
-    let spec = &a.brake.spec;
+pub fn report(a: &Solved) -> Report {
     Report {
         schema_version: SCHEMA_VERSION,
         model: ModelSummary {
-            name: spec.name.clone(),
+            name: a.brake.name.clone(),
             source: a.brake.source.clone(),
-            dofs: a.dofs,
-            mu: single_mu(spec),
-            form: form_name(spec).to_string(),
-            params: spec
-                .params
-                .iter()
-                .map(|p| (p.name.clone(), p.value))
-                .collect(),
+            dofs: a.model.ndof(),
+            mu: mu_value(&a.brake, &a.model),
+            form: form_text(&a.brake).to_string(),
+            params: params(&a.brake, &a.model),
             unstable_count: a.modes.unstable().count(),
             max_residual: a.modes.max_residual(),
             unstable_threshold: Thresholds::default(),
@@ -117,23 +111,21 @@ pub fn report(a: &Analysis) -> Report {
 }
 
 /// The header line and the tables.
-pub fn render(a: &Analysis, unstable_only: bool) -> String {
-    let spec = &a.brake.spec;
+pub fn render(a: &Solved, unstable_only: bool) -> String {
     let unstable: Vec<(usize, &ComplexMode)> =
         numbered(&a.modes).filter(|m| m.1.unstable).collect();
     let mut out = format!(
-        "{} ({}): {} dofs, mu = {}, {} moment form\n",
-        spec.name,
-        a.brake.source,
-        a.dofs,
-        mu_summary(spec),
-        form_name(spec)
+        "{}: {} dofs, mu = {}, {} moment form\n",
+        a.brake.title(),
+        a.model.ndof(),
+        mu_text(&a.brake, &a.model),
+        form_text(&a.brake)
     );
     out.push_str(&format!(
-        "{} modes, {} unstable; largest residual {:.1e}\n\n",
+        "{} modes, {} unstable; largest residual {}\n\n",
         a.modes.modes.len(),
         unstable.len(),
-        a.modes.max_residual()
+        format::sci(a.modes.max_residual(), 1, false)
     ));
     if unstable.is_empty() {
         out.push_str("No unstable modes: nothing squeals.\n");
@@ -155,22 +147,6 @@ fn numbered(modes: &Modes) -> impl Iterator<Item = (usize, &ComplexMode)> {
     modes.modes.iter().enumerate().map(|(i, m)| (i + 1, m))
 }
 
-/// Whether a mode's growth rate is round-off (neither unstable nor decaying by the thresholds).
-fn is_neutral(m: &ComplexMode) -> bool {
-    let g = m.growth_rate.abs();
-    g <= UNSTABLE_GROWTH || g <= UNSTABLE_RELATIVE * m.s.norm()
-}
-
-/// `D` with two decimals and a sign, `0.00` for round-off either side of zero.
-fn signed(d: f64) -> String {
-    let s = format!("{d:+.2}");
-    if s == "+0.00" || s == "-0.00" {
-        "0.00".into()
-    } else {
-        s
-    }
-}
-
 /// The mode table.
 fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
     let mut t = Table::new(&[
@@ -185,11 +161,11 @@ fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
         ("residual", "", Align::Right),
     ]);
     for (i, m) in modes {
-        let neutral = is_neutral(m);
+        let neutral = format::is_round_off(m.growth_rate, m.s.norm());
         let (nd, dir, wave) = match m.wave {
             Some(w) => (
                 w.nodal_diameters.to_string(),
-                signed(w.direction),
+                format::signed(w.direction, 2),
                 wave_name(w.direction).to_string(),
             ),
             None => ("-".into(), "-".into(), "-".into()),
@@ -197,21 +173,17 @@ fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
         t.row(vec![
             if m.unstable { "*" } else { "" }.into(),
             i.to_string(),
-            format!("{:.1}", m.frequency_hz),
+            format::hz(m.frequency_hz),
+            format::mode_growth(m),
             if neutral {
                 "0".into()
             } else {
-                format!("{:+.3}", m.growth_rate)
-            },
-            if neutral {
-                "0".into()
-            } else {
-                format!("{:+.2e}", m.damping_ratio)
+                format::sci(m.damping_ratio, 2, true)
             },
             nd,
             dir,
             wave,
-            format!("{:.1e}", m.residual),
+            format::sci(m.residual, 1, false),
         ]);
     }
     t

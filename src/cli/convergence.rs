@@ -1,13 +1,15 @@
 //! `squeal convergence`: the unstable modes against test-function counts (paper section 2.4,
 //! Figs. 4 and 5).
 
-use super::analyze::solve_brake;
 use super::brake::BrakeArgs;
+use super::error::did_you_mean;
+use super::error::CliError;
+use super::format;
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
 use model_core::modes::ComplexMode;
-use model_core::studies::{convergence, Convergence, StudyError};
+use model_core::studies::{convergence, Convergence};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -27,20 +29,24 @@ pub struct ConvergenceArgs {
           value_parser = clap::value_parser!(u32).range(1..=400))]
     pub counts: Vec<u32>,
 
-    /// Write the modes at every count as one JSON document instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    /// JSON instead of tables (the modes at every count).
+    pub output: OutputArgs,
 }
 
 /// Runs `squeal convergence` and returns what goes to stdout.
 pub fn run(args: &ConvergenceArgs) -> Result<String, CliError> {
-    let loaded = solve_brake(&args.brake)?;
-    let spec = &loaded.brake.spec;
+    let out = args
+        .output
+        .check("convergence", Supports::default(), &args.brake.inputs())?;
+    let loaded = args.brake.model()?;
+    let spec = loaded.brake.beam("convergence")?;
     for b in &args.body {
         if !spec.bodies.iter().any(|x| &x.name == b) {
             let known: Vec<&str> = spec.bodies.iter().map(|x| x.name.as_str()).collect();
             return Err(CliError::usage(format!(
-                "--body {b}: no such body; the brake has {}",
+                "--body {b}: no such body{}; the brake has {}",
+                did_you_mean(b, &known),
                 known.join(", ")
             )));
         }
@@ -49,19 +55,18 @@ pub fn run(args: &ConvergenceArgs) -> Result<String, CliError> {
     counts.sort_unstable();
     counts.dedup();
     let bodies: Vec<&str> = args.body.iter().map(String::as_str).collect();
-    let conv = convergence(&loaded.model, &bodies, &counts).map_err(|e| match e {
-        StudyError::Solve(e) => CliError::failure(format!("convergence: {e}")),
-        other => CliError::usage(format!(
-            "--counts / --body: {}",
-            other.to_string().trim_end()
-        )),
-    })?;
-    let title = format!("{} ({})", spec.name, loaded.brake.source);
-    if args.json {
-        let mut text = serde_json::to_string_pretty(&ConvergenceJson::new(&conv, &title))
-            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        return Ok(text);
+    let conv = convergence(&loaded.model, &bodies, &counts)
+        .map_err(|e| CliError::from(e).within("--counts / --body"))?;
+    for p in &conv.points {
+        let modes = model_core::modes::Modes {
+            modes: p.modes.clone(),
+        };
+        super::brake::trusted(&modes, &loaded.model)
+            .map_err(|e| e.within(format!("at {} functions", p.count)))?;
+    }
+    let title = loaded.brake.title();
+    if out.mode == Mode::Json {
+        return output::json(&ConvergenceJson::new(&conv, &title));
     }
     Ok(text(&conv, &title))
 }
@@ -77,7 +82,7 @@ fn change(v: &[f64], i: usize) -> String {
     if i == 0 || v[i - 1] == 0.0 {
         "-".into()
     } else {
-        format!("{:+.4}", 100.0 * (v[i] - v[i - 1]) / v[i - 1].abs())
+        format::signed(100.0 * (v[i] - v[i - 1]) / v[i - 1].abs(), 4)
     }
 }
 
@@ -118,8 +123,8 @@ fn text(c: &Convergence, title: &str) -> String {
         let r = &reference.modes[m];
         let _ = writeln!(
             out,
-            "\nMode at {:.1} Hz{}:",
-            r.frequency_hz,
+            "\nMode at {} Hz{}:",
+            format::hz(r.frequency_hz),
             r.nodal_diameters()
                 .map(|k| format!(", {k} nodal diameters"))
                 .unwrap_or_default()
@@ -161,14 +166,14 @@ fn text(c: &Convergence, title: &str) -> String {
             let prev = i.checked_sub(1).and_then(|k| found[k]);
             t.row(vec![
                 p.count.to_string(),
-                format!("{:.2}", f[i]),
+                format::fixed(f[i], 2),
                 if prev.is_some() {
                     change(&f, i)
                 } else {
                     "-".into()
                 },
                 if x.unstable {
-                    format!("{:+.3}", g[i])
+                    format::signed(g[i], 3)
                 } else {
                     "stable".into()
                 },

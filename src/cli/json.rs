@@ -1,7 +1,8 @@
-//! The JSON document `squeal analyze --json` writes (field by field in README-cli.md).
+//! The JSON views shared by the commands: a mode (`squeal analyze --json`, `mechanisms --json`),
+//! a complex number, the analysis report (field by field in the README).
 
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
-use model_core::modes::{ComplexMode, Modes};
+use model_core::modes::{wave_name, ComplexMode, Modes};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -94,17 +95,6 @@ pub struct ModeJson {
     pub disc_share: Option<f64>,
     /// Relative residual `||K q + s^2 M q|| / (||K|| ||q||)`.
     pub residual: f64,
-}
-
-/// `forward` (D > 0.5), `backward` (D < -0.5) or `standing`.
-pub fn wave_name(direction: f64) -> &'static str {
-    if direction > 0.5 {
-        "forward"
-    } else if direction < -0.5 {
-        "backward"
-    } else {
-        "standing"
-    }
 }
 
 impl ModeJson {

@@ -1,63 +1,20 @@
 //! `squeal map`: the largest growth rate on a grid of two runtime coefficients.
 
-use super::analyze::solve_brake;
-use super::brake::BrakeArgs;
+use super::brake::{suspects, BrakeArgs};
+use super::error::CliError;
+use super::format;
+use super::grid::{check_values, parse_axis, Axis};
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, err};
-use super::progress::{bar, Counted};
-use super::sensitivity::value;
-use super::sweep::grid;
+use super::progress::{bar, callback};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
-use model_core::studies::{stability_map, StabilityMap, StudyError};
+use model_core::studies::{stability_map_with, MapOptions, StabilityMap};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
+use std::f64::consts::TAU;
 use std::fmt::Write as _;
-use std::path::PathBuf;
-
-/// One axis of the map: a coefficient and its values.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Axis {
-    /// Coefficient name.
-    pub name: String,
-    /// Values, first to last.
-    pub values: Vec<f64>,
-}
-
-/// Parses `NAME:FROM:TO:N` (N values from FROM to TO, both included).
-pub fn parse_axis(s: &str) -> Result<Axis, String> {
-    let parts: Vec<&str> = s.split(':').collect();
-    let [name, from, to, n] = parts[..] else {
-        return Err(format!("`{s}`: expected NAME:FROM:TO:N, e.g. mu:0:0.7:15"));
-    };
-    if name.trim().is_empty() {
-        return Err(format!("`{s}`: the coefficient name is empty"));
-    }
-    let num = |t: &str| match t.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("`{s}`: `{t}` is not a finite number")),
-    };
-    let (from, to) = (num(from)?, num(to)?);
-    let n: u32 = n
-        .trim()
-        .parse()
-        .ok()
-        .filter(|&n| (1..=1000).contains(&n))
-        .ok_or_else(|| format!("`{s}`: N = `{n}` must be a whole number from 1 to 1000"))?;
-    if n > 1 && from == to {
-        return Err(format!("`{s}`: FROM and TO must differ for N > 1"));
-    }
-    let values = if n == 1 {
-        vec![from]
-    } else {
-        grid(from, to, n)
-    };
-    Ok(Axis {
-        name: name.trim().to_string(),
-        values,
-    })
-}
 
 /// Options of `squeal map`.
 #[derive(Args, Clone, Debug)]
@@ -65,6 +22,10 @@ pub struct MapArgs {
     #[command(flatten)]
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
+
+    #[command(flatten)]
+    /// JSON, CSV, heat map.
+    pub output: OutputArgs,
 
     /// Columns: NAME:FROM:TO:N, N values of a runtime coefficient.
     #[arg(long, value_name = "NAME:FROM:TO:N", default_value = "mu:0:0.7:15",
@@ -75,52 +36,56 @@ pub struct MapArgs {
     #[arg(long, value_name = "NAME:FROM:TO:N", default_value = "k_p6:1e9:5e9:9",
           value_parser = parse_axis, allow_hyphen_values = true)]
     pub y: Axis,
-
-    /// Write `x,y,max_growth,frequency_hz,unstable` rows as CSV instead of tables.
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-
-    /// Write the map as one JSON document instead of tables.
-    #[arg(long)]
-    pub json: bool,
-
-    /// Also draw the map as a heat map into FILE (.svg or .png).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
 }
 
 /// Runs `squeal map` and returns what goes to stdout.
 pub fn run(args: &MapArgs) -> Result<String, CliError> {
-    if let Some(path) = &args.plot {
-        plot::format_of(path)?;
-    }
     if args.x.name == args.y.name {
         return Err(CliError::usage(format!(
             "--x and --y both vary `{}`",
             args.x.name
         )));
     }
-    let loaded = solve_brake(&args.brake)?;
+    let out = args.output.check(
+        "map",
+        Supports {
+            csv: true,
+            plot: true,
+        },
+        &args.brake.inputs(),
+    )?;
+    let loaded = args.brake.model()?;
+    check_values(&loaded.model, &args.x.name, &args.x.values, "--x")?;
+    check_values(&loaded.model, &args.y.name, &args.y.values, "--y")?;
     let cells = (args.x.values.len() * args.y.values.len()) as u64;
     let progress = bar(cells, "stability map");
-    let counted = Counted {
-        inner: loaded.model.clone(),
-        bar: progress.clone(),
+    let options = MapOptions {
+        progress: Some(callback(&progress)),
+        ..MapOptions::default()
     };
-    let result = stability_map(
-        &counted,
+    let result = stability_map_with(
+        &loaded.model,
         &args.x.name,
         &args.x.values,
         &args.y.name,
         &args.y.values,
+        &options,
     );
     progress.finish_and_clear();
-    let map = result.map_err(|e| match e {
-        StudyError::Coefficient(u) => CliError::usage(format!("--x / --y: {u}")),
-        other => CliError::failure(format!("stability map: {other}")),
-    })?;
-    let title = format!("{} ({})", loaded.brake.spec.name, loaded.brake.source);
-    if let Some(path) = &args.plot {
+    let map = result.map_err(|e| CliError::from(e).within("stability map"))?;
+    if let Some(k) = (0..map.max_growth.len()).find(|&k| !map.max_growth[k].is_finite()) {
+        let (i, j) = (k / map.b_values.len(), k % map.b_values.len());
+        return Err(CliError::failure(format!(
+            "stability map: the growth rate at {} = {}, {} = {} is not finite: the result cannot be trusted.\n{}",
+            map.a,
+            format::value(map.a_values[i]),
+            map.b,
+            format::value(map.b_values[j]),
+            suspects(&loaded.model)
+        )));
+    }
+    let title = loaded.brake.title();
+    if let Some((path, _)) = &out.plot {
         plot::render(
             path,
             (1000, 720),
@@ -128,20 +93,17 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
             |root| draw(root, &map, &title),
         )?;
     }
-    if args.csv {
-        return Ok(csv(&map));
+    match out.mode {
+        Mode::Csv => csv(&map),
+        Mode::Json => output::json(&MapJson::new(&map, &title)),
+        Mode::Text => {
+            let mut text = text(&map, &title);
+            if let Some((path, _)) = &out.plot {
+                let _ = writeln!(text, "\nHeat map written to {}", path.display());
+            }
+            Ok(text)
+        }
     }
-    if args.json {
-        let mut text = serde_json::to_string_pretty(&MapJson::new(&map, &title))
-            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        return Ok(text);
-    }
-    let mut out = text(&map, &title);
-    if let Some(path) = &args.plot {
-        let _ = writeln!(out, "\nHeat map written to {}", path.display());
-    }
-    Ok(out)
 }
 
 /// Index of cell (x `i`, y `j`).
@@ -149,19 +111,26 @@ fn at(m: &StabilityMap, i: usize, j: usize) -> usize {
     i * m.b_values.len() + j
 }
 
-/// The largest growth rate of a cell, `0` when no mode is unstable there and it is round-off.
+/// The frequency of the most unstable mode of cell `k`; `None` where no mode is unstable (the
+/// largest `Re s` there is round-off of some stable mode, and its frequency means nothing).
+fn unstable_frequency(m: &StabilityMap, k: usize) -> Option<f64> {
+    (m.unstable[k] > 0).then_some(m.frequency_hz[k])
+}
+
+/// The largest growth rate of a cell, one decimal, `0` when it is round-off.
 fn cell(m: &StabilityMap, k: usize) -> String {
     let g = m.max_growth[k];
-    if m.unstable[k] == 0 && g.abs() < 1e-3 {
+    let s_norm = TAU * m.frequency_hz[k].abs();
+    if m.unstable[k] == 0 && format::is_round_off(g, s_norm) {
         "0".into()
     } else {
-        format!("{g:.1}")
+        format::signed(g, 1)
     }
 }
 
 /// A grid table: rows of y (top: the largest), a column per x.
 fn grid_table(m: &StabilityMap, f: impl Fn(usize) -> String) -> Table {
-    let heads: Vec<String> = m.a_values.iter().map(|&v| value(v)).collect();
+    let heads: Vec<String> = m.a_values.iter().map(|&v| format::value(v)).collect();
     let corner = format!("{} \\ {}", m.b, m.a);
     let mut cols: Vec<(&str, &str, Align)> = vec![(&corner, "", Align::Right)];
     cols.extend(heads.iter().map(|h| (h.as_str(), "", Align::Right)));
@@ -171,7 +140,7 @@ fn grid_table(m: &StabilityMap, f: impl Fn(usize) -> String) -> Table {
         rows.reverse();
     }
     for j in rows {
-        let mut row = vec![value(m.b_values[j])];
+        let mut row = vec![format::value(m.b_values[j])];
         row.extend((0..m.a_values.len()).map(|i| f(at(m, i, j))));
         t.row(row);
     }
@@ -197,11 +166,7 @@ fn text(m: &StabilityMap, title: &str) -> String {
     );
     out.push_str(
         &grid_table(m, |k| {
-            if m.unstable[k] > 0 {
-                format!("{:.0}", m.frequency_hz[k])
-            } else {
-                "-".into()
-            }
+            unstable_frequency(m, k).map_or_else(|| "-".into(), |f| format::fixed(f, 0))
         })
         .render(2),
     );
@@ -211,13 +176,13 @@ fn text(m: &StabilityMap, title: &str) -> String {
         let (i, j) = (k / m.b_values.len(), k % m.b_values.len());
         let _ = writeln!(
             out,
-            "\nLoudest: {} = {}, {} = {}: {:+.1} 1/s at {:.0} Hz",
+            "\nLoudest: {} = {}, {} = {}: {} 1/s at {} Hz",
             m.a,
-            value(m.a_values[i]),
+            format::value(m.a_values[i]),
             m.b,
-            value(m.b_values[j]),
-            m.max_growth[k],
-            m.frequency_hz[k]
+            format::value(m.b_values[j]),
+            format::signed(m.max_growth[k], 1),
+            format::fixed(m.frequency_hz[k], 0)
         );
     } else {
         let _ = writeln!(
@@ -228,20 +193,42 @@ fn text(m: &StabilityMap, title: &str) -> String {
     out
 }
 
-/// One row per cell.
-fn csv(m: &StabilityMap) -> String {
-    let mut out = format!("{},{},max_growth,frequency_hz,unstable\n", m.a, m.b);
+/// One CSV row of `squeal map --csv` (the `x` and `y` columns are named after the coefficients).
+#[derive(Debug, Default, Serialize)]
+pub struct CellRow {
+    /// x value.
+    pub x: f64,
+    /// y value.
+    pub y: f64,
+    /// Largest `Re s` of any mode, 1/s.
+    pub max_growth: f64,
+    /// Frequency of the most unstable mode, Hz; empty where no mode is unstable.
+    pub frequency_hz: Option<f64>,
+    /// Number of unstable modes.
+    pub unstable: usize,
+}
+
+/// Every cell, x-major.
+fn cells(m: &StabilityMap) -> Vec<CellRow> {
+    let mut rows = Vec::with_capacity(m.max_growth.len());
     for (i, &x) in m.a_values.iter().enumerate() {
         for (j, &y) in m.b_values.iter().enumerate() {
             let k = at(m, i, j);
-            let _ = writeln!(
-                out,
-                "{x},{y},{},{},{}",
-                m.max_growth[k], m.frequency_hz[k], m.unstable[k]
-            );
+            rows.push(CellRow {
+                x,
+                y,
+                max_growth: m.max_growth[k],
+                frequency_hz: unstable_frequency(m, k),
+                unstable: m.unstable[k],
+            });
         }
     }
-    out
+    rows
+}
+
+/// One row per cell.
+fn csv(m: &StabilityMap) -> Result<String, CliError> {
+    output::csv(cells(m), &[("x", &m.a), ("y", &m.b)])
 }
 
 /// The JSON document of `squeal map --json`.
@@ -257,48 +244,20 @@ pub struct MapJson {
     pub x_values: Vec<f64>,
     /// Its values.
     pub y_values: Vec<f64>,
-    /// Every cell, x-major.
-    pub cells: Vec<CellJson>,
-}
-
-/// One grid point.
-#[derive(Serialize)]
-pub struct CellJson {
-    /// x value.
-    pub x: f64,
-    /// y value.
-    pub y: f64,
-    /// Largest `Re s` of any mode, 1/s.
-    pub max_growth: f64,
-    /// Frequency of that mode, Hz.
-    pub frequency_hz: f64,
-    /// Number of unstable modes.
-    pub unstable: usize,
+    /// Every cell, x-major (`frequency_hz` is null where no mode is unstable).
+    pub cells: Vec<CellRow>,
 }
 
 impl MapJson {
     /// The JSON view of a map.
     pub fn new(m: &StabilityMap, model: &str) -> MapJson {
-        let mut cells = Vec::new();
-        for (i, &x) in m.a_values.iter().enumerate() {
-            for (j, &y) in m.b_values.iter().enumerate() {
-                let k = at(m, i, j);
-                cells.push(CellJson {
-                    x,
-                    y,
-                    max_growth: m.max_growth[k],
-                    frequency_hz: m.frequency_hz[k],
-                    unstable: m.unstable[k],
-                });
-            }
-        }
         MapJson {
             model: model.to_string(),
             x: m.a.clone(),
             y: m.b.clone(),
             x_values: m.a_values.clone(),
             y_values: m.b_values.clone(),
-            cells,
+            cells: cells(m),
         }
     }
 }
@@ -365,8 +324,8 @@ fn draw<DB: DrawingBackend>(
         .y_desc(m.b.as_str())
         .label_style(axis)
         .axis_desc_style(label)
-        .x_label_formatter(&|v| value(*v))
-        .y_label_formatter(&|v| value(*v))
+        .x_label_formatter(&|v| format::value(*v))
+        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     for (i, &x) in m.a_values.iter().enumerate() {

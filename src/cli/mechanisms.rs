@@ -1,10 +1,11 @@
 //! `squeal mechanisms`: which friction mechanism drives the squeal (paper section 3.3, eq. 15).
 
-use super::analyze::solve_brake;
-use super::brake::{mu_summary, BrakeArgs};
+use super::brake::{mu_text, trusted, BrakeArgs};
+use super::error::CliError;
+use super::format;
 use super::json::{ModeJson, SCHEMA_VERSION};
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
 use model_core::modes::{ComplexMode, Modes};
 use model_core::studies::mechanism::EntryRatios;
@@ -20,29 +21,37 @@ pub struct MechanismsArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
-    /// Write the three unstable sets, the norms and the entry statistics as one JSON document.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    /// JSON instead of tables (the three unstable sets, the norms, the entry statistics).
+    pub output: OutputArgs,
 }
 
 /// Runs `squeal mechanisms` and returns what goes to stdout.
 pub fn run(args: &MechanismsArgs) -> Result<String, CliError> {
-    let loaded = solve_brake(&args.brake)?;
-    let split = mechanism_split(&loaded.model)
-        .map_err(|e| CliError::failure(format!("{}: mechanism split: {e}", loaded.brake.source)))?;
-    let title = format!("{} ({})", loaded.brake.spec.name, loaded.brake.source);
-    if args.json {
-        let mut text = serde_json::to_string_pretty(&MechanismsJson::new(&split, &title))
-            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        return Ok(text);
+    let out = args
+        .output
+        .check("mechanisms", Supports::default(), &args.brake.inputs())?;
+    let loaded = args.brake.model()?;
+    let split = mechanism_split(&loaded.model).map_err(|e| {
+        CliError::from(e).within(format!("{}: mechanism split", loaded.brake.source))
+    })?;
+    for modes in [
+        &split.full,
+        &split.without_follower_force,
+        &split.without_lining_deformation,
+    ] {
+        trusted(modes, &loaded.model).map_err(|e| e.within(&loaded.brake.source))?;
+    }
+    let title = loaded.brake.title();
+    if out.mode == Mode::Json {
+        return output::json(&MechanismsJson::new(&split, &title));
     }
     let labels = loaded.model.dof_labels();
     Ok(text(
         &split,
         &title,
         loaded.model.ndof(),
-        &mu_summary(&loaded.brake.spec),
+        &mu_text(&loaded.brake, &loaded.model),
         &labels,
     ))
 }
@@ -66,15 +75,6 @@ fn counterpart<'a>(m: &ComplexMode, modes: &'a Modes) -> Option<&'a ComplexMode>
         })
         .filter(|c| (c.frequency_hz - m.frequency_hz).abs() < 0.02 * m.frequency_hz)
         .or_else(|| nearest(m, modes))
-}
-
-/// A growth rate, `0` for a stable mode's round-off.
-fn growth(m: &ComplexMode) -> String {
-    if m.unstable || m.growth_rate < -1e-3 {
-        format!("{:+.3}", m.growth_rate)
-    } else {
-        "0".into()
-    }
 }
 
 /// The side-by-side table, the norms and the conclusion.
@@ -110,8 +110,8 @@ fn text(s: &MechanismSplit, title: &str, dofs: usize, mu: &str, labels: &[String
         ]);
         for m in s.full.unstable() {
             let mut row = vec![
-                format!("{:.1}", m.frequency_hz),
-                growth(m),
+                format::hz(m.frequency_hz),
+                format::mode_growth(m),
                 m.nodal_diameters()
                     .map(|k| k.to_string())
                     .unwrap_or_else(|| "-".into()),
@@ -123,10 +123,10 @@ fn text(s: &MechanismSplit, title: &str, dofs: usize, mu: &str, labels: &[String
                 match counterpart(m, other) {
                     Some(c) => {
                         row.push(if c.unstable { "*" } else { "" }.into());
-                        row.push(format!("{:.1}", c.frequency_hz));
-                        row.push(growth(c));
+                        row.push(format::hz(c.frequency_hz));
+                        row.push(format::mode_growth(c));
                         if shift {
-                            row.push(format!("{:+.3}", c.frequency_hz - m.frequency_hz));
+                            row.push(format::signed(c.frequency_hz - m.frequency_hz, 3));
                         }
                     }
                     None => {
@@ -146,11 +146,11 @@ fn text(s: &MechanismSplit, title: &str, dofs: usize, mu: &str, labels: &[String
     t.row(vec!["K0 (structure)".into(), format!("{:.4e}", s.norm_k0)]);
     t.row(vec![
         "K_FF (follower forces)".into(),
-        format!("{:.4e}", s.norm_ff),
+        format::sci(s.norm_ff, 4, false),
     ]);
     t.row(vec![
         "K_LD (lining deformation)".into(),
-        format!("{:.4e}", s.norm_ld),
+        format::sci(s.norm_ld, 4, false),
     ]);
     out.push_str(&t.render(2));
     let _ = writeln!(
@@ -228,27 +228,8 @@ pub struct MechanismsJson {
     pub norm_ld: f64,
     /// `||K_FF|| / ||K_LD||` (eq. 15).
     pub norm_ratio: f64,
-    /// Entrywise ratio statistics.
-    pub entries: EntriesJson,
-}
-
-/// Entrywise `|K_FF| / |K_LD|` statistics.
-#[derive(Serialize)]
-pub struct EntriesJson {
-    /// Entries compared (both non-zero).
-    pub count: usize,
-    /// Mean ratio.
-    pub mean: f64,
-    /// Median ratio.
-    pub median: f64,
-    /// Largest ratio.
-    pub max: f64,
-    /// Row and column (0-based) of the largest ratio.
-    pub max_at: [usize; 2],
-    /// `|K_FF|` there over the largest `|K_LD|` entry.
-    pub max_entry_vs_largest_ld: f64,
-    /// Entries with `K_FF` non-zero and `K_LD` zero.
-    pub ff_only: usize,
+    /// Entrywise ratio statistics (`max_at`: row and column, 0-based).
+    pub entries: EntryRatios,
 }
 
 /// Unstable modes with their 1-based index in their own model.
@@ -265,7 +246,6 @@ fn unstable_json(modes: &Modes) -> Vec<ModeJson> {
 impl MechanismsJson {
     /// The JSON view of a split.
     pub fn new(s: &MechanismSplit, model: &str) -> MechanismsJson {
-        let e = &s.entries;
         MechanismsJson {
             schema_version: SCHEMA_VERSION,
             model: model.to_string(),
@@ -276,15 +256,7 @@ impl MechanismsJson {
             norm_ff: s.norm_ff,
             norm_ld: s.norm_ld,
             norm_ratio: s.norm_ratio,
-            entries: EntriesJson {
-                count: e.count,
-                mean: e.mean,
-                median: e.median,
-                max: e.max,
-                max_at: [e.max_at.0, e.max_at.1],
-                max_entry_vs_largest_ld: e.max_entry_vs_largest_ld,
-                ff_only: e.ff_only,
-            },
+            entries: s.entries.clone(),
         }
     }
 }

@@ -1,14 +1,23 @@
 //! The `squeal` command line: argument parsing, dispatch, output and exit codes.
 //!
-//! Exit codes: 0 success, 1 a computation failed, 2 bad usage or a bad brake spec (clap uses 2
-//! for its own errors too). Results go to stdout, errors to stderr.
+//! The shared layer: [`error`] (one error type, one exit-code policy), [`output`] (the output
+//! flags, one JSON and one CSV writer), [`format`] (one round-off rule), [`brake`] (loading,
+//! solving, the trust check), [`grid`] (coefficient grids), [`plot`], [`table`], [`progress`].
+//! Each subcommand module uses only these, never another subcommand.
+//!
+//! Exit codes ([`error`]): 0 success, 1 a computation failed, 2 bad usage or bad input (clap uses
+//! 2 for its own errors too). Results go to stdout, errors and warnings to stderr.
 
 pub mod analyze;
 pub mod brake;
 pub mod convergence;
+pub mod error;
+pub mod format;
+pub mod grid;
 pub mod json;
 pub mod map;
 pub mod mechanisms;
+pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod sensitivity;
@@ -60,33 +69,6 @@ pub enum Command {
     Sensitivity(sensitivity::SensitivityArgs),
     /// Largest growth rate on a grid of two coefficients, as a table, CSV or heat map.
     Map(map::MapArgs),
-}
-
-/// An error for the user, with the exit code it ends the program with.
-#[derive(Debug)]
-pub struct CliError {
-    /// Process exit code.
-    pub code: u8,
-    /// What went wrong, for stderr.
-    pub message: String,
-}
-
-impl CliError {
-    /// Bad input (a spec file, a value): exit code 2.
-    pub fn usage(message: impl Into<String>) -> CliError {
-        CliError {
-            code: 2,
-            message: message.into(),
-        }
-    }
-
-    /// A computation that failed: exit code 1.
-    pub fn failure(message: impl Into<String>) -> CliError {
-        CliError {
-            code: 1,
-            message: message.into(),
-        }
-    }
 }
 
 /// Parses the arguments, runs the command and writes its output.

@@ -4,7 +4,7 @@
 //! text is measured and, in PNGs, drawn with DejaVu Sans, embedded from `assets/fonts/` (Bitstream
 //! Vera license, see `assets/fonts/DejaVuSans-LICENSE.txt`). SVGs name the family `sans-serif`.
 
-use super::CliError;
+use super::error::CliError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

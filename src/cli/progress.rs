@@ -1,10 +1,8 @@
-//! Progress of long studies: a bar on stderr, hidden when stderr is not a terminal.
+//! Progress of long studies: a bar on stderr, hidden when stderr is not a terminal, ticked by the
+//! studies' own progress callback.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use model_core::check::Coefficient;
-use model_core::model::{Layout, UnknownCoefficient};
-use model_core::{Model, Spec, StiffnessParts};
-use nalgebra::DMatrix;
+use model_core::studies::Progress;
 
 /// A progress bar of `len` solves with a message.
 pub fn bar(len: u64, message: &str) -> ProgressBar {
@@ -19,50 +17,14 @@ pub fn bar(len: u64, message: &str) -> ProgressBar {
     bar
 }
 
-/// A model that ticks a progress bar each time a study assembles its stiffness (once per solve).
-#[derive(Clone)]
-pub struct Counted<M> {
-    /// The model.
-    pub inner: M,
-    /// The bar it ticks.
-    pub bar: ProgressBar,
-}
-
-impl<M: Model> Model for Counted<M> {
-    fn ndof(&self) -> usize {
-        self.inner.ndof()
-    }
-    fn dof_labels(&self) -> Vec<String> {
-        self.inner.dof_labels()
-    }
-    fn layout(&self) -> Layout {
-        self.inner.layout()
-    }
-    fn mass(&self) -> DMatrix<f64> {
-        self.inner.mass()
-    }
-    fn stiffness_parts(&self) -> StiffnessParts {
-        self.inner.stiffness_parts()
-    }
-    fn stiffness(&self) -> DMatrix<f64> {
-        self.bar.inc(1);
-        // Refinement points add solves the bar did not plan for.
-        if self
-            .bar
-            .length()
-            .is_some_and(|len| self.bar.position() > len)
-        {
-            self.bar.set_length(self.bar.position());
+/// The study callback that ticks `bar` by the solves reported.
+pub fn callback(bar: &ProgressBar) -> Progress {
+    let bar = bar.clone();
+    Progress::new(move |n| {
+        bar.inc(n as u64);
+        // Refinement points and events add solves the bar did not plan for.
+        if bar.length().is_some_and(|len| bar.position() > len) {
+            bar.set_length(bar.position());
         }
-        self.inner.stiffness()
-    }
-    fn spec(&self) -> Option<Spec> {
-        self.inner.spec()
-    }
-    fn coefficients(&self) -> Vec<Coefficient> {
-        self.inner.coefficients()
-    }
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), UnknownCoefficient> {
-        self.inner.set_coefficient(name, value)
-    }
+    })
 }

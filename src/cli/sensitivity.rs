@@ -1,9 +1,10 @@
 //! `squeal sensitivity`: which coefficient to change to quieten a mode, from `ds/dp`.
 
-use super::analyze::{solve, AnalysisInput};
-use super::brake::BrakeArgs;
+use super::brake::{non_negative, BrakeArgs, Solved};
+use super::error::CliError;
+use super::format;
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
 use model_core::modes::ComplexMode;
 use model_core::studies::{sensitivities, Sensitivity};
@@ -18,18 +19,18 @@ pub struct SensitivityArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
+    #[command(flatten)]
+    /// JSON or CSV instead of tables.
+    pub output: OutputArgs,
+
     /// Frequency of one mode, Hz: the mode nearest it (the growing one of a flutter pair)
     /// [default: every unstable mode].
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", value_parser = non_negative)]
     pub mode: Option<f64>,
 
     /// Coefficients listed per mode, most influential on growth rate first.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
     pub top: u32,
-
-    /// Write every coefficient's sensitivity for the chosen modes as one JSON document.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// One coefficient's effect on one mode.
@@ -43,8 +44,8 @@ pub struct Effect {
     pub growth_per_relative: f64,
     /// `p d(f)/dp`: frequency change per unit relative change of `p`, Hz.
     pub frequency_per_relative: f64,
-    /// `|p ds/dp| / |s|`.
-    pub relative: f64,
+    /// `|p ds/dp| / |s|` (null for a mode with `s = 0`).
+    pub relative: Option<f64>,
     /// Rank by `|p d(f)/dp|`, 1 = largest.
     pub frequency_rank: usize,
     /// First-order relative change of `p` that brings the growth rate to zero (null: no effect).
@@ -70,44 +71,87 @@ pub struct ModeSensitivity {
 
 /// Runs `squeal sensitivity` and returns what goes to stdout.
 pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
-    let AnalysisInput { analysis, model } = solve(&args.brake)?;
-    let sens = sensitivities(&model)
-        .map_err(|e| CliError::failure(format!("{}: sensitivities: {e}", analysis.brake.source)))?;
-    let modes = &analysis.modes.modes;
+    let out = args.output.check(
+        "sensitivity",
+        Supports {
+            csv: true,
+            plot: false,
+        },
+        &args.brake.inputs(),
+    )?;
+    let Solved {
+        brake,
+        model,
+        modes,
+    } = args.brake.solve()?;
+    let sens = sensitivities(&model).map_err(|e| CliError::from(e).within("sensitivities"))?;
     let chosen: Vec<usize> = match args.mode {
-        Some(hz) => vec![nearest(modes, hz).ok_or_else(|| CliError::failure("no modes"))?],
-        None => (0..modes.len()).filter(|&i| modes[i].unstable).collect(),
+        Some(hz) => vec![modes
+            .nearest(hz)
+            .ok_or_else(|| CliError::usage("the model has no modes"))?],
+        None => (0..modes.modes.len())
+            .filter(|&i| modes.modes[i].unstable)
+            .collect(),
     };
-    let result: Vec<ModeSensitivity> = chosen.iter().map(|&i| rank(&sens, i, &modes[i])).collect();
-    let title = format!("{} ({})", analysis.brake.spec.name, analysis.brake.source);
-    if args.json {
-        let mut text = serde_json::to_string_pretty(&SensitivityJson {
+    let result: Vec<ModeSensitivity> = chosen
+        .iter()
+        .map(|&i| rank(&sens, i, &modes.modes[i]))
+        .collect();
+    let title = brake.title();
+    match out.mode {
+        Mode::Json => output::json(&SensitivityJson {
             model: title,
             modes: result,
-        })
-        .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        return Ok(text);
+        }),
+        Mode::Csv => output::csv(
+            result.iter().flat_map(|m| {
+                m.effects.iter().map(move |e| EffectRow {
+                    mode: m.index,
+                    mode_frequency_hz: m.frequency_hz,
+                    mode_growth_rate: m.growth_rate,
+                    coefficient: e.coefficient.clone(),
+                    value: e.value,
+                    growth_per_relative: e.growth_per_relative,
+                    frequency_per_relative: e.frequency_per_relative,
+                    relative: e.relative,
+                    frequency_rank: e.frequency_rank,
+                    to_stabilize: e.to_stabilize,
+                })
+            }),
+            &[],
+        ),
+        Mode::Text => Ok(text(
+            &result,
+            &title,
+            args.top as usize,
+            sens.coefficients.len(),
+        )),
     }
-    Ok(text(
-        &result,
-        &title,
-        args.top as usize,
-        sens.coefficients.len(),
-    ))
 }
 
-/// The mode nearest `hz`; of a flutter pair at that frequency, the growing one.
-fn nearest(modes: &[ComplexMode], hz: f64) -> Option<usize> {
-    let best = (0..modes.len()).min_by(|&a, &b| {
-        (modes[a].frequency_hz - hz)
-            .abs()
-            .total_cmp(&(modes[b].frequency_hz - hz).abs())
-    })?;
-    let f = modes[best].frequency_hz;
-    (0..modes.len())
-        .filter(|&i| (modes[i].frequency_hz - f).abs() <= 1e-6 * f.abs().max(1.0))
-        .max_by(|&a, &b| modes[a].growth_rate.total_cmp(&modes[b].growth_rate))
+/// One CSV row of `squeal sensitivity --csv`: a coefficient's effect on a mode.
+#[derive(Debug, Default, Serialize)]
+pub struct EffectRow {
+    /// 1-based index of the mode in frequency order.
+    pub mode: usize,
+    /// The mode's frequency, Hz.
+    pub mode_frequency_hz: f64,
+    /// The mode's growth rate, 1/s.
+    pub mode_growth_rate: f64,
+    /// Coefficient name.
+    pub coefficient: String,
+    /// Its value.
+    pub value: f64,
+    /// `p d(Re s)/dp`, 1/s.
+    pub growth_per_relative: f64,
+    /// `p d(f)/dp`, Hz.
+    pub frequency_per_relative: f64,
+    /// `|p ds/dp| / |s|` (empty for `s = 0`).
+    pub relative: Option<f64>,
+    /// Rank by `|p d(f)/dp|`.
+    pub frequency_rank: usize,
+    /// Relative change of `p` that brings the growth rate to zero (empty: no effect).
+    pub to_stabilize: Option<f64>,
 }
 
 /// The row of `sens` for mode `i` (same frequency order as the analysis; checked by `s`).
@@ -143,7 +187,7 @@ fn rank(sens: &Sensitivity, i: usize, m: &ComplexMode) -> ModeSensitivity {
                 value: coef.value,
                 growth_per_relative: g,
                 frequency_per_relative: d.im / TAU,
-                relative: sens.relative(r, c).norm(),
+                relative: Some(sens.relative(r, c).norm()).filter(|v| v.is_finite()),
                 frequency_rank: 0,
                 to_stabilize: (g != 0.0 && g.is_finite() && m.growth_rate > 0.0)
                     .then(|| -m.growth_rate / g),
@@ -191,10 +235,10 @@ fn text(modes: &[ModeSensitivity], title: &str, top: usize, total: usize) -> Str
     for m in modes {
         let _ = writeln!(
             out,
-            "\nMode {} at {:.1} Hz, growth rate {:+.3} 1/s{}{}:",
+            "\nMode {} at {} Hz, growth rate {} 1/s{}{}:",
             m.index,
-            m.frequency_hz,
-            m.growth_rate,
+            format::hz(m.frequency_hz),
+            format::signed(m.growth_rate, 3),
             m.nodal_diameters
                 .map(|k| format!(", {k} nodal diameters"))
                 .unwrap_or_default(),
@@ -211,13 +255,13 @@ fn text(modes: &[ModeSensitivity], title: &str, top: usize, total: usize) -> Str
         for e in m.effects.iter().take(top) {
             t.row(vec![
                 e.coefficient.clone(),
-                value(e.value),
-                format!("{:+.3}", e.growth_per_relative),
-                format!("{:+.2}", e.frequency_per_relative),
+                format::value(e.value),
+                format::signed(e.growth_per_relative, 3),
+                format::signed(e.frequency_per_relative, 2),
                 e.frequency_rank.to_string(),
                 match e.to_stabilize {
                     Some(x) if x <= -1.0 => "< -100 %".into(),
-                    Some(x) if x.abs() <= 10.0 => format!("{:+.1} %", 100.0 * x),
+                    Some(x) if x.abs() <= 10.0 => format!("{} %", format::signed(100.0 * x, 1)),
                     Some(x) if x > 0.0 => "raise > 10x".into(),
                     Some(_) => "lower > 10x".into(),
                     None => "-".into(),
@@ -239,20 +283,4 @@ pub struct SensitivityJson {
     pub model: String,
     /// The chosen modes with every coefficient's effect.
     pub modes: Vec<ModeSensitivity>,
-}
-
-/// A coefficient value: plain when moderate, else in scientific notation.
-pub fn value(v: f64) -> String {
-    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        // Nine decimals hide grid round-off (0.30000000000000004).
-        let s = format!("{v:.9}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" {
-            "0".into()
-        } else {
-            s.to_string()
-        }
-    }
 }

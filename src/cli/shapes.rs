@@ -1,16 +1,17 @@
 //! `squeal shapes`: the deflection of every body over one cycle of a mode (paper Fig. 7).
 
-use super::analyze::{solve, AnalysisInput};
-use super::brake::BrakeArgs;
-use super::json::wave_name;
+use super::brake::{non_negative, BrakeArgs, Solved};
+use super::error::CliError;
+use super::format;
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded};
-use super::CliError;
 use clap::Args;
+use model_core::modes::wave_name;
 use model_core::studies::{deflection_shapes, trust, DeflectionShape};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// Options of `squeal shapes`.
 #[derive(Args, Clone, Debug)]
@@ -19,8 +20,12 @@ pub struct ShapesArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
+    #[command(flatten)]
+    /// CSV, plot.
+    pub output: OutputArgs,
+
     /// Frequency of the mode, Hz: the mode nearest it (the growing one of a flutter pair).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", value_parser = non_negative)]
     pub mode: f64,
 
     /// Instants over one cycle.
@@ -30,62 +35,76 @@ pub struct ShapesArgs {
     /// Positions per distributed body.
     #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u32).range(2..=10_000))]
     pub points: u32,
+}
 
-    /// Write `body,phase,x,w` rows as CSV instead of the summary.
-    #[arg(long)]
-    pub csv: bool,
-
-    /// Also draw the shapes into FILE (.svg or .png).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+/// One CSV row of `squeal shapes --csv`: a body's deflection at a position and instant.
+#[derive(Debug, Default, Serialize)]
+pub struct ShapeRow {
+    /// Body name.
+    pub body: String,
+    /// Phase `omega t` over the cycle, rad.
+    pub phase: f64,
+    /// Position, m.
+    pub x: f64,
+    /// Deflection of the unit-norm mode shape.
+    pub w: f64,
 }
 
 /// Runs `squeal shapes` and returns what goes to stdout.
 pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
-    let AnalysisInput { analysis, model } = solve(&args.brake)?;
-    let (index, mode) = analysis
-        .modes
-        .modes
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1.frequency_hz - args.mode)
-                .abs()
-                .total_cmp(&(b.1.frequency_hz - args.mode).abs())
-        })
-        .ok_or_else(|| CliError::failure("the model has no modes"))?;
+    if args.output.json {
+        return Err(CliError::usage(
+            "squeal shapes has no JSON output (use --csv)",
+        ));
+    }
+    let out = args.output.check(
+        "shapes",
+        Supports {
+            csv: true,
+            plot: true,
+        },
+        &args.brake.inputs(),
+    )?;
+    let Solved {
+        brake,
+        model,
+        modes,
+    } = args.brake.solve()?;
+    let index = modes
+        .nearest(args.mode)
+        .ok_or_else(|| CliError::usage("the model has no modes"))?;
+    let mode = &modes.modes[index];
     let shape = deflection_shapes(&model, mode, args.points as usize, args.phases as usize)
-        .map_err(|e| CliError::failure(format!("deflection shapes: {e}")))?;
+        .map_err(|e| CliError::from(e).within("deflection shapes"))?;
     let flag = trust(&model, std::slice::from_ref(mode)).remove(0);
     let mut head = format!(
-        "{} ({}): mode {} at {:.1} Hz, growth rate {:+.3} 1/s{}",
-        analysis.brake.spec.name,
-        analysis.brake.source,
+        "{}: mode {} at {} Hz, growth rate {} 1/s{}",
+        brake.title(),
         index + 1,
-        mode.frequency_hz,
-        mode.growth_rate,
+        format::hz(mode.frequency_hz),
+        format::mode_growth(mode),
         if mode.unstable { ", UNSTABLE" } else { "" }
     );
     if let Some(w) = mode.wave {
         let _ = write!(
             head,
-            ", {} nodal diameters, {} (D = {:+.2})",
+            ", {} nodal diameters, {} (D = {})",
             w.nodal_diameters,
             wave_name(w.direction),
-            w.direction
+            format::signed(w.direction, 2)
         );
     }
     head.push('\n');
     let _ = writeln!(
         head,
-        "basis: {} (at {:.2} of the {:.0} Hz ceiling of `{}`{})",
+        "basis: {} (at {} of the {} Hz ceiling of `{}`{})",
         if flag.trusted {
             "trusted"
         } else {
             "NOT trusted"
         },
-        flag.margin,
-        flag.ceiling_hz,
+        format::fixed(flag.margin, 2),
+        format::fixed(flag.ceiling_hz, 0),
         flag.body,
         if flag.top_wavenumber {
             "; the highest nodal-diameter count of the disc basis"
@@ -93,7 +112,7 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
             ""
         }
     );
-    if let Some(path) = &args.plot {
+    if let Some((path, _)) = &out.plot {
         let title = head.lines().next().unwrap_or_default().to_string();
         plot::render(
             path,
@@ -102,30 +121,33 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
             |root| draw(root, &shape, &title),
         )?;
     }
-    if args.csv {
-        let mut out = String::from("body,phase,x,w\n");
-        for b in &shape.bodies {
-            for (k, row) in b.w.iter().enumerate() {
-                for (x, w) in b.x.iter().zip(row) {
-                    let _ = writeln!(out, "{},{},{x},{w}", b.body, shape.phases[k]);
-                }
-            }
-        }
-        return Ok(out);
+    if out.mode == Mode::Csv {
+        let phases = &shape.phases;
+        let rows = shape.bodies.iter().flat_map(|b| {
+            b.w.iter().enumerate().flat_map(move |(k, row)| {
+                b.x.iter().zip(row).map(move |(&x, &w)| ShapeRow {
+                    body: b.body.clone(),
+                    phase: phases[k],
+                    x,
+                    w,
+                })
+            })
+        });
+        return output::csv(rows, &[]);
     }
-    let mut out = head;
+    let mut text = head;
     let _ = writeln!(
-        out,
+        text,
         "\nlargest deflection over the cycle (unit-norm mode shape):"
     );
     for b in &shape.bodies {
         let peak = b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()));
-        let _ = writeln!(out, "  {:<10} {peak:.3e}", b.body);
+        let _ = writeln!(text, "  {:<10} {}", b.body, format::sci(peak, 3, false));
     }
-    if let Some(path) = &args.plot {
-        let _ = writeln!(out, "\nShapes written to {}", path.display());
+    if let Some((path, _)) = &out.plot {
+        let _ = writeln!(text, "\nShapes written to {}", path.display());
     }
-    Ok(out)
+    Ok(text)
 }
 
 /// Two panels: the whole disc, and the pads with the disc under them, stacked by side.

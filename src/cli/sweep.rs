@@ -1,21 +1,23 @@
 //! `squeal sweep`: one runtime coefficient swept with mode tracking (root locus, paper Fig. 6).
 
-use super::analyze::solve_brake;
-use super::brake::BrakeArgs;
-use super::json::{wave_name, Complex};
+use super::brake::{finite, suspects, BrakeArgs};
+use super::error::CliError;
+use super::format;
+use super::grid::{check_values, grid};
+use super::json::Complex;
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded, STABLE};
-use super::progress::{bar, Counted};
+use super::progress::{bar, callback};
 use super::table::{Align, Table};
-use super::CliError;
 use clap::Args;
 use model_core::modes::classify::frequency_hz;
-use model_core::studies::{sweep, CoalescenceKind, StudyError, Sweep, SweepOptions};
+use model_core::modes::wave_name;
+use model_core::studies::{sweep, Sweep, SweepOptions};
 use model_core::Model;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// Options of `squeal sweep`.
 #[derive(Args, Clone, Debug)]
@@ -24,40 +26,32 @@ pub struct SweepArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
+    #[command(flatten)]
+    /// JSON, CSV, plot.
+    pub output: OutputArgs,
+
     /// Runtime coefficient to sweep: a parameter name (mu, n0, k_l, t, k_p6 built in) or a field path.
     #[arg(long, default_value = "mu")]
     pub param: String,
 
     /// First value.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
     pub from: f64,
 
     /// Last value.
-    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = finite)]
     pub to: f64,
 
     /// Number of values from FROM to TO, both included (ambiguous steps add refinement points).
     #[arg(long, default_value_t = 71, value_parser = clap::value_parser!(u32).range(2..=100_000))]
     pub steps: u32,
 
-    /// Write every track at every value as CSV (one row per value and track) instead of tables.
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-
-    /// Write the sweep as one JSON document instead of tables.
-    #[arg(long)]
-    pub json: bool,
-
-    /// Also draw the root locus into FILE (.svg or .png).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
-
     /// Frequency band of the plot, Hz, as LO:HI [default: up to 15 % above the highest unstable mode].
     #[arg(long, value_name = "LO:HI", value_parser = parse_band)]
     pub band: Option<(f64, f64)>,
 }
 
-/// Parses `LO:HI` (Hz) with `LO < HI`.
+/// Parses `LO:HI` (Hz) with `0 <= LO < HI`.
 fn parse_band(s: &str) -> Result<(f64, f64), String> {
     let (lo, hi) = s
         .split_once(':')
@@ -68,69 +62,88 @@ fn parse_band(s: &str) -> Result<(f64, f64), String> {
             .map_err(|e| format!("`{t}` is not a number: {e}"))
     };
     let (lo, hi) = (num(lo)?, num(hi)?);
-    if lo.is_finite() && hi.is_finite() && lo < hi {
+    if lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi {
         Ok((lo, hi))
     } else {
-        Err(format!("`{s}`: LO must be below HI"))
+        Err(format!("`{s}`: expected 0 <= LO < HI"))
     }
-}
-
-/// The values of the sweep grid.
-pub fn grid(from: f64, to: f64, steps: u32) -> Vec<f64> {
-    let n = steps.max(2) as usize;
-    (0..n)
-        .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
-        .collect()
 }
 
 /// Runs `squeal sweep` and returns what goes to stdout.
 pub fn run(args: &SweepArgs) -> Result<String, CliError> {
-    if args.from == args.to || !args.from.is_finite() || !args.to.is_finite() {
-        return Err(CliError::usage(
-            "--from and --to must be finite and different",
-        ));
+    if args.from == args.to {
+        return Err(CliError::usage(format!(
+            "--from and --to are both {}: nothing to sweep",
+            format::value(args.from)
+        )));
     }
-    let loaded = solve_brake(&args.brake)?;
-    let values = grid(args.from, args.to, args.steps);
+    if args.band.is_some() && args.output.plot.is_none() {
+        return Err(CliError::usage("--band only applies to --plot FILE"));
+    }
+    let out = args.output.check(
+        "sweep",
+        Supports {
+            csv: true,
+            plot: true,
+        },
+        &args.brake.inputs(),
+    )?;
+    let loaded = args.brake.model()?;
+    let values = grid(args.from, args.to, args.steps as usize);
+    // Every value is checked by the model's own rules before the first solve.
+    check_values(&loaded.model, &args.param, &values, "--param")?;
     let progress = bar(values.len() as u64, &format!("sweeping {}", args.param));
-    let counted = Counted {
-        inner: loaded.model.clone(),
-        bar: progress.clone(),
-    };
+    // Vectors only where tracking is ambiguous and where a wave is reported: memory stays
+    // bounded whatever --steps is.
     let options = SweepOptions {
-        vectors_everywhere: true,
+        progress: Some(callback(&progress)),
         ..SweepOptions::default()
     };
-    let result = sweep(&counted, &args.param, &values, &options);
+    let result = sweep(&loaded.model, &args.param, &values, &options);
     progress.finish_and_clear();
-    let locus = result.map_err(|e| match e {
-        StudyError::Coefficient(u) => CliError::usage(format!("--param: {u}")),
-        other => CliError::failure(format!("sweep of {}: {other}", args.param)),
-    })?;
-    let title = format!("{} ({})", loaded.brake.spec.name, loaded.brake.source);
-    if let Some(path) = &args.plot {
+    let title = loaded.brake.title();
+    let locus = result.map_err(|e| CliError::from(e).within(format!("sweep of {}", args.param)))?;
+    finite_tracks(&locus, &loaded.model)?;
+    if let Some((path, _)) = &out.plot {
         let band = args.band.unwrap_or_else(|| default_band(&locus));
         plot::render(
             path,
-            (1500, 560),
+            (1500, 600),
             |root| draw_locus(root, &locus, band, &title),
             |root| draw_locus(root, &locus, band, &title),
         )?;
     }
-    if args.csv {
-        Ok(csv(&locus))
-    } else if args.json {
-        let mut text = serde_json::to_string_pretty(&SweepJson::new(&locus, &title))
-            .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-        text.push('\n');
-        Ok(text)
-    } else {
-        let mut out = text(&locus, &title, loaded.model.ndof());
-        if let Some(path) = &args.plot {
-            let _ = writeln!(out, "\nRoot locus written to {}", path.display());
+    match out.mode {
+        Mode::Csv => csv(&locus),
+        Mode::Json => output::json(&SweepJson::new(&locus, &title)),
+        Mode::Text => {
+            let mut text = text(&locus, &title, loaded.model.ndof());
+            if let Some((path, _)) = &out.plot {
+                let _ = writeln!(text, "\nRoot locus written to {}", path.display());
+            }
+            Ok(text)
         }
-        Ok(out)
     }
+}
+
+/// Fails (exit 1) when a tracked eigenvalue is not finite: nothing untrusted is printed.
+fn finite_tracks(s: &Sweep, model: &dyn Model) -> Result<(), CliError> {
+    for (k, t) in s.tracks.iter().enumerate() {
+        if let Some(i) =
+            t.s.iter()
+                .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            return Err(CliError::failure(format!(
+                "sweep of {}: track {} is not finite at {} = {}: the result cannot be trusted.\n{}",
+                s.coefficient,
+                k + 1,
+                s.coefficient,
+                format::value(s.values[i]),
+                suspects(model)
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Tracks that are unstable somewhere in the sweep.
@@ -162,8 +175,11 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
     let (first, last) = (s.values[0], s.values[s.values.len() - 1]);
     let grid_points = s.on_grid.iter().filter(|&&g| g).count();
     let mut out = format!(
-        "{title}: {} swept from {first} to {last}, {grid_points} values (+{} refinement), {dofs} tracks\n\n",
-        s.coefficient, s.refinements
+        "{title}: {} swept from {} to {}, {grid_points} values (+{} refinement), {dofs} tracks\n\n",
+        s.coefficient,
+        format::value(first),
+        format::value(last),
+        s.refinements
     );
     let unstable = unstable_tracks(s);
     if unstable.is_empty() {
@@ -186,17 +202,17 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
                 .find(|&i| track.unstable_at(i))
                 .unwrap_or(0);
             let p = peak(s, k);
-            let wave = track.waves.get(p).copied().flatten();
+            let wave = track.wave_at(p);
             t.row(vec![
                 (k + 1).to_string(),
                 track
                     .onset()
-                    .map(|v| format!("{v:.4}"))
-                    .unwrap_or_else(|| format!("<= {first}")),
-                format!("{:.1}", frequency_hz(track.s[onset_i])),
-                format!("{:+.3}", track.s[p].re),
-                format!("{:.4}", s.values[p]),
-                format!("{:.1}", frequency_hz(track.s[p])),
+                    .map(|v| format::fixed(v, 4))
+                    .unwrap_or_else(|| format!("<= {}", format::value(first))),
+                format::hz(frequency_hz(track.s[onset_i])),
+                format::signed(track.s[p].re, 3),
+                format::fixed(s.values[p], 4),
+                format::hz(frequency_hz(track.s[p])),
                 wave.map(|w| w.nodal_diameters.to_string())
                     .unwrap_or_else(|| "-".into()),
                 wave.map(|w| wave_name(w.direction).to_string())
@@ -215,13 +231,9 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
         ]);
         for c in &s.coalescences {
             t.row(vec![
-                format!("{:.4}", c.value),
-                match c.kind {
-                    CoalescenceKind::Merge => "merge",
-                    CoalescenceKind::Split => "split",
-                }
-                .into(),
-                format!("{:.1}", c.frequency_hz),
+                format::fixed(c.value, 4),
+                c.kind.name().into(),
+                format::hz(c.frequency_hz),
                 format!("{} + {}", c.tracks[0] + 1, c.tracks[1] + 1),
             ]);
         }
@@ -237,33 +249,54 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
     out
 }
 
+/// One CSV row of `squeal sweep --csv`: a track at a value (the `value` column is named after
+/// the coefficient). The wave cells are filled where the wave was computed (the first and last
+/// value, the growth peak of an unstable track), empty elsewhere.
+#[derive(Debug, Default, Serialize)]
+pub struct SweepRow {
+    /// The coefficient's value.
+    pub value: f64,
+    /// Whether the value is on the requested grid (false: a refinement point).
+    pub on_grid: bool,
+    /// 1-based track number.
+    pub track: usize,
+    /// `Re s`, 1/s.
+    pub s_re: f64,
+    /// `Im s`, 1/s.
+    pub s_im: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Growth rate, 1/s.
+    pub growth_rate: f64,
+    /// Whether unstable.
+    pub unstable: bool,
+    /// Dominant nodal diameters.
+    pub nodal_diameters: Option<usize>,
+    /// Travelling direction `D`.
+    pub direction: Option<f64>,
+}
+
 /// One row per value and track.
-fn csv(s: &Sweep) -> String {
-    let mut out = format!(
-        "{},on_grid,track,s_re,s_im,frequency_hz,growth_rate,unstable,nodal_diameters,direction\n",
-        s.coefficient
-    );
-    for (i, &v) in s.values.iter().enumerate() {
-        for (k, track) in s.tracks.iter().enumerate() {
+fn csv(s: &Sweep) -> Result<String, CliError> {
+    let rows = s.values.iter().enumerate().flat_map(|(i, &v)| {
+        s.tracks.iter().enumerate().map(move |(k, track)| {
             let z = track.s[i];
-            let wave = track.waves.get(i).copied().flatten();
-            let _ = writeln!(
-                out,
-                "{v},{},{},{},{},{},{},{},{},{}",
-                s.on_grid[i],
-                k + 1,
-                z.re,
-                z.im,
-                frequency_hz(z),
-                z.re,
-                track.unstable_at(i),
-                wave.map(|w| w.nodal_diameters.to_string())
-                    .unwrap_or_default(),
-                wave.map(|w| w.direction.to_string()).unwrap_or_default(),
-            );
-        }
-    }
-    out
+            let wave = track.wave_at(i);
+            SweepRow {
+                value: v,
+                on_grid: s.on_grid[i],
+                track: k + 1,
+                s_re: z.re,
+                s_im: z.im,
+                frequency_hz: frequency_hz(z),
+                growth_rate: z.re,
+                unstable: track.unstable_at(i),
+                nodal_diameters: wave.map(|w| w.nodal_diameters),
+                direction: wave.map(|w| w.direction),
+            }
+        })
+    });
+    output::csv(rows, &[("value", &s.coefficient)])
 }
 
 /// The JSON document of `squeal sweep --json`.
@@ -298,7 +331,9 @@ pub struct TrackJson {
     pub growth_rate: Vec<f64>,
     /// Whether unstable at each value.
     pub unstable: Vec<bool>,
-    /// Dominant nodal diameters at each value (null: the mode does not move the disc).
+    /// Dominant nodal diameters at each value where the wave was computed (the first and last
+    /// value, the growth peak of an unstable track); null elsewhere and where the mode does not
+    /// move the disc.
     pub nodal_diameters: Vec<Option<usize>>,
     /// Values where the mode turns unstable.
     pub onsets: Vec<f64>,
@@ -337,10 +372,8 @@ impl SweepJson {
                     frequency_hz: t.frequencies_hz(),
                     growth_rate: t.growth_rates(),
                     unstable: (0..t.s.len()).map(|i| t.unstable_at(i)).collect(),
-                    nodal_diameters: t
-                        .waves
-                        .iter()
-                        .map(|w| w.map(|w| w.nodal_diameters))
+                    nodal_diameters: (0..t.s.len())
+                        .map(|i| t.wave_at(i).map(|w| w.nodal_diameters))
                         .collect(),
                     onsets: t.onsets.clone(),
                     restabilizations: t.restabilizations.clone(),
@@ -351,25 +384,13 @@ impl SweepJson {
                 .iter()
                 .map(|c| CoalescenceJson {
                     value: c.value,
-                    kind: match c.kind {
-                        CoalescenceKind::Merge => "merge",
-                        CoalescenceKind::Split => "split",
-                    },
+                    kind: c.kind.name(),
                     frequency_hz: c.frequency_hz,
                     tracks: [c.tracks[0] + 1, c.tracks[1] + 1],
                 })
                 .collect(),
             unresolved: s.unresolved.clone(),
         }
-    }
-}
-
-/// A tick label without needless decimals.
-fn tick(v: f64) -> String {
-    if v == 0.0 || v.abs() >= 10.0 {
-        format!("{v:.0}")
-    } else {
-        format!("{}", (v * 1e6).round() / 1e6)
     }
 }
 
@@ -404,8 +425,8 @@ fn panel<'a, DB: DrawingBackend>(
         .light_line_style(RGBColor(238, 238, 238))
         .x_labels(8)
         .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| format::value(*v))
+        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     Ok(chart)
@@ -469,7 +490,7 @@ fn draw_locus<DB: DrawingBackend>(
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                 .map_err(err)?
-                .label(match s.tracks[t].waves.get(peak(s, t)).copied().flatten() {
+                .label(match s.tracks[t].wave_at(peak(s, t)) {
                     Some(w) => format!("track {}: {} nodal diameters", t + 1, w.nodal_diameters),
                     None => format!("track {}", t + 1),
                 })

@@ -7,7 +7,7 @@ use crate::modes::{modes_of, Modes};
 use nalgebra::DMatrix;
 
 /// Entrywise comparison of `K_FF` with `K_LD` over the entries where both are non-zero.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct EntryRatios {
     /// Entries compared (both parts non-zero).
     pub count: usize,

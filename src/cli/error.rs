@@ -1,0 +1,139 @@
+//! The CLI's one error type and its one exit-code policy.
+//!
+//! Exit codes: 0 success; 1 a computation failed (the eigen-solver did not converge, a result
+//! cannot be trusted, writing a file failed); 2 bad usage or bad input (a flag value, a spec or
+//! matrix file, an unknown or invalid coefficient value, an output path that would overwrite a
+//! file). clap uses 2 for its own errors too. Every conversion from a library error is here, so
+//! each command maps the same error to the same code.
+
+use model_core::check::Problems;
+use model_core::modes::SolveError;
+use model_core::studies::StudyError;
+use model_core::CoefficientError;
+
+/// Exit code of bad usage or bad input.
+pub const USAGE: u8 = 2;
+/// Exit code of a computation that failed.
+pub const FAILURE: u8 = 1;
+
+/// An error for the user, with the exit code it ends the program with.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CliError {
+    /// Process exit code ([`USAGE`] or [`FAILURE`]).
+    pub code: u8,
+    /// What went wrong, for stderr.
+    pub message: String,
+}
+
+impl CliError {
+    /// Bad input (a spec file, a flag value): exit code 2.
+    pub fn usage(message: impl Into<String>) -> CliError {
+        CliError {
+            code: USAGE,
+            message: message.into(),
+        }
+    }
+
+    /// A computation that failed: exit code 1.
+    pub fn failure(message: impl Into<String>) -> CliError {
+        CliError {
+            code: FAILURE,
+            message: message.into(),
+        }
+    }
+
+    /// The same error with `what: ` in front of its message (the code is kept).
+    pub fn within(self, what: impl std::fmt::Display) -> CliError {
+        CliError {
+            code: self.code,
+            message: format!("{what}: {}", self.message),
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl From<StudyError> for CliError {
+    fn from(e: StudyError) -> CliError {
+        match e {
+            StudyError::Coefficient(e) => e.into(),
+            StudyError::Solve(e) => e.into(),
+            // A spec the study built (a test-function count, a coefficient value) is bad input.
+            StudyError::Spec(p) => p.into(),
+            StudyError::Invalid(m) => CliError::usage(m),
+        }
+    }
+}
+
+impl From<SolveError> for CliError {
+    fn from(e: SolveError) -> CliError {
+        CliError::failure(format!("solving for the modes: {e}"))
+    }
+}
+
+impl From<CoefficientError> for CliError {
+    fn from(e: CoefficientError) -> CliError {
+        CliError::usage(e.to_string())
+    }
+}
+
+impl From<Problems> for CliError {
+    fn from(p: Problems) -> CliError {
+        CliError::usage(p.to_string().trim_end())
+    }
+}
+
+/// ` (did you mean `x`?)` for the candidate closest to `name` within a third of its length in
+/// edits (at least two), or nothing: for names the CLI itself checks (spec keys, `--body`).
+pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {
+    candidates
+        .iter()
+        .map(|c| (strsim::levenshtein(name, c), *c))
+        .filter(|&(d, c)| d <= 2.max(name.len() / 3) && d < c.len().max(1))
+        .min()
+        .map(|(_, c)| format!(" (did you mean `{c}`?)"))
+        .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_policy_for_every_study_error() {
+        let unknown = CoefficientError::Unknown {
+            name: "nope".into(),
+            known: "mu".into(),
+            suggestion: String::new(),
+        };
+        assert_eq!(CliError::from(StudyError::Coefficient(unknown)).code, USAGE);
+        assert_eq!(
+            CliError::from(StudyError::Invalid("bad".into())).code,
+            USAGE
+        );
+        assert_eq!(
+            CliError::from(StudyError::Spec(Problems(vec![]))).code,
+            USAGE
+        );
+    }
+
+    #[test]
+    fn suggestions_are_close_names_only() {
+        assert_eq!(
+            did_you_mean("lenght", &["length", "ei"]),
+            " (did you mean `length`?)"
+        );
+        assert_eq!(did_you_mean("zzzzzz", &["length", "ei"]), "");
+    }
+
+    #[test]
+    fn within_keeps_the_code() {
+        let e = CliError::failure("x").within("sweep of mu");
+        assert_eq!(e.code, FAILURE);
+        assert_eq!(e.message, "sweep of mu: x");
+    }
+}

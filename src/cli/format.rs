@@ -1,0 +1,118 @@
+//! How the CLI prints numbers: one round-off rule for every table and plot label.
+//!
+//! The rule: a number is printed with a fixed count of decimals chosen per quantity (frequency
+//! 0.1 Hz, growth rate 0.001 1/s, ...), and anything that prints as zero prints as `0`-style
+//! digits without a sign (never `-0.0`). A growth rate the mode classification treats as
+//! round-off (|Re s| within the instability thresholds) prints as `0`. Coefficient values print
+//! with up to nine decimals so that grid round-off (`0.30000000000000004`) disappears, in
+//! exponent form outside 1e-3 ..= 1e5.
+
+use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
+use model_core::modes::ComplexMode;
+
+/// `v` with `decimals` decimals; a value that rounds to zero has no sign.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    unsigned_zero(format!("{v:.decimals$}"))
+}
+
+/// `v` with `decimals` decimals and a sign (`+1.50`); a value that rounds to zero has none.
+pub fn signed(v: f64, decimals: usize) -> String {
+    unsigned_zero(format!("{v:+.decimals$}"))
+}
+
+/// `v` in exponent form with `decimals` decimals (`1.2e-3`), with a sign when `sign`.
+pub fn sci(v: f64, decimals: usize, sign: bool) -> String {
+    if sign {
+        unsigned_zero(format!("{v:+.decimals$e}"))
+    } else {
+        unsigned_zero(format!("{v:.decimals$e}"))
+    }
+}
+
+/// Drops the sign of a string that has no non-zero digit (`-0.00`, `+0.0e0`).
+fn unsigned_zero(s: String) -> String {
+    let mantissa = s.split(['e', 'E']).next().unwrap_or("");
+    if mantissa.chars().any(|c| ('1'..='9').contains(&c)) {
+        s
+    } else {
+        s.trim_start_matches(['+', '-']).to_string()
+    }
+}
+
+/// Whether a growth rate is round-off by the classification's thresholds (neither unstable nor
+/// decaying): `|g| <= UNSTABLE_GROWTH` or `|g| <= UNSTABLE_RELATIVE |s|`.
+pub fn is_round_off(growth: f64, s_norm: f64) -> bool {
+    let g = growth.abs();
+    g <= UNSTABLE_GROWTH || g <= UNSTABLE_RELATIVE * s_norm
+}
+
+/// A growth rate in 1/s with three decimals and a sign, `0` when it is round-off.
+pub fn growth(g: f64, s_norm: f64) -> String {
+    if is_round_off(g, s_norm) {
+        "0".into()
+    } else {
+        signed(g, 3)
+    }
+}
+
+/// The growth rate of a mode, by [`growth`].
+pub fn mode_growth(m: &ComplexMode) -> String {
+    growth(m.growth_rate, m.s.norm())
+}
+
+/// A frequency in Hz with one decimal.
+pub fn hz(f: f64) -> String {
+    fixed(f, 1)
+}
+
+/// A coefficient value: up to nine decimals, exponent form outside 1e-3 ..= 1e5.
+pub fn value(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        // Nine significant digits, trailing zeros of the mantissa dropped.
+        let s = format!("{v:.8e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        return format!("{m}e{e}");
+    }
+    let s = format!("{v:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    unsigned_zero(s.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_has_no_sign() {
+        assert_eq!(fixed(-0.0001, 2), "0.00");
+        assert_eq!(signed(-0.0001, 2), "0.00");
+        assert_eq!(signed(0.5, 2), "+0.50");
+        assert_eq!(signed(-0.5, 1), "-0.5");
+        assert_eq!(sci(-0.0, 1, true), "0.0e0");
+        assert_eq!(sci(-2.5e-9, 1, true), "-2.5e-9");
+    }
+
+    #[test]
+    fn values_lose_grid_round_off() {
+        assert_eq!(value(0.1 + 0.2), "0.3");
+        assert_eq!(value(0.35), "0.35");
+        assert_eq!(value(-0.0), "0");
+        assert_eq!(value(2e9), "2e9");
+        assert_eq!(value(4.09e12), "4.09e12");
+        assert_eq!(value(1.0 / 3.0 * 3e9), "1e9");
+        assert_eq!(value(12.5), "12.5");
+        assert_eq!(value(1.5e-4), "1.5e-4");
+    }
+
+    #[test]
+    fn growth_round_off_follows_the_thresholds() {
+        assert_eq!(growth(UNSTABLE_GROWTH / 2.0, 1.0), "0");
+        assert_eq!(growth(-UNSTABLE_RELATIVE * 1e4 / 2.0, 1e4), "0");
+        assert_eq!(growth(12.0, 1e4), "+12.000");
+        assert_eq!(growth(-12.0, 1e4), "-12.000");
+    }
+}
