@@ -665,7 +665,8 @@ enum Storage {
 
 /// What the reader would panic on or report without a line: a size line that overflows or
 /// exceeds [`MAX_DOFS`], an index of more than nine digits (the reader multiplies row by
-/// column in `usize`), an empty matrix, and non-finite values (reported with their line).
+/// column in `usize`), an empty matrix, and (reported with their line) indices outside the
+/// matrix and non-finite values.
 /// Anything else malformed is left to the reader, whose message names the line and column.
 fn guard(file: &str, text: &str) -> Result<(), MatrixModelError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
@@ -746,12 +747,20 @@ fn guard(file: &str, text: &str) -> Result<(), MatrixModelError> {
                     return Err(MatrixModelError::BadLine {
                         file: file.into(),
                         line,
-                        message: format!("index `{w}` is out of range (at most {MAX_DOFS})"),
+                        message: format!("index `{w}` is out of range"),
                     });
                 }
                 Ok(w.parse().unwrap_or(0))
             };
-            (index(words[0])?, index(words[1])?, words[2])
+            let (i, j) = (index(words[0])?, index(words[1])?);
+            if i > rows || j > cols {
+                return Err(MatrixModelError::BadLine {
+                    file: file.into(),
+                    line,
+                    message: format!("entry ({i}, {j}) is outside the {rows} x {cols} matrix"),
+                });
+            }
+            (i, j, words[2])
         };
         if let Ok(x) = value.parse::<f64>() {
             if !x.is_finite() {

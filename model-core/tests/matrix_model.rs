@@ -135,6 +135,16 @@ fn state_eigenvalues(model: &dyn Model) -> Vec<Complex64> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
+/// Largest `Re s` from model-core's own solver (`modes::eigenvalues_of`: the damped first-order
+/// road when the model declares damping, the n-size road otherwise).
+fn max_growth_core(model: &MatrixModel) -> f64 {
+    modes::eigenvalues_of(model)
+        .expect("solves")
+        .iter()
+        .map(|s| s.re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 fn max_growth(model: &dyn Model) -> f64 {
     state_eigenvalues(model)
         .iter()
@@ -277,6 +287,41 @@ fn damped_onsets_match_the_hurwitz_table() {
             max_growth(&m) > 0.0
         });
         assert!((onset - table).abs() < 1e-6, "{file}: onset {onset}");
+        let onset = bisect(0.0, 1.0, |mu| {
+            let mut m = model.clone();
+            m.set_coefficient("mu", mu).expect("mu");
+            max_growth_core(&m) > 0.0
+        });
+        assert!(
+            (onset - table).abs() < 1e-6,
+            "{file}: onset {onset} from the damped solver"
+        );
+    }
+}
+
+#[test]
+fn vanishing_uneven_damping_lowers_the_onset() {
+    // With c1 = d eps, c2 = (1 - d) eps and eps -> 0 the Hurwitz boundary tends to
+    // mu_d = (k12 + d (1 - d) (k11 - k22)^2 / k21) / kn, below mu0 unless d = 1/2 (the
+    // destabilisation paradox): mu_c above, with a3 = eps, a1 = eps (d k22 + (1 - d) k11),
+    // a2 -> k11 + k22, gives a1 D2 / a3^2 -> (d k22 + (1-d) k11)(d k11 + (1-d) k22), and
+    // subtracting k11 k22 - k12 k21 leaves k12 k21 + d (1 - d) (k11 - k22)^2.
+    let eps = 1e-6;
+    let mu0 = Minimal::paper(None).mu0();
+    for d in [0.05, 0.25, 0.5, 0.75, 1.0] {
+        let limit = (K12 + d * (1.0 - d) * (K11 - K22).powi(2) / K21) / KN;
+        let p = Minimal::paper(Some((d * eps, (1.0 - d) * eps)));
+        let onset = bisect(0.0, 1.0, |mu| max_growth_core(&p.model(mu)) > 0.0);
+        assert!(
+            (onset - limit).abs() < 1e-4,
+            "d = {d}: onset {onset}, limit {limit}"
+        );
+        if d != 0.5 {
+            assert!(
+                onset < mu0 - 1e-3,
+                "d = {d}: onset {onset} not below mu0 {mu0}"
+            );
+        }
     }
 }
 
@@ -304,6 +349,11 @@ proptest! {
         prop_assert!(
             (onset - mu_c).abs() <= 1e-6 * mu_c.max(1.0),
             "onset {onset}, Hurwitz {mu_c}"
+        );
+        let onset = bisect(0.0, hi, |mu| max_growth_core(&p.model(mu)) > 0.0);
+        prop_assert!(
+            (onset - mu_c).abs() <= 1e-6 * mu_c.max(1.0),
+            "onset {onset} from the damped solver, Hurwitz {mu_c}"
         );
     }
 
@@ -487,11 +537,15 @@ fn the_valid_scratch_set_loads() {
     );
 }
 
+/// One bad-input case: its name, the manifest, extra files (name, text), and the phrases its
+/// error must hold.
+type BadCase<'a> = (&'a str, String, Vec<(&'a str, &'a str)>, Vec<&'a str>);
+
 #[test]
 fn bad_inputs_are_errors_naming_the_file() {
     let bad_mass = |m: &str| GOOD.replace("M.mtx", m);
     let bad_k0 = |k: &str| GOOD.replace("K0.mtx", k);
-    let cases: Vec<(&str, String, Vec<(&str, &str)>, Vec<&str>)> = vec![
+    let cases: Vec<BadCase> = vec![
         (
             "not_square",
             bad_k0("K.mtx"),
@@ -536,9 +590,9 @@ fn bad_inputs_are_errors_naming_the_file() {
         ),
         (
             "unknown_field",
-            format!("{GOOD}dampnig = \"C.mtx\"\n"),
+            format!("dampnig = \"C.mtx\"\n{GOOD}"),
             vec![],
-            vec!["model.toml", "dampnig"],
+            vec!["model.toml", "dampnig", "expected one of `name`"],
         ),
         (
             "unknown_part_field",
@@ -592,7 +646,7 @@ fn bad_inputs_are_errors_naming_the_file() {
             "index_out_of_range",
             bad_k0("K.mtx"),
             vec![("K.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 1\n3 1 1.0\n")],
-            vec!["K.mtx", "not a valid Matrix Market file"],
+            vec!["K.mtx", "line 3", "(3, 1)", "outside the 2 x 2"],
         ),
         (
             "index_overflow",
@@ -639,6 +693,9 @@ fn bad_inputs_are_errors_naming_the_file() {
     ];
     for (test, manifest, files, wanted) in cases {
         let (_, text) = load_error(test, &manifest, &files);
+        if std::env::var_os("H5_PRINT").is_some() {
+            eprintln!("{test}: {text}");
+        }
         for w in wanted {
             assert!(text.contains(w), "{test}: `{w}` not in: {text}");
         }
