@@ -1,9 +1,13 @@
 //! Sweep and tracking on the calibrated brake: Fig. 6, identity along the locus, step
-//! independence, parallel = serial.
+//! independence, parallel = serial, refined onsets, reported waves, progress.
 
 use model_core::modes::classify::frequency_hz;
-use model_core::studies::{sweep, CoalescenceKind, Sweep, SweepOptions};
-use model_core::{brakes, RuntimeModel};
+use model_core::modes::complex_modes;
+use model_core::studies::{sweep, CoalescenceKind, Progress, Sweep, SweepOptions};
+use model_core::{brakes, Model, RuntimeModel};
+use num_complex::Complex64;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 
 fn brake() -> RuntimeModel {
     RuntimeModel::new(&brakes::calibrated()).unwrap()
@@ -148,4 +152,121 @@ fn bad_inputs_are_errors() {
     assert!(sweep(&brake(), "nope", &[0.0, 0.1], &SweepOptions::default()).is_err());
     assert!(sweep(&brake(), "mu", &[0.1, 0.0, 0.2], &SweepOptions::default()).is_err());
     assert!(sweep(&brake(), "mu", &[], &SweepOptions::default()).is_err());
+}
+
+/// `Re (s_a - s_b)^2` of the two modes nearest `s0` at `mu`, by the vector road
+/// (`complex_modes`), which is independent of the sweep's eigenvalue-only solver: negative
+/// while the pair is neutral at two frequencies, positive once it has merged into flutter.
+fn pair_level(mu: f64, s0: Complex64) -> f64 {
+    let mut b = brake();
+    b.set_coefficient("mu", mu).unwrap();
+    let modes = complex_modes(&b).unwrap();
+    let mut s: Vec<Complex64> = modes.modes.iter().map(|m| m.s).collect();
+    s.sort_by(|a, b| (a - s0).norm().total_cmp(&(b - s0).norm()));
+    (s[0] - s[1]).powu(2).re
+}
+
+#[test]
+fn refined_merges_bracket_the_exceptional_point_to_1e_8() {
+    let r = locus(0.01, SweepOptions::default());
+    let mut checked = 0;
+    for track in &r.tracks {
+        for c in track.onset_crossings() {
+            let (before, after) = (c.value * (1.0 - 1e-8), c.value * (1.0 + 1e-8));
+            let (lb, la) = (pair_level(before, c.s), pair_level(after, c.s));
+            println!(
+                "onset at mu = {:.12}, {:.1} Hz, {:?}: Re (s_a - s_b)^2 {lb:.3e} before, {la:.3e} after",
+                c.value, c.frequency_hz, c.wave
+            );
+            assert!(
+                c.partner.is_some(),
+                "every onset of the undamped brake is a merge"
+            );
+            assert!(lb < 0.0 && la > 0.0, "{c:?}: {lb} before, {la} after");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "the 6 and 8 nodal-diameter pairs at least");
+}
+
+#[test]
+fn the_progress_callback_counts_every_solve_and_changes_nothing() {
+    let count = Arc::new(AtomicUsize::new(0));
+    let seen = count.clone();
+    let options = SweepOptions {
+        progress: Some(Progress::new(move |n| {
+            seen.fetch_add(n, Ordering::Relaxed);
+        })),
+        ..Default::default()
+    };
+    let with = locus(0.01, options);
+    let without = locus(0.01, SweepOptions::default());
+    assert_eq!(with.tracks, without.tracks);
+    assert_eq!(with.coalescences, without.coalescences);
+    let solves = count.load(Ordering::Relaxed);
+    // Every value once, plus the event refinements and the vector solves.
+    assert!(
+        solves >= with.values.len() + with.vector_solves,
+        "{solves} ticks for {} values and {} vector solves",
+        with.values.len(),
+        with.vector_solves
+    );
+}
+
+#[test]
+fn waves_are_reported_at_onsets_peaks_and_ends_without_vectors_everywhere() {
+    let r = locus(0.01, SweepOptions::default());
+    assert!(
+        r.vector_solves < r.values.len() / 3,
+        "{} vector solves",
+        r.vector_solves
+    );
+    let last = r.values.len() - 1;
+    let unstable = r.unstable_tracks();
+    for (k, t) in r.tracks.iter().enumerate() {
+        assert!(t.waves.is_empty());
+        let idx: Vec<usize> = t.samples.iter().map(|w| w.index).collect();
+        assert!(idx.windows(2).all(|w| w[0] < w[1]), "{idx:?}");
+        assert!(idx.contains(&0) && idx.contains(&last), "{idx:?}");
+        if unstable.contains(&k) {
+            assert!(idx.contains(&t.peak()));
+            assert!(t.wave_at(t.peak()).is_some());
+        }
+    }
+    for (hz, nd) in [(6_487.0, 6), (11_250.0, 8)] {
+        let t = r.track_near(0.35, hz, true).unwrap();
+        let onset = r.tracks[t].onset_crossings().next().unwrap();
+        assert_eq!(onset.wave.unwrap().nodal_diameters, nd);
+        assert_eq!(
+            r.tracks[t]
+                .wave_at(r.tracks[t].peak())
+                .unwrap()
+                .nodal_diameters,
+            nd
+        );
+    }
+}
+
+#[test]
+fn bad_options_are_errors() {
+    let bad = [
+        SweepOptions {
+            max_refine: 1000,
+            ..Default::default()
+        },
+        SweepOptions {
+            eigen_margin: f64::NAN,
+            ..Default::default()
+        },
+        SweepOptions {
+            event_tolerance: 0.0,
+            ..Default::default()
+        },
+    ];
+    for options in bad {
+        assert!(
+            sweep(&brake(), "mu", &[0.0, 0.1], &options).is_err(),
+            "{options:?}"
+        );
+    }
 }

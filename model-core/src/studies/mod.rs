@@ -7,12 +7,15 @@
 //! - [`mechanism`]: solutions with `K_FF` or `K_LD` removed, Frobenius norms (eq. 15, section 3.3);
 //! - [`sensitivity`]: `ds/dp` of every mode to every runtime coefficient (left and right vectors);
 //! - [`shapes`]: deflection of every body over one cycle (Fig. 7) and the basis trust flag;
-//! - [`stability_map`](mod@stability_map): the largest growth rate on a grid of two coefficients.
+//! - [`stability_map`](mod@stability_map): the largest growth rate on a grid of two coefficients;
+//! - [`onset`]: exact onsets along one coefficient and the stability boundary against a second.
 //!
-//! Every list of modes in the studies is sorted by [`crate::modes::fast::by_frequency`].
+//! Every list of modes in the studies is sorted by [`crate::modes::by_frequency`].
 
 pub mod convergence;
 pub mod mechanism;
+pub mod onset;
+pub mod propensity;
 pub mod sensitivity;
 pub mod shapes;
 pub mod stability_map;
@@ -20,21 +23,30 @@ pub mod sweep;
 
 pub use convergence::{convergence, Convergence, ConvergencePoint};
 pub use mechanism::{mechanism_split, MechanismSplit};
+pub use onset::{
+    onsets, stability_boundary, BoundaryBranch, Onset, OnsetOptions, Onsets, StabilityBoundary,
+};
 pub use sensitivity::{sensitivities, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
-pub use stability_map::{stability_map, StabilityMap};
-pub use sweep::{sweep, Coalescence, CoalescenceKind, Sweep, SweepOptions, Track};
+pub use stability_map::{stability_map, stability_map_with, MapOptions, StabilityMap};
+pub use sweep::{
+    sweep, Coalescence, CoalescenceKind, Crossing, CrossingKind, Progress, Sweep, SweepOptions,
+    Track, WaveSample,
+};
 
 use crate::check::Problems;
-use crate::model::UnknownCoefficient;
+use crate::coefficient::CoefficientError;
+use crate::model::Model;
 use crate::modes::SolveError;
+use nalgebra::DMatrix;
+use num_complex::Complex64;
 
 /// Why a study could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
-    /// A coefficient name the model does not know.
+    /// A coefficient the model does not know, or a value its rule refuses.
     #[error(transparent)]
-    Coefficient(#[from] UnknownCoefficient),
+    Coefficient(#[from] CoefficientError),
     /// The eigen-solution failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
@@ -44,4 +56,19 @@ pub enum StudyError {
     /// The study's own inputs are unusable (the message says which and why).
     #[error("{0}")]
     Invalid(String),
+}
+
+/// Eigenvalues `s` of `model` at its current coefficients, sorted by frequency: the one solve
+/// every sweep, map and onset search runs per point.
+pub(crate) fn point_values<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, StudyError> {
+    Ok(crate::modes::eigenvalues_of(model)?)
+}
+
+/// Right vectors (unit columns) of `model` for the eigenvalues `s` (each matched to the
+/// nearest eigenvalue of the vector solve), in the order of `s`.
+pub(crate) fn point_vectors<M: Model + ?Sized>(
+    model: &M,
+    s: &[Complex64],
+) -> Result<DMatrix<Complex64>, StudyError> {
+    Ok(crate::modes::aligned_vectors(model, s)?)
 }

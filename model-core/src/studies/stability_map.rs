@@ -1,9 +1,9 @@
 //! Stability map: the largest growth rate on a grid of two runtime coefficients.
 
-use super::StudyError;
+use super::sweep::{tick, Progress};
+use super::{point_values, StudyError};
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable};
-use crate::modes::fast;
 use rayon::prelude::*;
 
 /// The result of [`stability_map`]; cell `(i, j)` is `a = a_values[i]`, `b = b_values[j]`.
@@ -32,6 +32,24 @@ impl StabilityMap {
     }
 }
 
+/// How a stability map is solved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapOptions {
+    /// Solve the cells in parallel (rayon's current pool).
+    pub parallel: bool,
+    /// Called as cells are solved (with the number just finished).
+    pub progress: Option<Progress>,
+}
+
+impl Default for MapOptions {
+    fn default() -> Self {
+        MapOptions {
+            parallel: true,
+            progress: None,
+        }
+    }
+}
+
 /// Solves every grid point (in parallel, each worker on its own model clone; the result does
 /// not depend on the thread count) and keeps the most unstable mode of each.
 ///
@@ -50,31 +68,67 @@ pub fn stability_map<M: Model + Clone>(
     b: &str,
     b_values: &[f64],
 ) -> Result<StabilityMap, StudyError> {
+    stability_map_with(model, a, a_values, b, b_values, &MapOptions::default())
+}
+
+/// [`stability_map`] with options (serial solving, a progress callback). Every value of both
+/// axes is checked with the model's `set_coefficient` before any solve; memory is the result
+/// (three numbers per cell) plus one model per worker.
+pub fn stability_map_with<M: Model + Clone>(
+    model: &M,
+    a: &str,
+    a_values: &[f64],
+    b: &str,
+    b_values: &[f64],
+    options: &MapOptions,
+) -> Result<StabilityMap, StudyError> {
+    if a == b {
+        return Err(StudyError::Invalid(format!(
+            "a stability map needs two different coefficients (both are `{a}`)"
+        )));
+    }
+    if a_values.is_empty() || b_values.is_empty() {
+        return Err(StudyError::Invalid(
+            "a stability map needs at least one value of each coefficient".into(),
+        ));
+    }
     let mut probe = model.clone();
-    probe.set_coefficient(a, model_value(model, a))?;
-    probe.set_coefficient(b, model_value(model, b))?;
-    let cells: Vec<(f64, f64)> = a_values
-        .iter()
-        .flat_map(|&x| b_values.iter().map(move |&y| (x, y)))
-        .collect();
-    let solved: Vec<(f64, f64, usize)> = cells
-        .par_iter()
-        .map_init(
-            || model.clone(),
-            |m, &(x, y)| -> Result<(f64, f64, usize), StudyError> {
-                m.set_coefficient(a, x)?;
-                m.set_coefficient(b, y)?;
-                let s = fast::eigenvalues(&m.mass(), &m.stiffness())?;
-                let top = s
-                    .iter()
-                    .copied()
-                    .max_by(|p, q| p.re.total_cmp(&q.re))
-                    .unwrap_or_default();
-                let count = s.iter().filter(|&&z| is_unstable(z)).count();
-                Ok((top.re, frequency_hz(top), count))
-            },
-        )
-        .collect::<Result<_, _>>()?;
+    for (name, values) in [(a, a_values), (b, b_values)] {
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(StudyError::Invalid(format!(
+                "stability map: `{name}` = {v} is not finite"
+            )));
+        }
+        for &v in values {
+            probe.set_coefficient(name, v)?;
+        }
+    }
+    let nb = b_values.len();
+    let cell = |m: &mut M, k: usize| -> Result<(f64, f64, usize), StudyError> {
+        m.set_coefficient(a, a_values[k / nb])?;
+        m.set_coefficient(b, b_values[k % nb])?;
+        let s = point_values(m)?;
+        tick(&options.progress, 1);
+        let top = s
+            .iter()
+            .copied()
+            .max_by(|p, q| p.re.total_cmp(&q.re))
+            .unwrap_or_default();
+        let count = s.iter().filter(|&&z| is_unstable(z)).count();
+        Ok((top.re, frequency_hz(top), count))
+    };
+    let cells = a_values.len() * nb;
+    let solved: Vec<(f64, f64, usize)> = if options.parallel {
+        (0..cells)
+            .into_par_iter()
+            .map_init(|| model.clone(), cell)
+            .collect::<Result<_, _>>()?
+    } else {
+        let mut m = model.clone();
+        (0..cells)
+            .map(|k| cell(&mut m, k))
+            .collect::<Result<_, _>>()?
+    };
     Ok(StabilityMap {
         a: a.to_string(),
         b: b.to_string(),
@@ -84,13 +138,4 @@ pub fn stability_map<M: Model + Clone>(
         frequency_hz: solved.iter().map(|c| c.1).collect(),
         unstable: solved.iter().map(|c| c.2).collect(),
     })
-}
-
-fn model_value<M: Model>(model: &M, name: &str) -> f64 {
-    model
-        .coefficients()
-        .iter()
-        .find(|c| c.name == name)
-        .map(|c| c.value)
-        .unwrap_or(0.0)
 }

@@ -16,32 +16,101 @@
 //!    listed in [`Sweep::unresolved`] (this happens at exceptional points, where two modes
 //!    share one eigenvector and identity is a convention).
 //!
-//! Vectors are computed only where step 2 needs them (unless `vectors_everywhere`), so a sweep
-//! costs about one eigenvalue-only solve per point ([`crate::modes::fast::eigenvalues`]).
-//! **Parallel**: the grid points are solved with rayon, each on its own clone of the model;
-//! tracking and refinement then run serially in a fixed order, so a parallel sweep is
-//! bit-identical to a serial one.
+//! **The fast road** (the default): vectors are computed only where step 2 needs them, so a
+//! sweep costs about one eigenvalue-only solve per point. The disc wave (nodal diameters and
+//! travelling direction) is computed only where it is reported ([`Track::samples`]): at each
+//! track's first and last value, at the growth peak of every track that turns unstable, and at
+//! every onset, restabilization and coalescence ([`Track::crossings`]); each from one vector solve
+//! at that value, shared by the tracks that need it there. With `vectors_everywhere` every point
+//! gets vectors, MAC on every step and a wave on every track point ([`Track::waves`]).
 //!
-//! **Coalescence**: a track that turns unstable while another track becomes its mirror
-//! (`-sigma + i omega`, same frequency) is a merge of the two (flutter); the merge value is
-//! where `Re (s_a - s_b)^2` crosses zero, interpolated linearly (`(s_a - s_b)^2` is analytic
-//! through the exceptional point). The reverse is a split.
+//! **Bounded memory.** The grid is solved in chunks of [`CHUNK`] points and tracked as it
+//! comes; only the current point's vectors are kept, so peak memory is the result (`s` of every
+//! track at every value, 16 bytes each) plus one chunk, whatever the number of values.
+//! **Parallel**: the points of a chunk (and the event refinements and wave samples) are solved
+//! with rayon, each worker on its own clone of the model; tracking runs serially in a fixed
+//! order, so a parallel sweep is bit-identical to a serial one whatever the thread count.
+//!
+//! **Events.** A track turns unstable (an *onset*) or stable again (a *restabilization*)
+//! between two values where [`is_unstable`] changes. When another track is its mirror
+//! (`-sigma + i omega`, same frequency) at the unstable end, the event is a *coalescence* of the
+//! two (flutter): a merge or, the reverse, a split. Every event is refined inside its step to
+//! `event_tolerance` relative in the coefficient, by bracketed root finding (Illinois regula
+//! falsi with bisection safeguards, at most [`MAX_EVENT_ITERATIONS`] solves) on the tracked
+//! mode(s), re-identified at each trial value by nearest assignment to the interpolated tracks:
+//! - a coalescence: the zero of `Re (s_a - s_b)^2`, analytic and simple through the
+//!   exceptional point (negative while the two are neutral at different frequencies, `4 sigma^2`
+//!   after the merge);
+//! - any other event of a mode that is damped (`Re s < 0`) on its stable side: the zero of
+//!   `Re s` of the tracked mode (the threshold of [`is_unstable`] is for round-off on neutral
+//!   modes; a damped mode crosses `Re s = 0` itself, and that is the onset reported);
+//! - an event of an undamped (neutral) mode: bisection on [`is_unstable`] itself.
 
-use super::StudyError;
+use super::{point_values, point_vectors, StudyError};
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable, DiscWave};
-use crate::modes::fast;
+use crate::modes::{by_frequency, nearest_assignment};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rayon::prelude::*;
+use std::fmt;
+use std::sync::Arc;
+
+/// Number of grid points solved (in parallel) before they are tracked and dropped.
+pub const CHUNK: usize = 256;
+
+/// Most solves spent refining one event.
+pub const MAX_EVENT_ITERATIONS: usize = 100;
+
+/// Most halvings of an ambiguous step that [`SweepOptions::max_refine`] may ask for (each
+/// level can double the solves of a step).
+pub const MAX_REFINE_LIMIT: u32 = 20;
+
+/// A progress callback: called with the number of eigen-solutions just finished (from any
+/// worker thread, so it must be `Send + Sync`).
+#[derive(Clone)]
+pub struct Progress(Arc<dyn Fn(usize) + Send + Sync>);
+
+impl Progress {
+    /// A callback from a closure, e.g. `Progress::new(move |n| bar.inc(n as u64))`.
+    pub fn new(f: impl Fn(usize) + Send + Sync + 'static) -> Progress {
+        Progress(Arc::new(f))
+    }
+
+    /// Reports `n` more solves.
+    pub fn tick(&self, n: usize) {
+        (self.0)(n)
+    }
+}
+
+impl fmt::Debug for Progress {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("Progress(..)")
+    }
+}
+
+impl PartialEq for Progress {
+    /// Two callbacks are equal when they are the same closure.
+    fn eq(&self, other: &Progress) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// Reports `n` solves to an optional callback.
+pub(crate) fn tick(progress: &Option<Progress>, n: usize) {
+    if let Some(p) = progress {
+        p.tick(n);
+    }
+}
 
 /// How a sweep tracks modes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepOptions {
     /// Compute eigenvectors at every point: MAC on every step and the disc wave on every track
-    /// point ([`Track::waves`]). Off: vectors only where eigenvalue continuity is ambiguous.
+    /// point ([`Track::waves`]). Off: vectors only where eigenvalue continuity is ambiguous and
+    /// where a wave is reported ([`Track::samples`]).
     pub vectors_everywhere: bool,
-    /// Most halvings of one ambiguous step.
+    /// Most halvings of one ambiguous step (at most [`MAX_REFINE_LIMIT`]).
     pub max_refine: u32,
     /// Solve the grid points in parallel (rayon's current pool).
     pub parallel: bool,
@@ -49,6 +118,10 @@ pub struct SweepOptions {
     pub eigen_margin: f64,
     /// MAC match: smallest best MAC that counts as decisive.
     pub mac_min: f64,
+    /// Relative tolerance in the coefficient to which onsets and coalescences are refined.
+    pub event_tolerance: f64,
+    /// Called as solves finish (the grid, refinement points, events, vectors).
+    pub progress: Option<Progress>,
 }
 
 impl Default for SweepOptions {
@@ -59,8 +132,77 @@ impl Default for SweepOptions {
             parallel: true,
             eigen_margin: 0.3,
             mac_min: 0.8,
+            event_tolerance: 1e-9,
+            progress: None,
         }
     }
+}
+
+impl SweepOptions {
+    /// Checks the options (every one bounds some loop).
+    fn check(&self) -> Result<(), StudyError> {
+        let bad = |what: &str| Err(StudyError::Invalid(format!("sweep options: {what}")));
+        if self.max_refine > MAX_REFINE_LIMIT {
+            return bad(&format!(
+                "max_refine = {} is above {MAX_REFINE_LIMIT}",
+                self.max_refine
+            ));
+        }
+        if !(self.eigen_margin > 0.0 && self.eigen_margin <= 1.0) {
+            return bad(&format!(
+                "eigen_margin = {} must be in (0, 1]",
+                self.eigen_margin
+            ));
+        }
+        if !(self.mac_min > 0.0 && self.mac_min <= 1.0) {
+            return bad(&format!("mac_min = {} must be in (0, 1]", self.mac_min));
+        }
+        if !(self.event_tolerance >= 1e-15 && self.event_tolerance < 1.0) {
+            return bad(&format!(
+                "event_tolerance = {} must be in [1e-15, 1)",
+                self.event_tolerance
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Which way a track crosses the stability boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CrossingKind {
+    /// The mode turns unstable.
+    Onset,
+    /// The mode turns stable again.
+    Restabilization,
+}
+
+/// A refined onset or restabilization of one track.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    /// Coefficient value, refined to the sweep's `event_tolerance`.
+    pub value: f64,
+    /// Onset or restabilization.
+    pub kind: CrossingKind,
+    /// `s` of the track at `value`, 1/s (for a coalescence: the growing root of the pair).
+    pub s: Complex64,
+    /// `Im s / 2 pi` at `value`, Hz.
+    pub frequency_hz: f64,
+    /// Disc wave of the track at `value` (None: the model has no disc or the mode does not
+    /// move it).
+    pub wave: Option<DiscWave>,
+    /// The other track when the crossing is a coalescence (merge or split).
+    pub partner: Option<usize>,
+    /// Index `k` of the step `values[k]..values[k + 1]` that holds the crossing.
+    pub step: usize,
+}
+
+/// The disc wave of a track at one of [`Sweep::values`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaveSample {
+    /// Index into [`Sweep::values`].
+    pub index: usize,
+    /// The wave (None: no disc, or the mode does not move it).
+    pub wave: Option<DiscWave>,
 }
 
 /// One tracked mode along a sweep.
@@ -70,6 +212,11 @@ pub struct Track {
     pub s: Vec<Complex64>,
     /// Disc wave at each value (empty unless `vectors_everywhere`).
     pub waves: Vec<Option<DiscWave>>,
+    /// Disc wave where it is reported: the first and last value, the growth peak when the
+    /// track turns unstable, by increasing index (also filled with `vectors_everywhere`).
+    pub samples: Vec<WaveSample>,
+    /// Refined onsets and restabilizations, in sweep order, each with its wave.
+    pub crossings: Vec<Crossing>,
     /// Values where the mode turns unstable (a merge value when it starts by coalescence).
     pub onsets: Vec<f64>,
     /// Values where the mode turns stable again.
@@ -96,6 +243,32 @@ impl Track {
     pub fn onset(&self) -> Option<f64> {
         self.onsets.first().copied()
     }
+
+    /// Index of the largest growth rate.
+    pub fn peak(&self) -> usize {
+        (0..self.s.len())
+            .max_by(|&a, &b| self.s[a].re.total_cmp(&self.s[b].re))
+            .unwrap_or(0)
+    }
+
+    /// The disc wave at value index `i` when it was computed there ([`Track::waves`] or
+    /// [`Track::samples`]); None also when the mode does not move a disc.
+    pub fn wave_at(&self, i: usize) -> Option<DiscWave> {
+        if let Some(w) = self.waves.get(i) {
+            return *w;
+        }
+        self.samples
+            .binary_search_by_key(&i, |w| w.index)
+            .ok()
+            .and_then(|k| self.samples[k].wave)
+    }
+
+    /// The onsets with their frequency and wave.
+    pub fn onset_crossings(&self) -> impl Iterator<Item = &Crossing> {
+        self.crossings
+            .iter()
+            .filter(|c| c.kind == CrossingKind::Onset)
+    }
 }
 
 /// Two tracks meeting at one frequency.
@@ -107,17 +280,29 @@ pub enum CoalescenceKind {
     Split,
 }
 
+impl CoalescenceKind {
+    /// `merge` or `split`, as tables and JSON print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            CoalescenceKind::Merge => "merge",
+            CoalescenceKind::Split => "split",
+        }
+    }
+}
+
 /// A coalescence (exceptional point) between two tracks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coalescence {
-    /// Interpolated coefficient value of the exceptional point.
+    /// Coefficient value of the exceptional point, refined to the sweep's `event_tolerance`.
     pub value: f64,
     /// Both partners (indices into [`Sweep::tracks`]): the growing one first.
     pub tracks: [usize; 2],
-    /// Frequency where they meet, Hz (at the first point after the event).
+    /// Frequency where they meet, Hz (at `value`).
     pub frequency_hz: f64,
     /// Merge or split.
     pub kind: CoalescenceKind,
+    /// Disc wave of the pair at `value`.
+    pub wave: Option<DiscWave>,
 }
 
 /// The result of a sweep.
@@ -135,7 +320,7 @@ pub struct Sweep {
     pub coalescences: Vec<Coalescence>,
     /// Number of refinement points added.
     pub refinements: usize,
-    /// Number of points whose eigenvectors were computed.
+    /// Number of points whose eigenvectors were computed (tracking, events and waves).
     pub vector_solves: usize,
     /// Start values of steps still ambiguous at the deepest refinement.
     pub unresolved: Vec<f64>,
@@ -172,6 +357,13 @@ impl Sweep {
             .filter(|&i| self.on_grid[i])
             .collect()
     }
+
+    /// Tracks that are unstable at some value.
+    pub fn unstable_tracks(&self) -> Vec<usize> {
+        (0..self.tracks.len())
+            .filter(|&t| self.tracks[t].s.iter().any(|&s| is_unstable(s)))
+            .collect()
+    }
 }
 
 /// One solved point.
@@ -187,17 +379,44 @@ fn solve_point<M: Model>(
     name: &str,
     value: f64,
     vectors: bool,
+    progress: &Option<Progress>,
 ) -> Result<Snapshot, StudyError> {
     model.set_coefficient(name, value)?;
-    let mass = model.mass();
-    let k = model.stiffness();
-    let s = fast::eigenvalues(&mass, &k)?;
+    let s = point_values(model)?;
     let x = if vectors {
-        Some(fast::align_vectors(&mass, &k, &s)?.0)
+        Some(point_vectors(model, &s)?)
     } else {
         None
     };
+    tick(progress, 1);
     Ok(Snapshot { value, s, x })
+}
+
+/// Checks that `values` are finite and strictly monotone and that `model` accepts each of them
+/// for `name` (before any solve, so a bad value is reported at once).
+pub(crate) fn check_values<M: Model + Clone>(
+    model: &M,
+    name: &str,
+    values: &[f64],
+    what: &str,
+) -> Result<(), StudyError> {
+    if values.is_empty() {
+        return Err(StudyError::Invalid(format!(
+            "{what} needs at least one value"
+        )));
+    }
+    let up = values.windows(2).all(|w| w[1] > w[0]);
+    let down = values.windows(2).all(|w| w[1] < w[0]);
+    if !(up || down) || values.iter().any(|v| !v.is_finite()) {
+        return Err(StudyError::Invalid(format!(
+            "{what} values of `{name}` must be finite and strictly monotone"
+        )));
+    }
+    let mut probe = model.clone();
+    for &v in values {
+        probe.set_coefficient(name, v)?;
+    }
+    Ok(())
 }
 
 /// Sweeps coefficient `name` of `model` over `values` (strictly monotone) and tracks every mode.
@@ -210,7 +429,9 @@ fn solve_point<M: Model>(
 /// let locus = sweep(&brake, "mu", &mu, &SweepOptions::default()).unwrap();
 /// // The 8-nodal-diameter pair near 11.3 kHz has merged by mu = 0.35.
 /// let t = locus.track_near(0.35, 11_250.0, true).unwrap();
-/// assert!(locus.tracks[t].onset().unwrap() < 0.3);
+/// let onset = locus.tracks[t].onset_crossings().next().unwrap();
+/// assert!(onset.value < 0.3);
+/// assert_eq!(onset.wave.unwrap().nodal_diameters, 8);
 /// ```
 pub fn sweep<M: Model + Clone>(
     model: &M,
@@ -218,37 +439,41 @@ pub fn sweep<M: Model + Clone>(
     values: &[f64],
     options: &SweepOptions,
 ) -> Result<Sweep, StudyError> {
-    if values.is_empty() {
-        return Err(StudyError::Invalid(
-            "a sweep needs at least one value".into(),
-        ));
-    }
-    let up = values.windows(2).all(|w| w[1] > w[0]);
-    let down = values.windows(2).all(|w| w[1] < w[0]);
-    if !(up || down) || values.iter().any(|v| !v.is_finite()) {
-        return Err(StudyError::Invalid(format!(
-            "sweep values of `{name}` must be finite and strictly monotone"
-        )));
-    }
+    options.check()?;
+    check_values(model, name, values, "a sweep")?;
     let mut work = model.clone();
     work.set_coefficient(name, values[0])?;
     let vectors = options.vectors_everywhere;
-    let grid: Vec<Snapshot> = if options.parallel {
-        values
-            .par_iter()
-            .map_init(|| model.clone(), |m, &v| solve_point(m, name, v, vectors))
-            .collect::<Result<_, _>>()?
-    } else {
-        values
-            .iter()
-            .map(|&v| solve_point(&mut work, name, v, vectors))
-            .collect::<Result<_, _>>()?
-    };
-    let mut tracker = Tracker::new(work, name, options, grid[0].clone());
-    for b in grid.into_iter().skip(1) {
-        tracker.step(b, 0, true)?;
+    let progress = &options.progress;
+    let mut tracker: Option<Tracker<M>> = None;
+    for chunk in values.chunks(CHUNK) {
+        let solved: Vec<Snapshot> = if options.parallel {
+            chunk
+                .par_iter()
+                .map_init(
+                    || model.clone(),
+                    |m, &v| solve_point(m, name, v, vectors, progress),
+                )
+                .collect::<Result<_, _>>()?
+        } else {
+            chunk
+                .iter()
+                .map(|&v| solve_point(&mut work, name, v, vectors, progress))
+                .collect::<Result<_, _>>()?
+        };
+        for b in solved {
+            match tracker.as_mut() {
+                None => tracker = Some(Tracker::new(work.clone(), name, options, b)),
+                Some(t) => t.step(b, 0, true)?,
+            }
+        }
     }
-    Ok(tracker.finish())
+    let tracker = tracker.expect("at least one value");
+    let vector_solves = tracker.vector_solves;
+    let mut out = tracker.finish();
+    let extra = events(model, &mut out, options)?;
+    out.vector_solves = vector_solves + extra + sample_waves(model, &mut out, options)?;
+    Ok(out)
 }
 
 /// The serial tracking pass.
@@ -300,7 +525,8 @@ impl<'a, M: Model> Tracker<'a, M> {
         self.on_grid.push(grid);
         for (t, &i) in self.idx.iter().enumerate() {
             self.paths[t].push(self.cur.s[i]);
-            if let Some(x) = &self.cur.x {
+            if self.options.vectors_everywhere {
+                let x = self.cur.x.as_ref().expect("vectors everywhere");
                 self.waves[t].push(disc_wave(&self.layout, &x.column(i).into_owned()));
             }
         }
@@ -313,10 +539,9 @@ impl<'a, M: Model> Tracker<'a, M> {
         };
         if snap.x.is_none() {
             self.model.set_coefficient(self.name, snap.value)?;
-            let mass = self.model.mass();
-            let k = self.model.stiffness();
-            snap.x = Some(fast::align_vectors(&mass, &k, &snap.s)?.0);
+            snap.x = Some(point_vectors(&self.model, &snap.s)?);
             self.vector_solves += 1;
+            tick(&self.options.progress, 1);
         }
         Ok(())
     }
@@ -325,12 +550,19 @@ impl<'a, M: Model> Tracker<'a, M> {
     fn step(&mut self, mut b: Snapshot, depth: u32, grid: bool) -> Result<(), StudyError> {
         let h = b.value - self.cur.value;
         let n = self.idx.len();
+        if b.s.len() != n {
+            return Err(StudyError::Invalid(format!(
+                "{} modes at {} = {} but {n} at the first value",
+                b.s.len(),
+                self.name,
+                b.value
+            )));
+        }
         let pred: Vec<Complex64> = (0..n)
             .map(|t| self.cur.s[self.idx[t]] + self.slope[t] * h)
             .collect();
         // 1. Eigenvalue continuity.
-        let eig = eigen_choices(&pred, &b.s, self.options.eigen_margin);
-        let mut eig = eig;
+        let mut eig = eigen_choices(&pred, &b.s, self.options.eigen_margin);
         unclaim_shared(&mut eig, b.s.len());
         if !self.options.vectors_everywhere && eig.iter().any(|c| c.is_none()) {
             // A flutter pair (mirror roots): its two vectors are conjugates, MAC cannot help.
@@ -375,6 +607,7 @@ impl<'a, M: Model> Tracker<'a, M> {
                     self.name,
                     mid,
                     self.options.vectors_everywhere,
+                    &self.options.progress,
                 )?;
                 self.refinements += 1;
                 self.step(m, depth + 1, false)?;
@@ -396,26 +629,25 @@ impl<'a, M: Model> Tracker<'a, M> {
     }
 
     fn finish(self) -> Sweep {
-        let values = self.values;
-        let mut tracks: Vec<Track> = self
+        let tracks: Vec<Track> = self
             .paths
             .into_iter()
             .zip(self.waves)
             .map(|(s, waves)| Track {
                 s,
                 waves,
+                samples: Vec::new(),
+                crossings: Vec::new(),
                 onsets: Vec::new(),
                 restabilizations: Vec::new(),
             })
             .collect();
-        let mut coalescences = events(&values, &mut tracks);
-        coalescences.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.tracks.cmp(&b.tracks)));
         Sweep {
             coefficient: self.name.to_string(),
-            values,
+            values: self.values,
             on_grid: self.on_grid,
             tracks,
-            coalescences,
+            coalescences: Vec::new(),
             refinements: self.refinements,
             vector_solves: self.vector_solves,
             unresolved: self.unresolved,
@@ -558,7 +790,7 @@ fn pair_convention(
 }
 
 fn by_freq(a: Complex64, b: Complex64) -> bool {
-    fast::by_frequency(&a, &b) != std::cmp::Ordering::Greater
+    by_frequency(&a, &b) != std::cmp::Ordering::Greater
 }
 
 /// Gives every undecided track the nearest free eigenvalue, closest pairs first.
@@ -571,17 +803,26 @@ fn fill_nearest(choice: &mut [Option<usize>], pred: &[Complex64], s: &[Complex64
     let free: Vec<usize> = (0..s.len()).filter(|&i| !taken[i]).collect();
     let ours: Vec<Complex64> = open.iter().map(|&t| pred[t]).collect();
     let theirs: Vec<Complex64> = free.iter().map(|&i| s[i]).collect();
-    let order = fast::nearest_assignment(&ours, &theirs);
+    let order = nearest_assignment(&ours, &theirs);
     for (k, &t) in open.iter().enumerate() {
         choice[t] = Some(free[order[k]]);
     }
 }
 
-/// Onsets, restabilizations and coalescences from the tracked paths.
-fn events(values: &[f64], tracks: &mut [Track]) -> Vec<Coalescence> {
+/// An event found on the grid, before refinement.
+#[derive(Clone, Copy, Debug)]
+struct RawEvent {
+    track: usize,
+    step: usize,
+    onset: bool,
+    partner: Option<usize>,
+}
+
+/// Onsets, restabilizations and coalescences between consecutive values of the tracked paths.
+fn raw_events(len: usize, tracks: &[Track]) -> Vec<RawEvent> {
     let mut out = Vec::new();
     let n = tracks.len();
-    for k in 0..values.len().saturating_sub(1) {
+    for k in 0..len.saturating_sub(1) {
         for u in 0..n {
             let (a, b) = (tracks[u].s[k], tracks[u].s[k + 1]);
             let (ua, ub) = (is_unstable(a), is_unstable(b));
@@ -601,42 +842,412 @@ fn events(values: &[f64], tracks: &mut [Track]) -> Vec<Coalescence> {
                     && !is_unstable(tracks[p].s[k])
                     && !is_unstable(tracks[p].s[k + 1])
             });
-            let (v0, v1) = (values[k], values[k + 1]);
-            let value = match partner {
-                Some(p) => {
-                    let d0 = (tracks[u].s[k] - tracks[p].s[k]).powu(2).re;
-                    let d1 = (tracks[u].s[k + 1] - tracks[p].s[k + 1]).powu(2).re;
-                    crossing(v0, v1, d0, d1)
-                }
-                None => crossing(v0, v1, a.re, b.re),
-            };
-            if ub {
-                tracks[u].onsets.push(value);
-            } else {
-                tracks[u].restabilizations.push(value);
-            }
-            if let Some(p) = partner {
-                out.push(Coalescence {
-                    value,
-                    tracks: [u, p],
-                    frequency_hz: frequency_hz(s_u),
-                    kind: if ub {
-                        CoalescenceKind::Merge
-                    } else {
-                        CoalescenceKind::Split
-                    },
-                });
-            }
+            out.push(RawEvent {
+                track: u,
+                step: k,
+                onset: ub,
+                partner,
+            });
         }
     }
     out
 }
 
-/// Where the line through `(v0, f0)`, `(v1, f1)` crosses zero, clamped to `[v0, v1]`.
-fn crossing(v0: f64, v1: f64, f0: f64, f1: f64) -> f64 {
-    if f0 == f1 || f0.signum() == f1.signum() {
-        return if f0.abs() <= f1.abs() { v0 } else { v1 };
+/// The function whose sign change marks an event (module docs, *Events*).
+#[derive(Clone, Copy, Debug)]
+enum Level {
+    /// `Re (s_u - s_p)^2` of a coalescing pair.
+    Pair(usize, usize),
+    /// `Re s_u` of a mode damped on its stable side.
+    Growth(usize),
+    /// `+1` where [`is_unstable`] holds for `s_u`, else `-1` (bisection only).
+    Threshold(usize),
+}
+
+impl Level {
+    fn eval(self, s: &[Complex64]) -> f64 {
+        match self {
+            Level::Pair(u, p) => (s[u] - s[p]).powu(2).re,
+            Level::Growth(u) => s[u].re,
+            Level::Threshold(u) => {
+                if is_unstable(s[u]) {
+                    1.0
+                } else {
+                    -1.0
+                }
+            }
+        }
     }
-    let r = (f0 / (f0 - f1)).clamp(0.0, 1.0);
-    v0 + r * (v1 - v0)
+}
+
+/// One end of an event's bracket: a value and every track's `s` there.
+#[derive(Clone)]
+struct End {
+    v: f64,
+    s: Vec<Complex64>,
+    f: f64,
+}
+
+/// Every track's `s` at `v`: the eigenvalues there, assigned to the tracks by nearest
+/// distance to their linear interpolation between `lo` and `hi`.
+fn identify<M: Model>(
+    model: &mut M,
+    name: &str,
+    v: f64,
+    lo: &End,
+    hi: &End,
+    progress: &Option<Progress>,
+) -> Result<Vec<Complex64>, StudyError> {
+    model.set_coefficient(name, v)?;
+    let s = point_values(model)?;
+    tick(progress, 1);
+    if s.len() != lo.s.len() {
+        return Err(StudyError::Invalid(format!(
+            "{} modes at {name} = {v} but {} along the sweep",
+            s.len(),
+            lo.s.len()
+        )));
+    }
+    let r = (v - lo.v) / (hi.v - lo.v);
+    let pred: Vec<Complex64> =
+        lo.s.iter()
+            .zip(&hi.s)
+            .map(|(&a, &b)| a + (b - a) * r)
+            .collect();
+    let order = nearest_assignment(&pred, &s);
+    Ok(order.into_iter().map(|j| s[j]).collect())
+}
+
+/// For an event of a track with path `s` in step `k`: the step `i` (`s[i]..s[i + 1]`) where
+/// `Re s` changes sign (from `< 0` to `>= 0` on the way from the stable side), when the mode is
+/// clearly damped (`Re s < -1e-9 |s|`, beyond round-off) at some value on the stable side before
+/// any other unstable value; None for a neutral (undamped) mode.
+fn growth_crossing(s: &[Complex64], k: usize, onset: bool) -> Option<usize> {
+    let damped = |z: Complex64| z.re < -1e-9 * z.norm();
+    // The values on the stable side, nearest the event first.
+    let side: Vec<usize> = if onset {
+        (0..=k).rev().collect()
+    } else {
+        (k + 1..s.len()).collect()
+    };
+    let mut last_non_negative = if onset { k + 1 } else { k };
+    for &j in &side {
+        if is_unstable(s[j]) {
+            return None;
+        }
+        if s[j].re < 0.0 {
+            // `j` is the first negative value from the event: is the mode damped here or
+            // further out before it turns unstable again?
+            let mut beyond = side.iter().skip_while(|&&i| i != j);
+            let clearly = beyond
+                .by_ref()
+                .take_while(|&&i| !is_unstable(s[i]))
+                .any(|&i| damped(s[i]));
+            return clearly.then_some(if onset { j } else { last_non_negative });
+        }
+        last_non_negative = j;
+    }
+    None
+}
+
+/// A refined event: the crossing of its track, and the coalescence when it is one.
+struct Refined {
+    crossing: Crossing,
+    coalescence: Option<Coalescence>,
+}
+
+/// Refines one event inside its step (module docs, *Events*).
+fn refine<M: Model>(
+    model: &mut M,
+    sweep: &Sweep,
+    ev: &RawEvent,
+    options: &SweepOptions,
+) -> Result<Refined, StudyError> {
+    let name = sweep.coefficient.as_str();
+    let (k, u) = (ev.step, ev.track);
+    let at = |i: usize| -> Vec<Complex64> { sweep.tracks.iter().map(|t| t.s[i]).collect() };
+    let mut lo = End {
+        v: sweep.values[k],
+        s: at(k),
+        f: 0.0,
+    };
+    let mut hi = End {
+        v: sweep.values[k + 1],
+        s: at(k + 1),
+        f: 0.0,
+    };
+    let mut level = match ev.partner {
+        Some(p) => Level::Pair(u, p),
+        None => match growth_crossing(&sweep.tracks[u].s, k, ev.onset) {
+            // The mode is damped on its stable side: bracket its own `Re s = 0`, which may lie
+            // a few values before the first value classified unstable (growth below the
+            // threshold of `is_unstable` in between).
+            Some(j) => {
+                lo = End {
+                    v: sweep.values[j],
+                    s: at(j),
+                    f: 0.0,
+                };
+                hi = End {
+                    v: sweep.values[j + 1],
+                    s: at(j + 1),
+                    f: 0.0,
+                };
+                Level::Growth(u)
+            }
+            None => Level::Threshold(u),
+        },
+    };
+    lo.f = level.eval(&lo.s);
+    hi.f = level.eval(&hi.s);
+    // A merge just before the first point classified unstable (its growth still below the
+    // threshold of `is_unstable` there): the zero of the pair's level is one step back.
+    if matches!(level, Level::Pair(..)) && lo.f * hi.f >= 0.0 {
+        let widened = if ev.onset && k > 0 {
+            Some((k - 1, true))
+        } else if !ev.onset && k + 2 < sweep.values.len() {
+            Some((k + 2, false))
+        } else {
+            None
+        };
+        if let Some((i, back)) = widened {
+            let s = at(i);
+            let f = level.eval(&s);
+            let end = End {
+                v: sweep.values[i],
+                s,
+                f,
+            };
+            if back && f * hi.f < 0.0 {
+                lo = end;
+            } else if !back && f * lo.f < 0.0 {
+                hi = end;
+            }
+        }
+    }
+    // `Re s = 0` exactly at a value of the sweep: that value is the crossing.
+    let mut exact = match level {
+        Level::Growth(_) if lo.f == 0.0 => Some(lo.clone()),
+        Level::Growth(_) if hi.f == 0.0 => Some(hi.clone()),
+        _ => None,
+    };
+    // (NaN products count as no sign change.)
+    let opposite = lo.f * hi.f < 0.0;
+    if exact.is_none() && !opposite {
+        level = Level::Threshold(u);
+        lo.f = level.eval(&lo.s);
+        hi.f = level.eval(&hi.s);
+    }
+    let smooth = !matches!(level, Level::Threshold(_));
+    let span = (sweep.values[sweep.values.len() - 1] - sweep.values[0]).abs();
+    let floor = 1e-3 * span;
+    // Illinois: which end moved last (-1 lo, +1 hi), and the width two iterations back.
+    let mut side = 0i8;
+    let mut width_before = f64::INFINITY;
+    for it in 0..MAX_EVENT_ITERATIONS {
+        if exact.is_some() {
+            break;
+        }
+        let width = (hi.v - lo.v).abs();
+        let scale = lo.v.abs().max(hi.v.abs()).max(floor);
+        if width <= options.event_tolerance * scale {
+            break;
+        }
+        let secant = (lo.v * hi.f - hi.v * lo.f) / (hi.f - lo.f);
+        let inside = secant.is_finite()
+            && (secant - lo.v) * (secant - hi.v) < 0.0
+            && secant != lo.v
+            && secant != hi.v;
+        // Bisect when the secant is unusable or two secant steps did not halve the bracket.
+        let stalled = it % 2 == 0 && width > 0.5 * width_before;
+        if it % 2 == 0 {
+            width_before = width;
+        }
+        let c = if smooth && inside && !stalled {
+            secant
+        } else {
+            0.5 * (lo.v + hi.v)
+        };
+        if c == lo.v || c == hi.v {
+            break;
+        }
+        let s = identify(model, name, c, &lo, &hi, &options.progress)?;
+        let f = level.eval(&s);
+        let end = End { v: c, s, f };
+        if f == 0.0 {
+            exact = Some(end);
+            break;
+        }
+        if f.signum() == lo.f.signum() {
+            lo = end;
+            if side == -1 {
+                hi.f *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = end;
+            if side == 1 {
+                lo.f *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    let value = match &exact {
+        Some(e) => e.v,
+        None if smooth => {
+            let secant = (lo.v * hi.f - hi.v * lo.f) / (hi.f - lo.f);
+            if secant.is_finite() && (secant - lo.v) * (secant - hi.v) <= 0.0 {
+                secant
+            } else {
+                0.5 * (lo.v + hi.v)
+            }
+        }
+        None => 0.5 * (lo.v + hi.v),
+    };
+    // The mode at the refined value, with its vector for the wave.
+    let s = identify(model, name, value, &lo, &hi, &options.progress)?;
+    let s_u = match ev.partner {
+        Some(p) if s[p].re > s[u].re => s[p],
+        _ => s[u],
+    };
+    let x = point_vectors(model, &[s_u])?;
+    tick(&options.progress, 1);
+    let wave = disc_wave(&model.layout(), &x.column(0).into_owned());
+    let crossing = Crossing {
+        value,
+        kind: if ev.onset {
+            CrossingKind::Onset
+        } else {
+            CrossingKind::Restabilization
+        },
+        s: s_u,
+        frequency_hz: frequency_hz(s_u),
+        wave,
+        partner: ev.partner,
+        step: (0..sweep.values.len() - 1)
+            .find(|&i| (value - sweep.values[i]) * (value - sweep.values[i + 1]) <= 0.0)
+            .unwrap_or(k),
+    };
+    let coalescence = ev.partner.map(|p| Coalescence {
+        value,
+        tracks: [u, p],
+        frequency_hz: frequency_hz(s_u),
+        kind: if ev.onset {
+            CoalescenceKind::Merge
+        } else {
+            CoalescenceKind::Split
+        },
+        wave,
+    });
+    Ok(Refined {
+        crossing,
+        coalescence,
+    })
+}
+
+/// Finds and refines every event of `sweep`; returns the number of vector solves.
+fn events<M: Model + Clone>(
+    model: &M,
+    sweep: &mut Sweep,
+    options: &SweepOptions,
+) -> Result<usize, StudyError> {
+    let raw = raw_events(sweep.values.len(), &sweep.tracks);
+    let refined: Vec<Refined> = if options.parallel {
+        raw.par_iter()
+            .map_init(|| model.clone(), |m, ev| refine(m, sweep, ev, options))
+            .collect::<Result<_, _>>()?
+    } else {
+        let mut m = model.clone();
+        raw.iter()
+            .map(|ev| refine(&mut m, sweep, ev, options))
+            .collect::<Result<_, _>>()?
+    };
+    let mut coalescences = Vec::new();
+    for (ev, r) in raw.iter().zip(refined) {
+        let track = &mut sweep.tracks[ev.track];
+        match r.crossing.kind {
+            CrossingKind::Onset => track.onsets.push(r.crossing.value),
+            CrossingKind::Restabilization => track.restabilizations.push(r.crossing.value),
+        }
+        track.crossings.push(r.crossing);
+        coalescences.extend(r.coalescence);
+    }
+    coalescences.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.tracks.cmp(&b.tracks)));
+    sweep.coalescences = coalescences;
+    Ok(raw.len())
+}
+
+/// Fills [`Track::samples`]: the wave at the first and last value of every track and at the
+/// growth peak of every track that turns unstable; returns the number of vector solves.
+fn sample_waves<M: Model + Clone>(
+    model: &M,
+    sweep: &mut Sweep,
+    options: &SweepOptions,
+) -> Result<usize, StudyError> {
+    let last = sweep.values.len() - 1;
+    let wanted: Vec<Vec<usize>> = sweep
+        .tracks
+        .iter()
+        .map(|t| {
+            let mut w = vec![0, last];
+            if t.s.iter().any(|&s| is_unstable(s)) {
+                w.push(t.peak());
+            }
+            w.sort_unstable();
+            w.dedup();
+            w
+        })
+        .collect();
+    if options.vectors_everywhere {
+        for (t, idx) in sweep.tracks.iter_mut().zip(&wanted) {
+            t.samples = idx
+                .iter()
+                .map(|&index| WaveSample {
+                    index,
+                    wave: t.waves[index],
+                })
+                .collect();
+        }
+        return Ok(0);
+    }
+    // Per value index: the tracks that need a wave there.
+    let mut points: Vec<(usize, Vec<usize>)> = Vec::new();
+    for (t, idx) in wanted.iter().enumerate() {
+        for &i in idx {
+            match points.binary_search_by_key(&i, |p| p.0) {
+                Ok(k) => points[k].1.push(t),
+                Err(k) => points.insert(k, (i, vec![t])),
+            }
+        }
+    }
+    let layout = model.layout();
+    let name = sweep.coefficient.as_str();
+    let solve =
+        |m: &mut M, (i, ts): &(usize, Vec<usize>)| -> Result<Vec<Option<DiscWave>>, StudyError> {
+            m.set_coefficient(name, sweep.values[*i])?;
+            let s: Vec<Complex64> = ts.iter().map(|&t| sweep.tracks[t].s[*i]).collect();
+            let x = point_vectors(m, &s)?;
+            tick(&options.progress, 1);
+            Ok((0..ts.len())
+                .map(|c| disc_wave(&layout, &x.column(c).into_owned()))
+                .collect())
+        };
+    let waves: Vec<Vec<Option<DiscWave>>> = if options.parallel {
+        points
+            .par_iter()
+            .map_init(|| model.clone(), solve)
+            .collect::<Result<_, _>>()?
+    } else {
+        let mut m = model.clone();
+        points
+            .iter()
+            .map(|p| solve(&mut m, p))
+            .collect::<Result<_, _>>()?
+    };
+    for ((i, ts), ws) in points.iter().zip(waves) {
+        for (&t, wave) in ts.iter().zip(ws) {
+            sweep.tracks[t].samples.push(WaveSample { index: *i, wave });
+        }
+    }
+    Ok(points.len())
 }

@@ -1,0 +1,288 @@
+//! Exact onsets of instability along one coefficient, and the stability boundary against a
+//! second one (`squeal onset`).
+//!
+//! [`onsets`] runs a [`sweep`](super::sweep()) over a grid and returns every track's onsets,
+//! each refined inside its step to the sweep's `event_tolerance` (1e-9 relative by default) on
+//! the tracked mode: a coalescence (two neutral modes merging into a flutter pair) at the zero
+//! of `Re (s_a - s_b)^2`, the onset of a damped mode where its `Re s` crosses 0 (see the sweep's
+//! module docs, *Events*). The grid only has to separate the events: its step decides which
+//! onsets are found, not how exact they are.
+//!
+//! [`stability_boundary`] repeats the search for each value of a second coefficient and joins
+//! the onsets into branches, one per pair (same nodal-diameter count, nearest frequency), so the
+//! boundary of each pair can be read or plotted against the second coefficient.
+
+use super::sweep::{sweep, CrossingKind, SweepOptions};
+use super::StudyError;
+use crate::model::Model;
+use crate::modes::classify::{frequency_hz, is_unstable, DiscWave};
+use num_complex::Complex64;
+
+/// Most grid values of one onset search.
+pub const MAX_STEPS: usize = 100_000;
+
+/// How onsets are searched.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OnsetOptions {
+    /// Number of grid values from `from` to `to`, both included (at least 2).
+    pub steps: usize,
+    /// Tracking and refinement (the event tolerance among them).
+    pub sweep: SweepOptions,
+}
+
+impl Default for OnsetOptions {
+    fn default() -> Self {
+        OnsetOptions {
+            steps: 71,
+            sweep: SweepOptions::default(),
+        }
+    }
+}
+
+/// One onset of instability of a track.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Onset {
+    /// Track number (index into the sweep's tracks: frequency order at `from`).
+    pub track: usize,
+    /// Coefficient value of the onset (the start of the range for a mode unstable there).
+    pub value: f64,
+    /// `s` of the mode at `value`, 1/s.
+    pub s: Complex64,
+    /// Frequency at `value`, Hz.
+    pub frequency_hz: f64,
+    /// Disc wave at `value` (None: no disc, or the mode does not move it).
+    pub wave: Option<DiscWave>,
+    /// The partner track when the onset is a coalescence (flutter merge).
+    pub partner: Option<usize>,
+}
+
+impl Onset {
+    /// Dominant nodal-diameter count of the disc wave.
+    pub fn nodal_diameters(&self) -> Option<usize> {
+        self.wave.map(|w| w.nodal_diameters)
+    }
+}
+
+/// Every onset along one coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Onsets {
+    /// The coefficient searched.
+    pub coefficient: String,
+    /// First value of the range.
+    pub from: f64,
+    /// Last value of the range.
+    pub to: f64,
+    /// Onsets by increasing distance from `from` (ties by track).
+    pub onsets: Vec<Onset>,
+    /// Modes already unstable at `from` (no onset in the range: `value` is `from`).
+    pub unstable_at_start: Vec<Onset>,
+}
+
+impl Onsets {
+    /// The first onset, if any.
+    pub fn first(&self) -> Option<&Onset> {
+        self.onsets.first()
+    }
+}
+
+/// The grid of `steps` values from `from` to `to`, both included.
+fn grid(from: f64, to: f64, steps: usize) -> Vec<f64> {
+    (0..steps)
+        .map(|i| {
+            if i + 1 == steps {
+                to
+            } else {
+                from + (to - from) * i as f64 / (steps - 1) as f64
+            }
+        })
+        .collect()
+}
+
+/// Every onset of instability of `model` as `coefficient` goes from `from` to `to`.
+///
+/// ```
+/// use model_core::{brakes, RuntimeModel};
+/// use model_core::studies::{onsets, OnsetOptions};
+/// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
+/// let found = onsets(&brake, "mu", 0.0, 0.4, &OnsetOptions::default()).unwrap();
+/// let first = found.first().unwrap();
+/// assert!(first.partner.is_some()); // a coalescence (mode-coupling flutter)
+/// ```
+pub fn onsets<M: Model + Clone>(
+    model: &M,
+    coefficient: &str,
+    from: f64,
+    to: f64,
+    options: &OnsetOptions,
+) -> Result<Onsets, StudyError> {
+    if !(from.is_finite() && to.is_finite()) || from == to {
+        return Err(StudyError::Invalid(format!(
+            "an onset search of `{coefficient}` needs a finite range with FROM != TO (got {from} to {to})"
+        )));
+    }
+    if !(2..=MAX_STEPS).contains(&options.steps) {
+        return Err(StudyError::Invalid(format!(
+            "an onset search needs 2 to {MAX_STEPS} steps (got {})",
+            options.steps
+        )));
+    }
+    let values = grid(from, to, options.steps);
+    let locus = sweep(model, coefficient, &values, &options.sweep)?;
+    let mut found: Vec<Onset> = Vec::new();
+    let mut at_start = Vec::new();
+    for (t, track) in locus.tracks.iter().enumerate() {
+        if is_unstable(track.s[0]) {
+            at_start.push(Onset {
+                track: t,
+                value: from,
+                s: track.s[0],
+                frequency_hz: frequency_hz(track.s[0]),
+                wave: track.wave_at(0),
+                partner: None,
+            });
+        }
+        for c in track
+            .crossings
+            .iter()
+            .filter(|c| c.kind == CrossingKind::Onset)
+        {
+            found.push(Onset {
+                track: t,
+                value: c.value,
+                s: c.s,
+                frequency_hz: c.frequency_hz,
+                wave: c.wave,
+                partner: c.partner,
+            });
+        }
+    }
+    found.sort_by(|a, b| {
+        (a.value - from)
+            .abs()
+            .total_cmp(&(b.value - from).abs())
+            .then(a.track.cmp(&b.track))
+    });
+    Ok(Onsets {
+        coefficient: coefficient.to_string(),
+        from,
+        to,
+        onsets: found,
+        unstable_at_start: at_start,
+    })
+}
+
+/// The onsets of one pair across the values of the second coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryBranch {
+    /// Nodal diameters of the pair (None: no disc wave).
+    pub nodal_diameters: Option<usize>,
+    /// Per value of the second coefficient: the pair's onset there, if it has one in range.
+    pub onsets: Vec<Option<Onset>>,
+}
+
+/// Onset values of every pair against a second coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilityBoundary {
+    /// The coefficient searched for onsets.
+    pub coefficient: String,
+    /// The coefficient stepped.
+    pub second: String,
+    /// Its values.
+    pub second_values: Vec<f64>,
+    /// The onset search at each of `second_values`.
+    pub scans: Vec<Onsets>,
+    /// One branch per pair, by first appearance then frequency.
+    pub branches: Vec<BoundaryBranch>,
+}
+
+/// Relative frequency distance within which onsets at neighbouring values of the second
+/// coefficient belong to one branch.
+const BRANCH_FREQUENCY: f64 = 0.15;
+
+/// [`onsets`] at each of `second_values` of coefficient `second`, joined into branches.
+pub fn stability_boundary<M: Model + Clone>(
+    model: &M,
+    coefficient: &str,
+    from: f64,
+    to: f64,
+    second: &str,
+    second_values: &[f64],
+    options: &OnsetOptions,
+) -> Result<StabilityBoundary, StudyError> {
+    if second == coefficient {
+        return Err(StudyError::Invalid(format!(
+            "the stability boundary needs two different coefficients (both are `{second}`)"
+        )));
+    }
+    if second_values.is_empty() || second_values.iter().any(|v| !v.is_finite()) {
+        return Err(StudyError::Invalid(format!(
+            "the values of `{second}` must be finite, at least one"
+        )));
+    }
+    let mut probe = model.clone();
+    for &v in second_values {
+        probe.set_coefficient(second, v)?;
+    }
+    let mut scans = Vec::with_capacity(second_values.len());
+    for &v in second_values {
+        let mut m = model.clone();
+        m.set_coefficient(second, v)?;
+        scans.push(onsets(&m, coefficient, from, to, options)?);
+    }
+    let branches = join_branches(&scans);
+    Ok(StabilityBoundary {
+        coefficient: coefficient.to_string(),
+        second: second.to_string(),
+        second_values: second_values.to_vec(),
+        scans,
+        branches,
+    })
+}
+
+/// Joins the onsets of consecutive scans: an onset continues the free branch with its
+/// nodal-diameter count whose last onset frequency is nearest (within [`BRANCH_FREQUENCY`]),
+/// or starts a new branch.
+fn join_branches(scans: &[Onsets]) -> Vec<BoundaryBranch> {
+    let n = scans.len();
+    let mut branches: Vec<BoundaryBranch> = Vec::new();
+    for (j, scan) in scans.iter().enumerate() {
+        let mut taken = vec![false; branches.len()];
+        // Nearest pairs first, so one onset cannot steal a closer one's branch.
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        for (o, onset) in scan.onsets.iter().enumerate() {
+            for (b, branch) in branches.iter().enumerate() {
+                let Some(last) = branch.onsets.iter().rev().flatten().next() else {
+                    continue;
+                };
+                if branch.nodal_diameters != onset.nodal_diameters() {
+                    continue;
+                }
+                let d = (onset.frequency_hz - last.frequency_hz).abs()
+                    / last.frequency_hz.abs().max(f64::MIN_POSITIVE);
+                if d <= BRANCH_FREQUENCY {
+                    pairs.push((d, o, b));
+                }
+            }
+        }
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+        let mut placed = vec![false; scan.onsets.len()];
+        for (_, o, b) in pairs {
+            if !placed[o] && !taken[b] {
+                branches[b].onsets[j] = Some(scan.onsets[o]);
+                placed[o] = true;
+                taken[b] = true;
+            }
+        }
+        for (o, onset) in scan.onsets.iter().enumerate() {
+            if !placed[o] {
+                let mut onsets = vec![None; n];
+                onsets[j] = Some(*onset);
+                branches.push(BoundaryBranch {
+                    nodal_diameters: onset.nodal_diameters(),
+                    onsets,
+                });
+            }
+        }
+    }
+    branches
+}

@@ -1,0 +1,200 @@
+//! Exact onsets on the minimal 2-dof model of Hoffmann et al.: `M = I`, `C = diag(c1, c2)`,
+//! `K = [[k11, k12 - mu kn], [k21, k22]]`, against its closed forms (docs/model.md, the minimal
+//! model): undamped, the coalescence `mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn`; damped, the
+//! Hurwitz condition of the characteristic quartic.
+
+use model_core::matrix_model::{MatrixModel, MatrixPart};
+use model_core::studies::{onsets, stability_boundary, OnsetOptions};
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+
+/// The minimal model with friction coefficient `mu` as its one coefficient.
+fn minimal(k: [f64; 4], kn: f64, c: Option<(f64, f64)>) -> MatrixModel {
+    let [k11, k12, k21, k22] = k;
+    MatrixModel::new(
+        "minimal",
+        DMatrix::identity(2, 2),
+        DMatrix::from_row_slice(2, 2, &[k11, k12, k21, k22]),
+        c.map(|(c1, c2)| DMatrix::from_row_slice(2, 2, &[c1, 0.0, 0.0, c2])),
+        vec![MatrixPart {
+            coefficient: "mu".into(),
+            value: 0.0,
+            stiffness: Some(DMatrix::from_row_slice(2, 2, &[0.0, -kn, 0.0, 0.0])),
+            damping: None,
+        }],
+    )
+    .unwrap()
+}
+
+const PAPER: [f64; 4] = [1.0, 0.3, 0.3, 1.5];
+
+/// Undamped critical friction: where the two real `nu` of `K` coalesce.
+fn mu0(k: [f64; 4], kn: f64) -> f64 {
+    let [k11, k12, k21, k22] = k;
+    (k12 + (k11 - k22).powi(2) / (4.0 * k21)) / kn
+}
+
+/// Damped critical friction (m = 1) from the Hurwitz determinant of
+/// `s^4 + (c1+c2) s^3 + (k11+k22+c1 c2) s^2 + (c1 k22 + c2 k11) s + (k11 k22 - b k21)`,
+/// `b = k12 - mu kn`: stable while `a1 a2 a3 - a3^2 - a1^2 a4 > 0`, and `a4` grows with `mu`.
+fn mu_hurwitz(k: [f64; 4], kn: f64, (c1, c2): (f64, f64)) -> f64 {
+    let [k11, k12, k21, k22] = k;
+    let (a1, a2, a3) = (c1 + c2, k11 + k22 + c1 * c2, c1 * k22 + c2 * k11);
+    let a4_max = (a1 * a2 * a3 - a3 * a3) / (a1 * a1);
+    (a4_max - k11 * k22 + k12 * k21) / (kn * k21)
+}
+
+fn first_onset(model: &MatrixModel, to: f64, steps: usize) -> f64 {
+    let options = OnsetOptions {
+        steps,
+        ..Default::default()
+    };
+    let found = onsets(model, "mu", 0.0, to, &options).unwrap();
+    assert!(found.unstable_at_start.is_empty());
+    found.first().expect("an onset in range").value
+}
+
+#[test]
+fn the_closed_forms_give_the_issue_table() {
+    // Checks the test's own formulas against the values the issue states.
+    assert!((mu0(PAPER, 1.0) - 0.508333).abs() < 1e-6);
+    for ((c1, c2), want) in [
+        ((0.05, 0.05), 0.51875),
+        ((0.01, 0.001), 0.368919),
+        ((0.05, 0.0), 0.3),
+    ] {
+        let got = mu_hurwitz(PAPER, 1.0, (c1, c2));
+        assert!((got - want).abs() < 1e-6, "({c1}, {c2}): {got} vs {want}");
+    }
+}
+
+#[test]
+fn undamped_onset_is_the_coalescence_mu0() {
+    let model = minimal(PAPER, 1.0, None);
+    let found = onsets(&model, "mu", 0.0, 1.0, &OnsetOptions::default()).unwrap();
+    assert_eq!(found.onsets.len(), 1, "{found:?}");
+    let onset = found.onsets[0];
+    let want = mu0(PAPER, 1.0);
+    println!("onset {onset:?}, closed form {want}");
+    assert!(
+        (onset.value - want).abs() <= 1e-9 * want,
+        "{} vs {want}",
+        onset.value
+    );
+    assert!(onset.partner.is_some(), "a coalescence");
+    assert!(onset.wave.is_none(), "no disc");
+    // At the coalescence both roots of nu are (k11 + k22) / 2: s = i sqrt(1.25).
+    let omega = ((PAPER[0] + PAPER[3]) / 2.0).sqrt();
+    assert!((onset.s.im - omega).abs() < 1e-4, "{}", onset.s);
+    // The grid only separates events: a coarse grid and a fine one find the same value.
+    let coarse = first_onset(&model, 1.0, 3);
+    let fine = first_onset(&model, 1.0, 997);
+    assert!((coarse - want).abs() <= 1e-9 * want, "{coarse}");
+    assert!((fine - want).abs() <= 1e-9 * want, "{fine}");
+}
+
+#[test]
+fn damped_onsets_follow_the_hurwitz_table() {
+    for ((c1, c2), want) in [
+        ((0.05, 0.05), 0.51875),
+        ((0.01, 0.001), 0.368919),
+        ((0.05, 0.0), 0.3),
+    ] {
+        let model = minimal(PAPER, 1.0, Some((c1, c2)));
+        let got = first_onset(&model, 1.0, 41);
+        println!("(c1, c2) = ({c1}, {c2}): onset {got}, table {want}");
+        assert!((got - want).abs() < 1e-6, "({c1}, {c2}): {got} vs {want}");
+    }
+}
+
+#[test]
+fn boundary_against_the_coupling_stiffness_follows_the_closed_form() {
+    // `k21` is not a coefficient of the matrix model; `kn` scales the friction part, so vary
+    // the friction part's own stiffness through a second model coefficient: a part `kn` that
+    // adds to K12 directly (K = K0 - mu K_mu + kn K_kn with K_kn = [[0, 1], [0, 0]]) shifts
+    // k12 and with it mu0 = (k12 + kn + (k11 - k22)^2 / (4 k21)).
+    let [k11, k12, k21, k22] = PAPER;
+    let model = MatrixModel::new(
+        "minimal",
+        DMatrix::identity(2, 2),
+        DMatrix::from_row_slice(2, 2, &[k11, k12, k21, k22]),
+        None,
+        vec![
+            MatrixPart {
+                coefficient: "mu".into(),
+                value: 0.0,
+                stiffness: Some(DMatrix::from_row_slice(2, 2, &[0.0, -1.0, 0.0, 0.0])),
+                damping: None,
+            },
+            MatrixPart {
+                coefficient: "dk12".into(),
+                value: 0.0,
+                stiffness: Some(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0])),
+                damping: None,
+            },
+        ],
+    )
+    .unwrap();
+    let dk: Vec<f64> = (0..5).map(|i| 0.05 * i as f64).collect();
+    let b = stability_boundary(
+        &model,
+        "mu",
+        0.0,
+        1.5,
+        "dk12",
+        &dk,
+        &OnsetOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(b.branches.len(), 1, "{:?}", b.branches);
+    for (j, &d) in dk.iter().enumerate() {
+        let want = mu0([k11, k12 + d, k21, k22], 1.0);
+        let got = b.branches[0].onsets[j].expect("an onset").value;
+        assert!(
+            (got - want).abs() <= 1e-9 * want,
+            "dk12 = {d}: {got} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn bad_onset_inputs_are_errors() {
+    let model = minimal(PAPER, 1.0, None);
+    let o = OnsetOptions::default();
+    assert!(onsets(&model, "mu", 0.5, 0.5, &o).is_err());
+    assert!(onsets(&model, "mu", 0.0, f64::NAN, &o).is_err());
+    assert!(onsets(&model, "nope", 0.0, 1.0, &o).is_err());
+    let one = OnsetOptions {
+        steps: 1,
+        ..o.clone()
+    };
+    assert!(onsets(&model, "mu", 0.0, 1.0, &one).is_err());
+    assert!(stability_boundary(&model, "mu", 0.0, 1.0, "mu", &[0.1], &o).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn undamped_onset_matches_mu0_on_random_models(
+        k11 in 0.8f64..2.0, k22 in 0.8f64..2.0, k12 in 0.05f64..0.5, k21 in 0.05f64..0.5,
+        kn in 0.5f64..2.0,
+    ) {
+        let k = [k11, k12, k21, k22];
+        let want = mu0(k, kn);
+        let got = first_onset(&minimal(k, kn, None), 2.0 * want, 21);
+        prop_assert!((got - want).abs() <= 1e-8 * want, "{} vs {}", got, want);
+    }
+
+    #[test]
+    fn damped_onset_matches_hurwitz_on_random_models(
+        k11 in 0.8f64..2.0, k22 in 0.8f64..2.0, k12 in 0.05f64..0.5, k21 in 0.05f64..0.5,
+        c1 in 0.001f64..0.1, c2 in 0.0f64..0.1,
+    ) {
+        let k = [k11, k12, k21, k22];
+        let want = mu_hurwitz(k, 1.0, (c1, c2));
+        prop_assume!(want > 0.0);
+        let got = first_onset(&minimal(k, 1.0, Some((c1, c2))), 2.0 * want + 0.5, 41);
+        prop_assert!((got - want).abs() <= 1e-6 * want.max(1.0), "{} vs {}", got, want);
+    }
+}
