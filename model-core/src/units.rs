@@ -286,6 +286,9 @@ const NOT_UNITS: [(&str, &str); 12] = [
     ("kgf", "kilogram-force is not a unit here; write `N`"),
 ];
 
+/// Symbols that start products people run together (`Nm`, `Ns`, `Pas`, `kgm`).
+const RUN_TOGETHER: [&str; 4] = ["N", "Pa", "Hz", "kg"];
+
 /// Every unit symbol, base units first, then prefixed in prefix order.
 fn symbols() -> Vec<String> {
     let mut out: Vec<String> = BASE_UNITS.iter().map(|(s, ..)| s.to_string()).collect();
@@ -327,9 +330,10 @@ fn unknown(sym: &str) -> UnitError {
         format!(" ({why})")
     } else if let Some(split) = (1..sym.len())
         .filter(|&i| sym.is_char_boundary(i))
-        .find(|&i| lookup(&sym[..i]).is_some() && lookup(&sym[i..]).is_some())
+        .find(|&i| RUN_TOGETHER.contains(&&sym[..i]) && lookup(&sym[i..]).is_some())
     {
-        // `Nm` for `N m`: two units run together.
+        // `Nm` for `N m`: a product run together. Only after the symbols such products start
+        // with, so that a typo like `mmm` suggests `mm`, not `m mm`.
         format!(" (did you mean `{} {}`?)", &sym[..split], &sym[split..])
     } else {
         let all = symbols();
