@@ -91,9 +91,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let sd = modes::eigenvalues_of(&damped)?;
     let damped_values = t.elapsed();
-    let unstable = |s: &[num_complex::Complex64]| s.iter().filter(|s| s.re > 0.0).count();
+    // The squeal thresholds, not `Re s > 0`: undamped neutral modes carry round-off of either sign.
+    let unstable =
+        |s: &[num_complex::Complex64]| s.iter().filter(|s| modes::is_unstable(**s)).count();
     println!(
-        "{n} dofs: load {:.2} s, undamped values {:.2} s ({} modes, {} growing), damped values {:.2} s ({} modes, {} growing)",
+        "{n} dofs: load {:.2} s, undamped values {:.2} s ({} modes, {} unstable), damped values {:.2} s ({} modes, {} unstable)",
         load.as_secs_f64(),
         values.as_secs_f64(),
         s.len(),
