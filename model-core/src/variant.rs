@@ -13,11 +13,11 @@
 //! - Top-level `name` and `doc` replace the base's; `[damping]` (and a body's `[bodies.pitch]`)
 //!   merge field by field.
 //! - `[[params]]` and `[[bodies]]` entries are matched by `name`.
-//! - `[[linings]]` are matched by the fields of `disc`, `pad` and `span` that the entry gives
-//!   (usually just `pad = "outer"`); `[[springs]]` by those of `a`, `b` and `at` (`a` and `b`
-//!   when only one spring array joins them, plus `at` to choose among several). The matching
-//!   fields say which entry is meant and are not changed; a number matches whether written
-//!   bare or with a unit. To move a spring, remove it and add it anew.
+//! - `[[linings]]` are matched by the fields of `disc` and `pad` that the entry gives (usually
+//!   just `pad = "outer"`), `[[springs]]` by `a` and `b`. When only one entry joins those items,
+//!   it is the one meant and a `span` (`at`) given is a change (`at = [0.1]` moves the spring);
+//!   when several do, `span` (`at`) chooses one of them by its current value (a number matches
+//!   whether written bare or with a unit) and stays as it is.
 //! - An entry with `remove = true` (and only its matching fields) removes the one it matches;
 //!   an entry with `add = true` is appended as written (a complete entry). Without either, an
 //!   entry must match exactly one base entry: a missing body, a misspelled field or an
@@ -224,6 +224,16 @@ impl List {
         }
     }
 
+    /// The matching fields that name items (`a`, `b`, `disc`, `pad`); the others (`at`, `span`)
+    /// only choose among several entries that join the same items.
+    fn naming(self) -> &'static [&'static str] {
+        match self {
+            List::Params | List::Bodies => &["name"],
+            List::Linings => &["disc", "pad"],
+            List::Springs => &["a", "b"],
+        }
+    }
+
     /// The section whose fields an entry may set.
     fn section(self, entry: &toml::Table) -> Option<Section> {
         match self {
@@ -412,16 +422,28 @@ fn merge_entry(
         ));
         return;
     }
-    let matches: Vec<usize> = target
-        .iter()
-        .enumerate()
-        .filter(|(_, e)| {
-            ident
-                .iter()
-                .all(|(k, v)| e.get(*k).is_some_and(|b| same(b, v)))
-        })
-        .map(|(j, _)| j)
-        .collect();
+    let matching = |keys: &[&str]| -> Vec<usize> {
+        target
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| {
+                ident
+                    .iter()
+                    .filter(|(k, _)| keys.contains(k))
+                    .all(|(k, v)| e.get(*k).is_some_and(|b| same(b, v)))
+            })
+            .map(|(j, _)| j)
+            .collect()
+    };
+    // The only spring between `a` and `b` (lining on `disc ~ pad`) is the one meant, and its
+    // `at` (`span`) may change; among several, `at` (`span`) chooses.
+    let by_names = matching(list.naming());
+    let unique = !add && !remove && by_names.len() == 1;
+    let matches = if unique {
+        by_names
+    } else {
+        matching(list.identity())
+    };
     if add {
         if matches.is_empty() {
             target.push(toml::Value::Table(t));
@@ -486,7 +508,12 @@ fn merge_entry(
         ));
         return;
     };
-    set_fields(entry, t, section, &path, list.identity(), problems);
+    let fixed = if unique {
+        list.naming()
+    } else {
+        list.identity()
+    };
+    set_fields(entry, t, section, &path, fixed, problems);
 }
 
 /// Merges the variant document `over` onto `base` (both without `base`), as the module says.

@@ -418,3 +418,25 @@ fn prepared_text_reads_as_the_merged_spec() {
     let text = prepare_text(&d.join("u.toml"), &units).unwrap();
     assert_eq!(toml::from_str::<Spec>(&text).unwrap(), paper());
 }
+
+#[test]
+fn the_only_spring_between_two_bodies_can_move() {
+    let got = load(
+        "move",
+        "base = \"base.toml\"\n[[springs]]\na = \"outer\"\nb = \"ground\"\nat = [\"100 mm\"]\n",
+    )
+    .unwrap();
+    let mut want = paper();
+    want.springs[4].at = vec![0.1];
+    assert_eq!(got, want);
+    // Among several, `at` only chooses: one that matches none is an error, not a move.
+    let p = override_problems(
+        "nomove",
+        "base = \"base.toml\"\n[[springs]]\na = \"outer\"\nb = \"finger\"\nat = [0.1]\nstiffness = [1.0]\n",
+    );
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert!(
+        p[0].contains("no spring with a = \"outer\", b = \"finger\", at = [0.1]"),
+        "{p:?}"
+    );
+}
