@@ -17,6 +17,7 @@ pub mod grid;
 pub mod json;
 pub mod map;
 pub mod mechanisms;
+pub mod onset;
 pub mod output;
 pub mod plot;
 pub mod progress;
@@ -69,6 +70,8 @@ pub enum Command {
     Sensitivity(sensitivity::SensitivityArgs),
     /// Largest growth rate on a grid of two coefficients, as a table, CSV or heat map.
     Map(map::MapArgs),
+    /// Exact onsets of instability along a coefficient; with --vs, each pair's stability boundary.
+    Onset(onset::OnsetArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -83,6 +86,7 @@ pub fn main() -> ExitCode {
         Command::Convergence(args) => convergence::run(args),
         Command::Sensitivity(args) => sensitivity::run(args),
         Command::Map(args) => map::run(args),
+        Command::Onset(args) => onset::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),

@@ -240,8 +240,8 @@ pub fn stability_boundary<M: Model + Clone>(
 }
 
 /// Joins the onsets of consecutive scans: an onset continues the free branch with its
-/// nodal-diameter count whose last onset frequency is nearest (within [`BRANCH_FREQUENCY`]),
-/// or starts a new branch.
+/// nodal-diameter count whose last onset was on the same track, else the one whose last onset
+/// frequency is nearest (within [`BRANCH_FREQUENCY`]), or starts a new branch.
 fn join_branches(scans: &[Onsets]) -> Vec<BoundaryBranch> {
     let n = scans.len();
     let mut branches: Vec<BoundaryBranch> = Vec::new();
@@ -260,7 +260,10 @@ fn join_branches(scans: &[Onsets]) -> Vec<BoundaryBranch> {
                 let d = (onset.frequency_hz - last.frequency_hz).abs()
                     / last.frequency_hz.abs().max(f64::MIN_POSITIVE);
                 if d <= BRANCH_FREQUENCY {
-                    pairs.push((d, o, b));
+                    // The same track (numbered by frequency at `from`) first: pairs of one
+                    // nodal-diameter count near one frequency are told apart by it.
+                    let other_track = if onset.track == last.track { 0.0 } else { 1.0 };
+                    pairs.push((d + other_track, o, b));
                 }
             }
         }
