@@ -300,6 +300,35 @@ fn damped_onsets_match_the_hurwitz_table() {
 }
 
 #[test]
+fn the_onset_study_finds_the_table_on_the_examples() {
+    // studies::onsets refines each onset on the tracked mode: the coalescence undamped, the
+    // zero of Re s damped; the table is the closed forms above.
+    for (file, table) in [
+        ("model.toml", Minimal::paper(None).mu0()),
+        ("model_damped_even.toml", 0.51875),
+        ("model_damped_uneven.toml", 0.368919),
+        ("model_damped_first.toml", 0.3),
+    ] {
+        let model = MatrixModel::load(example(file)).expect("example loads");
+        let found = model_core::studies::onsets(
+            &model,
+            "mu",
+            0.0,
+            1.0,
+            &model_core::studies::OnsetOptions::default(),
+        )
+        .expect("onset search runs");
+        let first = found.first().expect("an onset below mu = 1");
+        assert!(
+            (first.value - table).abs() < 1e-6,
+            "{file}: onset {} against {table}",
+            first.value
+        );
+        assert!(first.wave.is_none(), "a matrix model has no disc wave");
+    }
+}
+
+#[test]
 fn vanishing_uneven_damping_lowers_the_onset() {
     // With c1 = d eps, c2 = (1 - d) eps and eps -> 0 the Hurwitz boundary tends to
     // mu_d = (k12 + d (1 - d) (k11 - k22)^2 / k21) / kn, below mu0 unless d = 1/2 (the
