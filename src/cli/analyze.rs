@@ -115,12 +115,15 @@ pub fn render(a: &Solved, unstable_only: bool) -> String {
     let unstable: Vec<(usize, &ComplexMode)> =
         numbered(&a.modes).filter(|m| m.1.unstable).collect();
     let mut out = format!(
-        "{}: {} dofs, mu = {}, {} moment form\n",
+        "{}: {} dofs, mu = {}",
         a.brake.title(),
         a.model.ndof(),
         mu_text(&a.brake, &a.model),
-        form_text(&a.brake)
     );
+    if a.brake.spec.is_some() {
+        out.push_str(&format!(", {} moment form", form_text(&a.brake)));
+    }
+    out.push('\n');
     out.push_str(&format!(
         "{} modes, {} unstable; largest residual {}\n\n",
         a.modes.modes.len(),

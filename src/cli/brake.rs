@@ -170,6 +170,54 @@ fn matrix_mu(model: &dyn Model) -> Option<f64> {
         .map(|c| c.value)
 }
 
+/// The unit of a runtime coefficient, for axis labels: that of the fields it sets (`-` for a
+/// dimensionless one); `None` when unknown (a matrix model's part other than `mu`) or when the
+/// fields a parameter sets differ.
+pub fn unit_of(brake: &Brake, model: &dyn Model, name: &str) -> Option<&'static str> {
+    use model_core::coefficient::{value_fields, Field, Owner};
+    let Some(spec) = &brake.spec else {
+        return (name == "mu").then_some("-");
+    };
+    let unit = |owner: Owner, field: Field| -> Option<&'static str> {
+        let rigid = |i: usize| {
+            spec.bodies
+                .get(i)
+                .is_some_and(|b| matches!(b.kind, model_core::spec::BodyKind::Rigid(_)))
+        };
+        Some(match (field, owner) {
+            (Field::Ei, _) => "N m^2",
+            (Field::Mass, Owner::Body(i)) if rigid(i) => "kg",
+            (Field::Mass, _) => "kg/m",
+            (Field::Thickness | Field::Offset, _) => "m",
+            (Field::Foundation, _) => "N/m^2",
+            (Field::PitchInertia, _) => "kg m^2",
+            (Field::Stiffness, Owner::Spring { .. }) => "N/m",
+            (Field::Stiffness, _) => "N/m^2",
+            (Field::Friction | Field::DampingRatio | Field::LossFactor, _) => "-",
+            (Field::Preload, _) => "N/m",
+            (Field::Damping, Owner::Spring { .. }) => "N s/m",
+            (Field::Damping, _) => "N s/m^2",
+            (Field::Alpha, _) => "1/s",
+            (Field::Beta, _) => "s",
+            #[allow(unreachable_patterns)]
+            _ => return None,
+        })
+    };
+    let coef = model.coefficients().into_iter().find(|c| c.name == name)?;
+    match coef.id {
+        model_core::CoefficientId::Field { owner, field } => unit(owner, field),
+        model_core::CoefficientId::Param(i) => {
+            let param = &spec.params.get(i)?.name;
+            let mut units = value_fields(spec)
+                .into_iter()
+                .filter(|(_, _, v)| matches!(v, Value::Param(p) if p == param))
+                .map(|(o, f, _)| unit(o, f));
+            let first = units.next()??;
+            units.all(|u| u == Some(first)).then_some(first)
+        }
+    }
+}
+
 /// The moment form of a brake (`none` for matrices).
 pub fn form_text(brake: &Brake) -> &'static str {
     brake.spec.as_ref().map_or("none", form_name)
@@ -194,8 +242,9 @@ pub fn params(brake: &Brake, model: &dyn Model) -> BTreeMap<String, f64> {
 /// The model a command runs on. Every study takes it: it is a [`Model`] by delegation.
 #[derive(Clone, Debug)]
 pub enum BrakeModel {
-    /// A brake given as a spec (built in or a TOML file), assembled at run time.
-    Spec(RuntimeModel),
+    /// A brake given as a spec (built in or a TOML file), assembled at run time (boxed: it is
+    /// much larger than a matrix model, and one is made per command).
+    Spec(Box<RuntimeModel>),
     /// A brake given as matrices (`--matrices FILE`).
     Matrices(MatrixModel),
 }
@@ -204,7 +253,7 @@ impl BrakeModel {
     /// The inner model as a trait object.
     fn inner(&self) -> &dyn Model {
         match self {
-            BrakeModel::Spec(m) => m,
+            BrakeModel::Spec(m) => m.as_ref(),
             BrakeModel::Matrices(m) => m,
         }
     }
@@ -292,6 +341,19 @@ impl BrakeArgs {
         })
     }
 
+    /// A usage error when the brake is given as matrices and `command` needs a beam model
+    /// (checked before anything is read or solved).
+    pub fn needs_beam(&self, command: &str) -> Result<(), CliError> {
+        match &self.matrices {
+            Some(path) => Err(CliError::usage(format!(
+                "squeal {command} needs a beam model (--brake or --spec): {} is given as matrices, \
+                 which have no bodies or test functions",
+                path.display()
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// The files the command reads (an output must never replace one).
     pub fn inputs(&self) -> Vec<&Path> {
         self.spec
@@ -314,7 +376,7 @@ impl BrakeArgs {
         let model = RuntimeModel::new(spec).map_err(|p| CliError::from(p).within(&brake.source))?;
         Ok(Loaded {
             brake,
-            model: BrakeModel::Spec(model),
+            model: BrakeModel::Spec(Box::new(model)),
         })
     }
 

@@ -39,6 +39,7 @@ pub fn run(args: &ConvergenceArgs) -> Result<String, CliError> {
     let out = args
         .output
         .check("convergence", Supports::default(), &args.brake.inputs())?;
+    args.brake.needs_beam("convergence")?;
     let loaded = args.brake.model()?;
     let spec = loaded.brake.beam("convergence")?;
     for b in &args.body {

@@ -1,6 +1,6 @@
 //! `squeal map`: the largest growth rate on a grid of two runtime coefficients.
 
-use super::brake::{suspects, BrakeArgs};
+use super::brake::{suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
 use super::grid::{check_values, parse_axis, Axis};
@@ -86,11 +86,13 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     }
     let title = loaded.brake.title();
     if let Some((path, _)) = &out.plot {
+        let x_label = plot::axis_label(&map.a, unit_of(&loaded.brake, &loaded.model, &map.a));
+        let y_label = plot::axis_label(&map.b, unit_of(&loaded.brake, &loaded.model, &map.b));
         plot::render(
             path,
             (1000, 720),
-            |root| draw(root, &map, &title),
-            |root| draw(root, &map, &title),
+            |root| draw(root, &map, &title, (&x_label, &y_label)),
+            |root| draw(root, &map, &title, (&x_label, &y_label)),
         )?;
     }
     match out.mode {
@@ -295,18 +297,21 @@ fn span(v: &[f64], x: f64) -> (f64, f64) {
     (e[k], e[k + 1])
 }
 
-/// The heat map and a colour bar.
+/// The heat map, a colour bar and a key saying what grey means.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     m: &StabilityMap,
     title: &str,
+    (x_label, y_label): (&str, &str),
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let root = root
         .titled(&format!("Largest growth rate, {title}"), (plot::FAMILY, 22))
         .map_err(err)?;
     let (w, _) = root.dim_in_pixel();
-    let (main, side) = root.split_horizontally(w.saturating_sub(150));
+    let (main, side) = root.split_horizontally(w.saturating_sub(190));
+    let (_, h) = side.dim_in_pixel();
+    let (side, key) = side.split_vertically(h.saturating_sub(80));
     let gmax = m.max_growth.iter().copied().fold(0.0f64, f64::max);
     let (xe, ye) = (edges(&m.a_values), edges(&m.b_values));
     let label = (plot::FAMILY, 16);
@@ -320,8 +325,8 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(m.a.as_str())
-        .y_desc(m.b.as_str())
+        .x_desc(x_label)
+        .y_desc(y_label)
         .label_style(axis)
         .axis_desc_style(label)
         .x_label_formatter(&|v| format::value(*v))
@@ -353,7 +358,7 @@ fn draw<DB: DrawingBackend>(
         .margin_top(30)
         .x_label_area_size(44)
         .y_label_area_size(60)
-        .caption("1/s", (plot::FAMILY, 16))
+        .caption("growth / (1/s)", (plot::FAMILY, 16))
         .build_cartesian_2d(0.0..1.0, 0.0..top)
         .map_err(err)?;
     bar.configure_mesh()
@@ -372,5 +377,12 @@ fn draw<DB: DrawingBackend>(
         )))
         .map_err(err)?;
     }
-    Ok(())
+    plot::legend(
+        &key,
+        "",
+        &[
+            ("no unstable mode".into(), QUIET, plot::Key::Swatch),
+            ("(nothing squeals)".into(), WHITE, plot::Key::Swatch),
+        ],
+    )
 }

@@ -112,3 +112,58 @@ pub fn colour(k: usize) -> RGBColor {
     ];
     C[k % C.len()]
 }
+
+/// How a legend entry is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Key {
+    /// A line in the series colour.
+    Line,
+    /// A filled square (a heat-map colour).
+    Swatch,
+}
+
+/// A legend in its own area beside the charts (never over the data): a title, then one entry a
+/// line, each with its mark.
+pub fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    entries: &[(String, RGBColor, Key)],
+) -> Result<(), String> {
+    let font = (FAMILY, 14).into_font();
+    let (x, mut y) = (8, 40);
+    if !title.is_empty() {
+        area.draw(&Text::new(title.to_string(), (x, y - 22), font.clone()))
+            .map_err(err)?;
+    }
+    for (label, colour, key) in entries {
+        match key {
+            Key::Line => area
+                .draw(&PathElement::new(
+                    [(x, y + 8), (x + 22, y + 8)],
+                    colour.stroke_width(3),
+                ))
+                .map_err(err)?,
+            Key::Swatch => area
+                .draw(&Rectangle::new(
+                    [(x + 4, y + 1), (x + 18, y + 15)],
+                    colour.filled(),
+                ))
+                .map_err(err)?,
+        }
+        area.draw(&Text::new(label.clone(), (x + 30, y), font.clone()))
+            .map_err(err)?;
+        y += 20;
+    }
+    Ok(())
+}
+
+/// An axis label with its unit: `k_p6 / (N/m)`, `mu (dimensionless)`, or the bare name when the
+/// unit is unknown.
+pub fn axis_label(name: &str, unit: Option<&str>) -> String {
+    match unit {
+        None => name.to_string(),
+        Some("-") | Some("") => format!("{name} (dimensionless)"),
+        Some(u) if u.contains([' ', '/']) => format!("{name} / ({u})"),
+        Some(u) => format!("{name} / {u}"),
+    }
+}

@@ -57,6 +57,7 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
             "squeal shapes has no JSON output (use --csv)",
         ));
     }
+    args.brake.needs_beam("shapes")?;
     let out = args.output.check(
         "shapes",
         Supports {
@@ -159,6 +160,10 @@ fn draw<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (plot::FAMILY, 20)).map_err(err)?;
     let (top, bottom) = root.split_vertically(440);
+    let (w, _) = top.dim_in_pixel();
+    // The phase legend sits beside both panels, never over a curve.
+    let (top, key) = top.split_horizontally(w.saturating_sub(170));
+    let (bottom, _) = bottom.split_horizontally(w.saturating_sub(170));
     let label = (plot::FAMILY, 16);
     let axis = (plot::FAMILY, 14);
     let peak = |b: &model_core::studies::BodyShape| {
@@ -186,12 +191,15 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .x_desc("x / m (pad centre at 0)")
-        .y_desc("w (unit-norm shape)")
+        .y_desc("w (unit-norm shape, dimensionless)")
         .label_style(axis)
         .axis_desc_style(label)
         .light_line_style(RGBColor(238, 238, 238))
+        .x_label_formatter(&|v| format::value(*v))
+        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
+    let mut entries = Vec::new();
     for (k, row) in disc.w.iter().enumerate() {
         let c = phase_colour(k);
         chart
@@ -199,31 +207,34 @@ fn draw<DB: DrawingBackend>(
                 disc.x.iter().copied().zip(row.iter().copied()),
                 c.stroke_width(2),
             ))
-            .map_err(err)?
-            .label(format!("omega t = {:.0} deg", shape.phases[k].to_degrees()))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(3)));
+            .map_err(err)?;
+        entries.push((
+            format!("{} deg", format::fixed(shape.phases[k].to_degrees(), 0)),
+            c,
+            plot::Key::Line,
+        ));
     }
-    chart
-        .configure_series_labels()
-        .label_font(axis)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
+    plot::legend(&key, "omega t", &entries)?;
 
-    // Under the pads: each distributed body stacked by its order (disc in the middle).
+    // Under the pads: every other body stacked in dof order below the disc; a body of one
+    // point (a rigid body without pitch) is a dot per instant at its reference position.
     let pads: Vec<_> = shape
         .bodies
         .iter()
         .skip(1)
-        .filter(|b| b.x.len() > 1)
+        .filter(|b| !b.x.is_empty())
         .collect();
     let (lo, hi) = pads
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.x[0]), b.max(p.x[p.x.len() - 1]))
         });
+    // A brake of point bodies only still gets a band to draw in.
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.05, hi + 0.05)
+    };
     if !(lo.is_finite() && hi.is_finite()) {
         return Ok(());
     }
@@ -233,7 +244,7 @@ fn draw<DB: DrawingBackend>(
         .collect();
     let mut chart = ChartBuilder::on(&bottom)
         .caption(
-            "under the pads: bodies offset for clarity (top to bottom: disc, then each body in dof order)",
+            "under the pads: bodies offset for clarity (disc, then each body in dof order; dots: one-point bodies)",
             (plot::FAMILY, 18),
         )
         .margin(14)
@@ -247,16 +258,27 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .x_desc("x / m")
-        .y_desc("w + offset")
+        .y_desc("w + offset (dimensionless)")
         .label_style(axis)
         .axis_desc_style(label)
         .light_line_style(RGBColor(238, 238, 238))
+        .x_label_formatter(&|v| format::value(*v))
         .y_labels(0)
         .draw()
         .map_err(err)?;
     let bodies = std::iter::once(disc).chain(pads.iter().copied());
     for (level, b) in levels.iter().zip(bodies) {
         for (k, row) in b.w.iter().enumerate() {
+            if b.x.len() == 1 {
+                chart
+                    .draw_series(std::iter::once(Circle::new(
+                        (b.x[0], level + row[0]),
+                        4,
+                        phase_colour(k).filled(),
+                    )))
+                    .map_err(err)?;
+                continue;
+            }
             let pts: Vec<(f64, f64)> =
                 b.x.iter()
                     .zip(row)

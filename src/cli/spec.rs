@@ -18,6 +18,7 @@ pub struct SpecArgs {
 
 /// Runs `squeal spec` and returns the TOML text.
 pub fn run(args: &SpecArgs) -> Result<String, CliError> {
+    args.brake.needs_beam("spec")?;
     let brake = args.brake.load()?;
     let spec = brake.beam("spec")?;
     // Print only a spec that `analyze` accepts (`squeal spec --mu -1` is refused here).

@@ -1,6 +1,6 @@
 //! `squeal sweep`: one runtime coefficient swept with mode tracking (root locus, paper Fig. 6).
 
-use super::brake::{finite, suspects, BrakeArgs};
+use super::brake::{finite, suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
 use super::grid::{check_values, grid};
@@ -106,11 +106,12 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     finite_tracks(&locus, &loaded.model)?;
     if let Some((path, _)) = &out.plot {
         let band = args.band.unwrap_or_else(|| default_band(&locus));
+        let unit = unit_of(&loaded.brake, &loaded.model, &args.param);
         plot::render(
             path,
             (1500, 600),
-            |root| draw_locus(root, &locus, band, &title),
-            |root| draw_locus(root, &locus, band, &title),
+            |root| draw_locus(root, &locus, band, &title, unit),
+            |root| draw_locus(root, &locus, band, &title, unit),
         )?;
     }
     match out.mode {
@@ -432,11 +433,13 @@ fn panel<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
+/// The root locus: three panels and, beside them, the legend of the unstable tracks.
 fn draw_locus<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     s: &Sweep,
     band: (f64, f64),
     title: &str,
+    unit: Option<&str>,
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let root = root
@@ -445,7 +448,9 @@ fn draw_locus<DB: DrawingBackend>(
             (plot::FAMILY, 24),
         )
         .map_err(err)?;
-    let panels = root.split_evenly((1, 3));
+    let (w, _) = root.dim_in_pixel();
+    let (charts, key) = root.split_horizontally(w.saturating_sub(250));
+    let panels = charts.split_evenly((1, 3));
     let unstable = unstable_tracks(s);
     let in_band = |t: usize| {
         s.tracks[t]
@@ -468,8 +473,8 @@ fn draw_locus<DB: DrawingBackend>(
     let (gmin, gmax) = growth
         .iter()
         .fold((0.0f64, 0.0f64), |(a, b), &g| (a.min(g), b.max(g)));
-    let axis = (plot::FAMILY, 14);
-    let name = s.coefficient.as_str();
+    let label = plot::axis_label(&s.coefficient, unit);
+    let name = label.as_str();
 
     // Frequency against the coefficient.
     let mut chart = panel(
@@ -484,29 +489,22 @@ fn draw_locus<DB: DrawingBackend>(
             .draw_series(LineSeries::new(pts, STABLE.stroke_width(1)))
             .map_err(err)?;
     }
+    let mut entries = Vec::new();
     for &t in &shown {
         if let Some(c) = colour_of(t) {
             let pts = s.values.iter().copied().zip(s.tracks[t].frequencies_hz());
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(err)?
-                .label(match s.tracks[t].wave_at(peak(s, t)) {
-                    Some(w) => format!("track {}: {} nodal diameters", t + 1, w.nodal_diameters),
-                    None => format!("track {}", t + 1),
-                })
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(3)));
+                .map_err(err)?;
+            let text = match s.tracks[t].wave_at(peak(s, t)) {
+                Some(w) => format!("track {}: {} nodal diam.", t + 1, w.nodal_diameters),
+                None => format!("track {}", t + 1),
+            };
+            entries.push((text, c, plot::Key::Line));
         }
     }
-    if unstable.iter().any(|&t| in_band(t)) {
-        chart
-            .configure_series_labels()
-            .label_font(axis)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(err)?;
-    }
+    entries.push(("stays stable".into(), STABLE, plot::Key::Line));
+    plot::legend(&key, "modes that turn unstable", &entries)?;
 
     // Growth rate against the coefficient.
     let mut chart = panel(
@@ -533,7 +531,11 @@ fn draw_locus<DB: DrawingBackend>(
     // The s plane: growth rate against frequency, a dot at the first value.
     let mut chart = panel(
         &panels[2],
-        format!("s plane (dot: {name} = {})", s.values[0]),
+        format!(
+            "s plane (dot: {} = {})",
+            s.coefficient,
+            format::value(s.values[0])
+        ),
         (padded(gmin, gmax), band.0..band.1),
         ("growth rate Re s / (1/s)", "frequency Im s / 2 pi / Hz"),
     )?;
