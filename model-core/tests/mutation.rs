@@ -10,7 +10,9 @@
 //! residual, wave direction). Each case runs on its own thread under a watchdog, so a hang fails
 //! the test with the mutated input instead of stalling CI.
 //!
-//! 10,000 cases by default; `MUTATION_CASES=N` changes the count (e.g. 200 for a quick look).
+//! 10,000 cases of the example and 2,000 of the example with every kind of damping declared, by
+//! default; `MUTATION_CASES=N` and `MUTATION_DAMPED_CASES=N` change the counts (e.g. 200 for a
+//! quick look).
 
 use model_core::check::check;
 use model_core::modes::complex_modes;
@@ -23,6 +25,34 @@ use std::time::Duration;
 
 /// The spec every case starts from.
 const EXAMPLE: &str = include_str!("../../examples/heavy_vehicle.toml");
+
+/// The example with every kind of damping declared (docs/model.md section 8), so the damped
+/// first-order road is mutated too.
+fn damped_example() -> String {
+    EXAMPLE
+        .replacen(
+            "\n[[params]]",
+            "\n[damping]\nalpha = 5.0\nbeta = 1e-8\n\n[[params]]",
+            1,
+        )
+        .replace(
+            "foundation = 1.3653e9\n",
+            "foundation = 1.3653e9\ndamping_ratio = 0.002\n",
+        )
+        .replace("offset = \"t\"\n", "offset = \"t\"\nloss_factor = 0.01\n")
+        .replace(
+            "follower_force = true\n",
+            "follower_force = true\ndamping = 2e3\n",
+        )
+        .replace(
+            "stiffness = [5e8]\n",
+            "stiffness = [5e8]\ndamping = [50.0]\n",
+        )
+        .replace(
+            "stiffness = [2.34e8]\n",
+            "stiffness = [2.34e8]\ndamping = [20.0]\n",
+        )
+}
 
 /// A case that takes longer than this is a hang (a healthy case takes milliseconds).
 const WATCHDOG: Duration = Duration::from_secs(30);
@@ -109,6 +139,10 @@ enum Edit {
     Swap(Index, Index),
     /// Swap two lines.
     Exchange(Index, Index),
+    /// Duplicate a whole `[[...]]` or `[...]` block (header and its lines).
+    DuplicateBlock(Index),
+    /// Drop a whole block.
+    DropBlock(Index),
 }
 
 fn edit() -> impl Strategy<Value = Edit> {
@@ -119,6 +153,8 @@ fn edit() -> impl Strategy<Value = Edit> {
         1 => (any::<Index>(), any::<Index>()).prop_map(|(a, b)| Edit::Rename(a, b)),
         1 => (any::<Index>(), any::<Index>()).prop_map(|(a, b)| Edit::Swap(a, b)),
         1 => (any::<Index>(), any::<Index>()).prop_map(|(a, b)| Edit::Exchange(a, b)),
+        1 => any::<Index>().prop_map(Edit::DuplicateBlock),
+        1 => any::<Index>().prop_map(Edit::DropBlock),
     ]
 }
 
@@ -231,6 +267,22 @@ fn apply(lines: &mut Vec<String>, e: &Edit) {
             let (i, j) = (a.index(lines.len()), b.index(lines.len()));
             lines.swap(i, j);
         }
+        Edit::DuplicateBlock(b) | Edit::DropBlock(b) => {
+            let heads: Vec<usize> = (0..lines.len())
+                .filter(|&i| lines[i].trim_start().starts_with('['))
+                .collect();
+            if heads.is_empty() {
+                return;
+            }
+            let h = b.index(heads.len());
+            let (start, end) = (heads[h], heads.get(h + 1).copied().unwrap_or(lines.len()));
+            if matches!(e, Edit::DropBlock(_)) {
+                lines.drain(start..end);
+            } else {
+                let block: Vec<String> = lines[start..end].to_vec();
+                lines.splice(end..end, block);
+            }
+        }
     }
 }
 
@@ -342,10 +394,23 @@ fn example_spec_solves() {
     }
 }
 
+/// The damped example must solve (through the damped road) and differ from the undamped one.
+#[test]
+fn damped_example_solves() {
+    let text = damped_example();
+    assert_ne!(text, EXAMPLE, "the damping edits found nothing to edit");
+    let spec: Spec = toml::from_str(&text).expect("the damped example reads");
+    assert!(spec.declares_damping());
+    match run(&text) {
+        Ok(End::Modes) => {}
+        other => panic!("the damped example gave {other:?}"),
+    }
+}
+
 /// Lines of `text` that the example does not have, and example lines `text` lost: a short
 /// description of a mutated spec for a failure message.
-fn changes(text: &str) -> String {
-    let mut pool: Vec<&str> = EXAMPLE.lines().collect();
+fn changes(base: &str, text: &str) -> String {
+    let mut pool: Vec<&str> = base.lines().collect();
     let mut added = Vec::new();
     for line in text.lines() {
         match pool.iter().position(|l| *l == line) {
@@ -380,22 +445,17 @@ fn kind(reason: &str) -> String {
         .join(" ")
 }
 
-/// The mutation test itself: at least 10,000 cases by default. Every case runs (no stop at the
-/// first failure, no shrinking: the edits are already small), and each kind of failure is
-/// reported once with the spec lines that produced it.
-#[test]
-fn mutated_specs_end_in_modes_or_a_clear_error() {
-    let cases = std::env::var("MUTATION_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10_000);
+/// Runs `cases` mutations of `base` (every case, no stop at the first failure and no shrinking:
+/// the edits are already small) and reports each kind of failure once, with the spec lines
+/// that produced it.
+fn mutation_test(base: &str, cases: u32) {
     let config = Config {
         cases,
         failure_persistence: None,
         ..Config::default()
     };
     let mut runner = TestRunner::new(config);
-    let lines: Vec<String> = EXAMPLE.lines().map(str::to_string).collect();
+    let lines: Vec<String> = base.lines().map(str::to_string).collect();
     let counts = std::sync::Mutex::new([0usize; 5]);
     // kind -> (count, reason, spec text) of the first case of that kind
     let failures =
@@ -435,12 +495,12 @@ fn mutated_specs_end_in_modes_or_a_clear_error() {
         );
         for (n, why, text) in failures.values() {
             msg += &format!(
-                "\n{n} case(s): {why}\n  first one, against the example:\n{}",
-                changes(text)
+                "\n{n} case(s): {why}\n  first one, against the unmutated spec:\n{}",
+                changes(base, text)
             );
         }
-        // Re-run the first panicking case outside the runner, whose panic hook is silent, so
-        // that the default hook prints where it panicked.
+        // Re-run the first panicking case outside the runner, so that the default panic hook
+        // prints where it panicked.
         if let Some((_, _, text)) = failures.values().find(|f| f.1.starts_with("panicked")) {
             let _ = std::panic::catch_unwind(|| run(text));
         }
@@ -448,6 +508,27 @@ fn mutated_specs_end_in_modes_or_a_clear_error() {
     }
     // Most cases are single-number edits that still validate: make sure the solver ran.
     assert!(c[4] > 0, "no mutated spec reached the solver");
+}
+
+/// The case count from `var`, else `default`.
+fn cases(var: &str, default: u32) -> u32 {
+    std::env::var(var)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// The mutation test itself: 10,000 cases of the example spec by default.
+#[test]
+fn mutated_specs_end_in_modes_or_a_clear_error() {
+    mutation_test(EXAMPLE, cases("MUTATION_CASES", 10_000));
+}
+
+/// The same on the damped example (the first-order road is about 8 times the work per solve):
+/// 2,000 cases by default.
+#[test]
+fn mutated_damped_specs_end_in_modes_or_a_clear_error() {
+    mutation_test(&damped_example(), cases("MUTATION_DAMPED_CASES", 2_000));
 }
 
 /// The token finder sees the numbers of a value, not those inside keys or strings.
