@@ -469,7 +469,8 @@ pub fn sweep<M: Model + Clone>(
         }
     }
     let tracker = tracker.expect("at least one value");
-    let vector_solves = tracker.vector_solves;
+    // With vectors everywhere, every solved point (grid and refinement) had its vectors.
+    let vector_solves = tracker.vector_solves + if vectors { tracker.values.len() } else { 0 };
     let mut out = tracker.finish();
     let extra = events(model, &mut out, options)?;
     out.vector_solves = vector_solves + extra + sample_waves(model, &mut out, options)?;
