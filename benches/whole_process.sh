@@ -48,7 +48,9 @@ trap 'rm -rf "$WORK"' EXIT
 SPEC="$WORK/brake.toml"
 "$SQUEAL" spec >"$SPEC"
 
-# Check first that the peer sees the same brake: the unstable frequencies of `analyze`.
+# Check first that the peer assembles the brake right (closed forms) and sees the same brake:
+# the unstable frequencies of `analyze`.
+"$PY" "$PEERS/selfcheck.py" "$SPEC" >"$WORK/selfcheck.txt" || { cat "$WORK/selfcheck.txt" >&2; exit 1; }
 "$PY" "$PEERS/analyze.py" "$SPEC" >"$WORK/peer_analyze.txt"
 "$SQUEAL" analyze -u >"$WORK/squeal_analyze.txt"
 echo "peer analyze (unstable modes):" >&2
