@@ -23,8 +23,9 @@ use std::path::{Path, PathBuf};
 /// Largest spec file read, bytes (the example spec is about 2 kB).
 pub const MAX_SPEC_BYTES: u64 = 10 * 1024 * 1024;
 
-/// Largest relative residual of a mode the CLI prints as a result.
-pub const MAX_RESIDUAL: f64 = 1e-8;
+/// Largest relative residual of a mode the CLI prints as a result: the solver's own bound (the
+/// check here also covers results a study assembles from several solves).
+pub const MAX_RESIDUAL: f64 = model_core::modes::eigen::TRUSTED_RESIDUAL;
 
 /// A built-in brake (docs/model.md, parameter sets).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -856,6 +857,73 @@ mod tests {
             all.contains("linings[0].friction: expected a number or the name"),
             "{all}"
         );
+    }
+
+    /// A 2-dof matrix model: `M = I`, `K = diag(1, 4) + mu [[0, -1], [0, 0]]`.
+    fn two_dof() -> BrakeModel {
+        use model_core::matrix_model::MatrixPart;
+        let part = MatrixPart {
+            coefficient: "mu".into(),
+            value: 0.1,
+            stiffness: Some(nalgebra::DMatrix::from_row_slice(
+                2,
+                2,
+                &[0.0, -1.0, 0.0, 0.0],
+            )),
+            damping: None,
+        };
+        let k = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 4.0]));
+        BrakeModel::Matrices(
+            MatrixModel::new(
+                "two",
+                nalgebra::DMatrix::identity(2, 2),
+                k,
+                None,
+                vec![part],
+            )
+            .unwrap(),
+        )
+    }
+
+    #[test]
+    fn untrusted_modes_fail_naming_the_mode_and_the_inputs() {
+        let model = two_dof();
+        let mut modes = complex_modes(&model).unwrap();
+        // Independent road: s^2 = -eigenvalue of the upper-triangular K, so |s| = 1 and 2.
+        let hz: Vec<f64> = modes.modes.iter().map(|m| m.frequency_hz).collect();
+        let tau = std::f64::consts::TAU;
+        assert!((hz[0] - 1.0 / tau).abs() < 1e-12 && (hz[1] - 2.0 / tau).abs() < 1e-12);
+        assert!(trusted(&modes, &model).is_ok());
+        modes.modes[1].residual = 1e-5;
+        let e = trusted(&modes, &model).unwrap_err();
+        assert_eq!(e.code, crate::cli::error::FAILURE);
+        assert!(e.message.contains("mode 2"), "{}", e.message);
+        assert!(e.message.contains("mu = 0.1"), "{}", e.message);
+        assert!(
+            e.message.contains("stiffness entries span 1.0e-1 .. 4.0e0"),
+            "{}",
+            e.message
+        );
+        modes.modes[1].residual = 0.0;
+        modes.modes[0].s.re = f64::NAN;
+        let e = trusted(&modes, &model).unwrap_err();
+        assert!(e.message.contains("mode 1 is not finite"), "{}", e.message);
+    }
+
+    #[test]
+    fn units_come_from_the_fields_a_coefficient_sets() {
+        let args = BrakeArgs {
+            brake: BuiltIn::Calibrated,
+            spec: None,
+            matrices: None,
+            mu: None,
+            form: None,
+        };
+        let Loaded { brake, model } = args.model().unwrap();
+        assert_eq!(unit_of(&brake, &model, "mu"), Some("-"));
+        assert_eq!(unit_of(&brake, &model, "k_p6"), Some("N/m"));
+        assert_eq!(unit_of(&brake, &model, "bodies.disc.ei"), Some("N m^2"));
+        assert_eq!(unit_of(&brake, &model, "nope"), None);
     }
 
     #[test]
