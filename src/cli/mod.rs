@@ -21,6 +21,7 @@ pub mod onset;
 pub mod output;
 pub mod plot;
 pub mod progress;
+pub mod propensity;
 pub mod sensitivity;
 pub mod shapes;
 pub mod spec;
@@ -72,6 +73,8 @@ pub enum Command {
     Map(map::MapArgs),
     /// Exact onsets of instability along a coefficient; with --vs, each pair's stability boundary.
     Onset(onset::OnsetArgs),
+    /// How likely the brake squeals when coefficients scatter: by mode family and band, which input matters.
+    Propensity(propensity::PropensityArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -87,6 +90,7 @@ pub fn main() -> ExitCode {
         Command::Sensitivity(args) => sensitivity::run(args),
         Command::Map(args) => map::run(args),
         Command::Onset(args) => onset::run(args),
+        Command::Propensity(args) => propensity::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),

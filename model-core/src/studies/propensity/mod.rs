@@ -1,0 +1,486 @@
+//! Squeal propensity: how likely a brake squeals when its coefficients scatter, in which mode
+//! family and third-octave band, and which scatter matters.
+//!
+//! Each sample sets the varied coefficients, solves for the eigenvalues only
+//! ([`crate::modes::eigenvalues_of`], damped when the model declares damping) and, for the modes
+//! that squeal, finds each one's disc wave from its vector by inverse iteration ([`vectors`]: one
+//! Hessenberg reduction per squealing sample, `O(n^2)` per mode; samples that do not squeal
+//! never compute a vector). Samples are processed in index order in chunks, spread
+//! over the rayon pool, and folded into a [`Tally`] of integer counts: memory does not grow with
+//! the number of samples, and the result is the same, bit for bit, for any thread count, and
+//! for shards merged with [`Tally::merge`].
+//!
+//! Which input matters: Spearman's rank correlation of each input with the largest growth rate
+//! (from bounded joint counts, see [`Tally::rank_correlations`]) and the Sobol indices of the 0/1
+//! squeal indicator by pick-freeze on the first `sobol_samples` samples: first order by the
+//! Saltelli (2010) estimator `V_j = mean f(B) (f(A_B^j) - f(A))`, total by Jansen's (1999)
+//! `mean (f(A) - f(A_B^j))^2 / 2`. These are the estimators Saltelli et al. (2010) found the most
+//! accurate of the classical forms, and on a 0/1 indicator every sum is an integer, so shards
+//! merge exactly. They cost `d + 1` extra solves per Sobol sample (`d` inputs), hence the
+//! separate, smaller sample count.
+
+pub mod design;
+pub mod scatter;
+pub mod tally;
+pub mod vectors;
+
+pub use design::Method;
+pub use scatter::{
+    parse_vary, Distribution, Sampler, Scatter, ScatterEntry, ScatterError, ScatterFile,
+};
+pub use tally::{Estimate, SobolIndex, Tally};
+pub use vectors::Vectors;
+
+use super::StudyError;
+use crate::model::{Layout, Model};
+use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
+use crate::modes::eigenvalues_of;
+use num_complex::Complex64;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
+use tally::Contribution;
+
+/// When a mode counts as squealing.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Criterion {
+    /// The project's thresholds ([`crate::modes::classify::is_unstable`]).
+    Default,
+    /// `Re s > G` (1/s).
+    MinGrowth(f64),
+    /// Damping ratio `-Re s / |s| < Z` (negative: e.g. -0.001).
+    MaxDampingRatio(f64),
+}
+
+impl Criterion {
+    /// Whether a mode with eigenvalue `s` squeals.
+    pub fn squeals(self, s: Complex64) -> bool {
+        match self {
+            Criterion::Default => is_unstable(s),
+            Criterion::MinGrowth(g) => s.re > g,
+            Criterion::MaxDampingRatio(z) => {
+                let r = s.norm();
+                r > 0.0 && -s.re / r < z
+            }
+        }
+    }
+}
+
+/// What to sample and how.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PropensityOptions {
+    /// Sampling design.
+    pub method: Method,
+    /// Samples in the whole run.
+    pub samples: u64,
+    /// Seed of every stream.
+    pub seed: u64,
+    /// This run's slice of the sample indices, `[start, end)` (a shard; the whole run by default).
+    pub range: [u64; 2],
+    /// Base samples (indices `0..sobol_samples`) that also run the pick-freeze solves.
+    pub sobol_samples: u64,
+    /// When a mode squeals.
+    pub criterion: Criterion,
+}
+
+impl PropensityOptions {
+    /// Options for `samples` samples, the whole run, with up to 4096 Sobol base samples.
+    pub fn new(method: Method, samples: u64, seed: u64) -> PropensityOptions {
+        PropensityOptions {
+            method,
+            samples,
+            seed,
+            range: [0, samples],
+            sobol_samples: samples.min(4096),
+            criterion: Criterion::Default,
+        }
+    }
+
+    /// Shard `k` of `n` (0-based): a contiguous, deterministic slice of the indices.
+    pub fn shard(mut self, k: u64, n: u64) -> PropensityOptions {
+        let at = |j: u64| ((self.samples as u128 * j as u128) / n.max(1) as u128) as u64;
+        self.range = [at(k), at(k + 1)];
+        self
+    }
+}
+
+/// One evaluated sample (the CSV row).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleRecord {
+    /// Sample index.
+    pub index: u64,
+    /// Values of the varied coefficients, in declaration order.
+    pub inputs: Vec<f64>,
+    /// Whether any mode squeals.
+    pub squeals: bool,
+    /// Squealing modes.
+    pub unstable_modes: usize,
+    /// Largest growth rate of any mode, 1/s.
+    pub max_growth: f64,
+    /// Frequency of that mode, Hz.
+    pub frequency_hz: f64,
+    /// Its dominant nodal diameters (computed only when it squeals and the model has a disc).
+    pub nodal_diameters: Option<usize>,
+    /// Its wave: `forward`, `backward` or `standing` (same condition).
+    pub wave: Option<&'static str>,
+}
+
+/// Callbacks of a run: progress, stop request, and each sample in index order.
+pub struct Control<'a> {
+    /// Called after each chunk with the samples done so far in this run.
+    pub progress: &'a (dyn Fn(u64) + Sync),
+    /// When set (e.g. by Ctrl-C), the run stops after the chunk in progress.
+    pub stop: &'a AtomicBool,
+    /// Each sample, in index order (e.g. a CSV row); an error stops the run with it.
+    pub on_sample: &'a mut dyn FnMut(&SampleRecord) -> Result<(), String>,
+}
+
+/// The result of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Propensity {
+    /// The summary (mergeable).
+    pub tally: Tally,
+    /// Whether the run stopped early (then `tally.samples` says how many were done).
+    pub stopped: bool,
+}
+
+/// Samples per worker per chunk: the stop flag and the progress are looked at between chunks.
+const CHUNK_PER_WORKER: u64 = 32;
+
+/// Checks a scatter against a model: known, distinct coefficients and values the coefficient's
+/// rules allow over the whole (truncated) support, as the model's `set_coefficient` judges them.
+pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result<(), ScatterError> {
+    let known = model.coefficients();
+    for (i, s) in scatter.iter().enumerate() {
+        let entry = format!("scatter[{i}] ({})", s.coefficient);
+        let bad = |message: String| ScatterError {
+            entry: entry.clone(),
+            message,
+        };
+        if !known.iter().any(|c| c.name == s.coefficient) {
+            let mut probe = model.clone();
+            let message = match probe.set_coefficient(&s.coefficient, 0.0) {
+                Err(e) => e.to_string(),
+                Ok(()) => format!("`{}` is not a runtime coefficient", s.coefficient),
+            };
+            return Err(bad(message));
+        }
+        if scatter[..i].iter().any(|o| o.coefficient == s.coefficient) {
+            return Err(bad(format!(
+                "`{}` is declared twice; give each coefficient one distribution",
+                s.coefficient
+            )));
+        }
+        let (lo, hi) = scatter::support(s);
+        for x in [lo, hi] {
+            // An infinite end stands for "arbitrarily large": the largest finite number.
+            let x = x.clamp(-f64::MAX, f64::MAX);
+            let mut probe = model.clone();
+            if let Err(e) = probe.set_coefficient(&s.coefficient, x) {
+                return Err(bad(format!(
+                    "{} can give {x:e}, which the coefficient does not allow ({e}); truncate it, e.g. [LO,HI]",
+                    s.distribution
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Samples the scatter and tallies the squeal of each sample.
+///
+/// ```
+/// use model_core::{brakes, RuntimeModel};
+/// use model_core::studies::propensity::{parse_vary, propensity, Control, Method, PropensityOptions};
+/// use std::sync::atomic::AtomicBool;
+/// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
+/// let scatter = [parse_vary("mu=uniform(0.3,0.4)").unwrap()];
+/// let mut options = PropensityOptions::new(Method::Sobol, 16, 1);
+/// options.sobol_samples = 0;
+/// let stop = AtomicBool::new(false);
+/// let run = propensity(&brake, &scatter, &options, Control {
+///     progress: &|_| {}, stop: &stop, on_sample: &mut |_| Ok(()),
+/// }).unwrap();
+/// assert_eq!(run.tally.samples, 16);
+/// assert_eq!(run.tally.squeal, 16); // the calibrated brake squeals at every mu in [0.3, 0.4]
+/// ```
+pub fn propensity<M: Model + Clone>(
+    model: &M,
+    scatter: &[Scatter],
+    options: &PropensityOptions,
+    control: Control<'_>,
+) -> Result<Propensity, StudyError> {
+    let invalid = |m: String| StudyError::Invalid(m);
+    if scatter.is_empty() {
+        return Err(invalid(
+            "no scatter declared: give --vary NAME=DIST(...) or a [[scatter]] file".into(),
+        ));
+    }
+    let [start, end] = options.range;
+    if options.samples == 0 || start > end || end > options.samples {
+        return Err(invalid(format!(
+            "samples {}..{} of {}: not a slice of the run",
+            start, end, options.samples
+        )));
+    }
+    if options.sobol_samples > options.samples {
+        return Err(invalid(format!(
+            "sobol samples = {} exceeds samples = {}",
+            options.sobol_samples, options.samples
+        )));
+    }
+    if options.method == Method::LatinHypercube && options.samples > u32::MAX as u64 {
+        return Err(invalid(format!(
+            "a Latin hypercube of {} samples: at most {} (one stratum per sample)",
+            options.samples,
+            u32::MAX
+        )));
+    }
+    if options.method == Method::Sobol && scatter.len() > design::MAX_SOBOL_INPUTS {
+        return Err(invalid(format!(
+            "{} inputs: the Sobol design takes at most {}",
+            scatter.len(),
+            design::MAX_SOBOL_INPUTS
+        )));
+    }
+    match options.criterion {
+        Criterion::MinGrowth(g) if !g.is_finite() => {
+            return Err(invalid(format!("min growth = {g} is not a finite number")))
+        }
+        Criterion::MaxDampingRatio(z) if !(z.is_finite() && (-1.0..=1.0).contains(&z)) => {
+            return Err(invalid(format!(
+                "max damping ratio = {z} must be a number in [-1, 1]"
+            )))
+        }
+        _ => {}
+    }
+    check_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
+    let samplers: Vec<Sampler> = scatter
+        .iter()
+        .map(Sampler::new)
+        .collect::<Result<_, _>>()
+        .map_err(invalid)?;
+    let names: Vec<String> = scatter.iter().map(|s| s.coefficient.clone()).collect();
+    let layout = model.layout();
+    let threads = rayon::current_num_threads().max(1);
+    let mut workers: Vec<Worker<M>> = (0..threads)
+        .map(|_| Worker {
+            model: model.clone(),
+        })
+        .collect();
+    let plan = Plan {
+        samplers: &samplers,
+        names: &names,
+        layout: &layout,
+        options,
+    };
+    let mut tally = Tally::new(names.clone());
+    let chunk = CHUNK_PER_WORKER * threads as u64;
+    let mut next = start;
+    let mut stopped = false;
+    while next < end {
+        if control.stop.load(Ordering::Relaxed) {
+            stopped = true;
+            break;
+        }
+        let hi = (next + chunk).min(end);
+        let per = (hi - next).div_ceil(threads as u64);
+        let results: Vec<Vec<Result<(SampleRecord, Contribution), StudyError>>> = workers
+            .par_iter_mut()
+            .enumerate()
+            .map(|(w, worker)| {
+                let a = (next + w as u64 * per).min(hi);
+                let b = (a + per).min(hi);
+                (a..b).map(|i| worker.sample(&plan, i)).collect()
+            })
+            .collect();
+        for r in results.into_iter().flatten() {
+            let (record, contribution) = r?;
+            tally.add(&contribution);
+            (control.on_sample)(&record).map_err(invalid)?;
+        }
+        next = hi;
+        (control.progress)(next - start);
+    }
+    Ok(Propensity { tally, stopped })
+}
+
+/// Everything a worker reads.
+struct Plan<'a> {
+    samplers: &'a [Sampler],
+    names: &'a [String],
+    layout: &'a Layout,
+    options: &'a PropensityOptions,
+}
+
+/// One thread's model.
+struct Worker<M> {
+    model: M,
+}
+
+impl<M: Model> Worker<M> {
+    fn set(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<(), StudyError> {
+        for (name, &v) in plan.names.iter().zip(x) {
+            self.model
+                .set_coefficient(name, v)
+                .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?;
+        }
+        Ok(())
+    }
+
+    /// The squeal indicator at `x` (values only).
+    fn squeals(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<bool, StudyError> {
+        self.set(plan, x)?;
+        let c = plan.options.criterion;
+        let s = eigenvalues_of(&self.model).map_err(|e| solve_error(plan, x, e))?;
+        Ok(s.iter().any(|&s| c.squeals(s)))
+    }
+
+    fn sample(
+        &mut self,
+        plan: &Plan<'_>,
+        index: u64,
+    ) -> Result<(SampleRecord, Contribution), StudyError> {
+        let o = plan.options;
+        let d = plan.samplers.len();
+        let mut rng = design::stream(o.seed, index);
+        let draw = |rng: &mut rand_chacha::ChaCha8Rng, first: usize| -> (Vec<f64>, Vec<f64>) {
+            match o.method {
+                Method::MonteCarlo => {
+                    let x: Vec<f64> = plan.samplers.iter().map(|s| s.draw(rng)).collect();
+                    let u = plan
+                        .samplers
+                        .iter()
+                        .zip(&x)
+                        .map(|(s, &v)| s.unit(v))
+                        .collect();
+                    (x, u)
+                }
+                method => {
+                    let u = design::unit_point(method, o.seed, o.samples, index, first, d, rng);
+                    let x = plan
+                        .samplers
+                        .iter()
+                        .zip(&u)
+                        .map(|(s, &u)| s.at(u))
+                        .collect();
+                    (x, u)
+                }
+            }
+        };
+        let (xa, units) = draw(&mut rng, 0);
+        self.set(plan, &xa)?;
+        let (point, mut vectors) =
+            Vectors::solve(&self.model).map_err(|e| solve_error(plan, &xa, e))?;
+        let c = o.criterion;
+        let top = point
+            .iter()
+            .copied()
+            .max_by(|p, q| p.re.total_cmp(&q.re))
+            .unwrap_or_default();
+        let mut families = Vec::new();
+        let mut nds = Vec::new();
+        let mut bands = Vec::new();
+        let mut top_wave = None;
+        let mut unstable_modes = 0;
+        for (j, &s) in point.iter().enumerate().filter(|&(_, &s)| c.squeals(s)) {
+            unstable_modes += 1;
+            let band = tally::band_of(frequency_hz(s));
+            if !bands.contains(&band) {
+                bands.push(band);
+            }
+            let wave = if plan.layout.disc().is_some() {
+                wave_of(&mut vectors, plan.layout, j, s)
+            } else {
+                None
+            };
+            let family = match wave {
+                Some((k, w)) => {
+                    if !nds.contains(&(k as u32)) {
+                        nds.push(k as u32);
+                    }
+                    format!("{k} {w}")
+                }
+                None => "-".to_string(),
+            };
+            if !families.contains(&family) {
+                families.push(family);
+            }
+            if s == top {
+                top_wave = wave;
+            }
+        }
+        let squeals = unstable_modes > 0;
+        let sobol = if index < o.sobol_samples {
+            let (xb, _) = draw(&mut rng, d);
+            let fb = self.squeals(plan, &xb)?;
+            let mut fab = Vec::with_capacity(d);
+            for j in 0..d {
+                let mut x = xa.clone();
+                x[j] = xb[j];
+                fab.push(self.squeals(plan, &x)?);
+            }
+            Some((fb, fab))
+        } else {
+            None
+        };
+        let record = SampleRecord {
+            index,
+            inputs: xa,
+            squeals,
+            unstable_modes,
+            max_growth: top.re,
+            frequency_hz: frequency_hz(top),
+            nodal_diameters: top_wave.map(|w| w.0),
+            wave: top_wave.map(|w| w.1),
+        };
+        let contribution = Contribution {
+            index,
+            units,
+            max_growth: top.re,
+            squeals,
+            families,
+            nodal_diameters: nds,
+            bands,
+            sobol,
+        };
+        Ok((record, contribution))
+    }
+}
+
+/// A solve failure, naming the inputs of the sample.
+fn solve_error(plan: &Plan<'_>, x: &[f64], e: crate::modes::SolveError) -> StudyError {
+    StudyError::Invalid(format!(
+        "solving at {}: {e}",
+        plan.names
+            .iter()
+            .zip(x)
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
+/// `forward` (D > 0.5), `backward` (D < -0.5) or `standing`.
+fn wave_label(direction: f64) -> &'static str {
+    if direction > 0.5 {
+        "forward"
+    } else if direction < -0.5 {
+        "backward"
+    } else {
+        "standing"
+    }
+}
+
+/// Nodal diameters and wave of the mode with eigenvalue `s`, from its right vector.
+pub fn wave_of(
+    vectors: &mut Vectors,
+    layout: &Layout,
+    j: usize,
+    s: Complex64,
+) -> Option<(usize, &'static str)> {
+    let q = vectors.vector(j, s)?;
+    let w = disc_wave(layout, &q)?;
+    Some((w.nodal_diameters, wave_label(w.direction)))
+}

@@ -1,0 +1,184 @@
+//! Eigenvalues of a sample, and the vectors of the squealing modes only (for their disc wave).
+//!
+//! Undamped: the standard form `A = L^-1 K L^-T` and its real Schur form with `Z` (the bounded
+//! iteration of [`crate::modes::schur`]); accumulating `Z` costs about what the values-only
+//! iteration costs, so the eigenvalues and, only when something squeals, the vectors
+//! (back-substitution on `T`, then `Z` and `L^-T`) come from one factorisation. Damped: the
+//! values from [`crate::modes::eigenvalues_of`], and per squealing mode inverse iteration on the
+//! quadratic `Q(s) = s^2 M + s C + K + i K_imag` with a dense complex LU.
+
+use crate::model::{DampingParts, Model};
+use crate::modes::classify::s_from_nu;
+use crate::modes::schur::{real_schur, right_vectors, RealSchur};
+use crate::modes::{eigenvalues_of, MassMetric, SolveError, StandardForm};
+use faer::linalg::solvers::Solve;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// Relative shift of the inverse-iteration eigenvalue, so the factor is not exactly singular.
+const SHIFT: f64 = 1e-10;
+/// Inverse-iteration steps (near an eigenvalue one step nearly converges; three are plenty).
+const STEPS: usize = 3;
+
+/// What the vectors of one sample are computed from, and its eigenvalues `s` (solver order).
+pub enum Vectors {
+    /// Undamped: the Schur form of the standard form.
+    Schur {
+        /// `A = Z T Z^T` with `Z`.
+        schur: RealSchur,
+        /// Maps standard-form vectors back to dofs.
+        metric: MassMetric,
+        /// Right vectors in dof coordinates, computed on the first request.
+        right: Option<DMatrix<Complex64>>,
+    },
+    /// Damped: the matrices of the quadratic problem.
+    Quadratic {
+        /// Mass.
+        mass: DMatrix<f64>,
+        /// Stiffness.
+        stiffness: DMatrix<f64>,
+        /// Damping.
+        damping: DampingParts,
+    },
+}
+
+impl Vectors {
+    /// The eigenvalues `s` of a model (in the solver's order, not sorted) and what gives their
+    /// vectors.
+    pub fn solve<M: Model + ?Sized>(model: &M) -> Result<(Vec<Complex64>, Vectors), SolveError> {
+        match model.damping_parts() {
+            Some(damping) => {
+                let s = eigenvalues_of(model)?;
+                Ok((
+                    s,
+                    Vectors::Quadratic {
+                        mass: model.mass(),
+                        stiffness: model.stiffness(),
+                        damping,
+                    },
+                ))
+            }
+            None => {
+                let sf = StandardForm::new(&model.mass(), &model.stiffness())?;
+                let schur = real_schur(sf.a, true)?;
+                let s: Vec<Complex64> = schur.eigenvalues().into_iter().map(s_from_nu).collect();
+                if let Some(&value) = s.iter().find(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                    return Err(SolveError::NonFiniteEigenvalue {
+                        value,
+                        magnitudes: Default::default(),
+                    });
+                }
+                Ok((
+                    s,
+                    Vectors::Schur {
+                        schur,
+                        metric: sf.metric,
+                        right: None,
+                    },
+                ))
+            }
+        }
+    }
+
+    /// The right vector (unit 2-norm, dof coordinates) of eigenvalue number `j` of
+    /// [`Vectors::solve`]'s list, whose value is `s`.
+    pub fn vector(&mut self, j: usize, s: Complex64) -> Option<DVector<Complex64>> {
+        let v = match self {
+            Vectors::Schur {
+                schur,
+                metric,
+                right,
+            } => {
+                let r = right.get_or_insert_with(|| metric.to_dofs(right_vectors(schur)));
+                if j >= r.ncols() {
+                    return None;
+                }
+                r.column(j).into_owned()
+            }
+            Vectors::Quadratic {
+                mass,
+                stiffness,
+                damping,
+            } => quadratic_inverse_iteration(mass, stiffness, damping, s)?,
+        };
+        let norm = v.norm();
+        (norm.is_finite() && norm > 0.0).then(|| v / Complex64::new(norm, 0.0))
+    }
+}
+
+/// Inverse iteration `Q(sigma) y = M x` on the damped quadratic problem (dense complex LU).
+fn quadratic_inverse_iteration(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    damping: &DampingParts,
+    s: Complex64,
+) -> Option<DVector<Complex64>> {
+    let n = mass.nrows();
+    let sigma = s * Complex64::new(1.0 + SHIFT, SHIFT);
+    let sigma2 = sigma * sigma;
+    let a = faer::Mat::<Complex64>::from_fn(n, n, |i, j| {
+        Complex64::new(stiffness[(i, j)], damping.k_imag[(i, j)])
+            + sigma2 * mass[(i, j)]
+            + sigma * damping.c[(i, j)]
+    });
+    let lu = a.partial_piv_lu();
+    let mut x: Vec<Complex64> = (0..n)
+        .map(|i| Complex64::new(1.0, 0.1 * i as f64))
+        .collect();
+    for _ in 0..STEPS {
+        let mx =
+            faer::Mat::<Complex64>::from_fn(n, 1, |i, _| (0..n).map(|j| x[j] * mass[(i, j)]).sum());
+        let y = lu.solve(&mx);
+        let norm = (0..n).map(|i| y[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
+        }
+        x = (0..n).map(|i| y[(i, 0)] / norm).collect();
+    }
+    Some(DVector::from_vec(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Layout;
+    use crate::modes::{solve, Want};
+    use crate::{brakes, RuntimeModel};
+
+    #[test]
+    fn vectors_are_the_solver_s_vectors() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let _: Layout = model.layout();
+        let sol = solve(&model.mass(), &model.stiffness(), Want::RIGHT).unwrap();
+        let right = sol.right.unwrap();
+        let (s, mut v) = Vectors::solve(&model).unwrap();
+        for (j, &z) in s.iter().enumerate() {
+            let i = (0..sol.s.len())
+                .min_by(|&a, &b| (sol.s[a] - z).norm().total_cmp(&(sol.s[b] - z).norm()))
+                .unwrap();
+            let q = v.vector(j, z).unwrap();
+            let r = right.column(i).into_owned();
+            let dot = q.dotc(&r).norm() / r.norm();
+            assert!((dot - 1.0).abs() < 1e-6, "mode {j}: {dot}");
+        }
+    }
+
+    #[test]
+    fn damped_inverse_iteration_solves_the_quadratic() {
+        let n = 3;
+        let mass = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 2.0, 1.5]));
+        let stiffness =
+            DMatrix::from_row_slice(3, 3, &[40.0, -3.0, 1.0, -2.0, 55.0, -4.0, 2.0, -1.0, 70.0]);
+        let damping = DampingParts {
+            c: DMatrix::from_fn(n, n, |i, j| if i == j { 0.3 } else { 0.05 }),
+            k_imag: DMatrix::zeros(n, n),
+        };
+        let s = crate::modes::damped_eigenvalues(&mass, &stiffness, &damping).unwrap();
+        for &z in &s {
+            let q = quadratic_inverse_iteration(&mass, &stiffness, &damping, z).unwrap();
+            let qm = |x: &DMatrix<f64>| x.map(|v| Complex64::new(v, 0.0));
+            let r = (qm(&mass) * z * z + qm(&damping.c) * z + qm(&stiffness)) * &q;
+            assert!(r.norm() < 1e-6 * stiffness.norm(), "{z}: {}", r.norm());
+        }
+    }
+}
