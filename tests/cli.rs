@@ -506,7 +506,16 @@ fn analyze_csv_has_the_struct_header_and_one_row_per_mode() {
 #[test]
 fn json_holds_no_null_where_a_number_is_documented() {
     // Keys documented as "null when ...": everything else must be a number, string or bool.
-    const NULLABLE: [&str; 5] = ["mu", "nodal_diameters", "direction", "wave", "disc_share"];
+    const NULLABLE: [&str; 8] = [
+        "mu",
+        "nodal_diameters",
+        "direction",
+        "wave",
+        "disc_share",
+        "norm_ratio",
+        "relative",
+        "to_stabilize",
+    ];
     fn walk(v: &serde_json::Value, key: &str, path: &str) {
         match v {
             serde_json::Value::Null => {
@@ -526,6 +535,10 @@ fn json_holds_no_null_where_a_number_is_documented() {
         &["analyze", "--json"][..],
         &["analyze", "--mu", "0", "--json"],
         &["mechanisms", "--json"],
+        &["mechanisms", "--mu", "0", "--json"],
+        &["sensitivity", "--json"],
+        &["convergence", "--counts", "14,20", "--json"],
+        &["sweep", "--steps", "5", "--json"],
     ] {
         walk(&json(args), "", "");
     }

@@ -153,11 +153,17 @@ fn text(s: &MechanismSplit, title: &str, dofs: usize, mu: &str, labels: &[String
         format::sci(s.norm_ld, 4, false),
     ]);
     out.push_str(&t.render(2));
-    let _ = writeln!(
-        out,
-        "  ||K_FF|| / ||K_LD|| = {:.5e}  (eq. 15)",
-        s.norm_ratio
-    );
+    match ratio(s) {
+        Some(r) => {
+            let _ = writeln!(out, "  ||K_FF|| / ||K_LD|| = {r:.5e}  (eq. 15)");
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "  ||K_FF|| / ||K_LD||: undefined, K_LD is zero (eq. 15)"
+            );
+        }
+    }
     out.push_str(&entries_text(&s.entries, labels));
     out.push('\n');
     out.push_str(&conclusion(counts, s.norm_ratio));
@@ -207,6 +213,11 @@ fn conclusion(counts: [usize; 3], ratio: f64) -> String {
     }
 }
 
+/// `||K_FF|| / ||K_LD||`, `None` where it is undefined (`K_LD` zero: 0/0).
+fn ratio(s: &MechanismSplit) -> Option<f64> {
+    Some(s.norm_ratio).filter(|r| r.is_finite())
+}
+
 /// The JSON document of `squeal mechanisms --json`.
 #[derive(Serialize)]
 pub struct MechanismsJson {
@@ -226,8 +237,8 @@ pub struct MechanismsJson {
     pub norm_ff: f64,
     /// Frobenius norm of `K_LD`.
     pub norm_ld: f64,
-    /// `||K_FF|| / ||K_LD||` (eq. 15).
-    pub norm_ratio: f64,
+    /// `||K_FF|| / ||K_LD||` (eq. 15); null when `K_LD` is zero (no friction, or no lining).
+    pub norm_ratio: Option<f64>,
     /// Entrywise ratio statistics (`max_at`: row and column, 0-based).
     pub entries: EntryRatios,
 }
@@ -255,7 +266,7 @@ impl MechanismsJson {
             norm_k0: s.norm_k0,
             norm_ff: s.norm_ff,
             norm_ld: s.norm_ld,
-            norm_ratio: s.norm_ratio,
+            norm_ratio: ratio(s),
             entries: s.entries.clone(),
         }
     }
