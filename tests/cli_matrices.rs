@@ -144,9 +144,13 @@ fn scratch(test: &str) -> PathBuf {
 
 const GOOD: &str = "mass = \"M.mtx\"\nstiffness = \"K0.mtx\"\n[[parts]]\ncoefficient = \"mu\"\nvalue = 0.3\nstiffness = \"Kmu.mtx\"\n";
 
+/// One bad-input case: its name, the manifest, an extra file (name, text), and the text its
+/// error must name.
+type BadCase<'a> = (&'a str, String, Option<(&'a str, &'a str)>, &'a str);
+
 #[test]
 fn bad_files_exit_2_naming_the_file() {
-    let cases: Vec<(&str, String, Option<(&str, &str)>, &str)> = vec![
+    let cases: Vec<BadCase> = vec![
         (
             "not_square",
             GOOD.replace("K0.mtx", "K.mtx"),
