@@ -1,0 +1,261 @@
+//! End-to-end tests of `squeal propensity`: bad scatter declarations exit 2 naming them, the
+//! output does not depend on the thread count, merged shards equal one run, CSV rows, Ctrl-C.
+
+use std::process::{Command, Output, Stdio};
+
+fn squeal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args(args)
+        .output()
+        .expect("run squeal")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("squeal-propensity-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `propensity` with `args` and expects exit 2 with every one of `needles` in the message.
+fn refused(args: &[&str], needles: &[&str]) {
+    let mut all = vec!["propensity", "--samples", "8"];
+    all.extend_from_slice(args);
+    let o = squeal(&all);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
+    }
+}
+
+#[test]
+fn bad_scatter_declarations_exit_2_naming_them() {
+    refused(
+        &["--vary", "mu=normal(0.3,-1)"],
+        &["mu=normal(0.3,-1)", "sd = -1"],
+    );
+    refused(
+        &["--vary", "mu=uniform(0.5,0.1)"],
+        &["lo = 0.5", "hi = 0.1"],
+    );
+    refused(&["--vary", "mu=triangular(0.1,0.6,0.5)"], &["mode = 0.6"]);
+    refused(&["--vary", "mu=lognormal(0,0.1)"], &["median = 0"]);
+    refused(
+        &["--vary", "mu=gamma(1,2)"],
+        &["gamma", "normal, lognormal"],
+    );
+    refused(&["--vary", "mu=uniform(0.1"], &["missing `)`"]);
+    refused(&["--vary", "mu=uniform(0.1,x)"], &["`x` is not a number"]);
+    refused(
+        &["--vary", "mu=normal(0.3,0.1)[0.5,0.2]"],
+        &["truncation lo = 0.5"],
+    );
+    refused(&["--vary", "nope=uniform(0,1)"], &["nope"]);
+    // Friction may not be negative: a normal reaches there unless truncated.
+    refused(
+        &["--vary", "mu=normal(0.35,0.05)"],
+        &["scatter[0] (mu)", "truncate"],
+    );
+    refused(
+        &[
+            "--vary",
+            "mu=uniform(0.1,0.2)",
+            "--vary",
+            "mu=uniform(0.2,0.3)",
+        ],
+        &["scatter[1] (mu)", "twice"],
+    );
+    refused(&[], &["nothing varies"]);
+    refused(
+        &["--vary", "mu=uniform(0.1,0.2)", "--shard", "3/3"],
+        &["0 <= K < N"],
+    );
+    refused(
+        &["--vary", "mu=uniform(0.1,0.2)", "--max-damping-ratio", "2"],
+        &["--max-damping-ratio 2"],
+    );
+    refused(
+        &["--vary", "mu=uniform(0.1,0.2)", "--sobol-samples", "9"],
+        &["--sobol-samples 9"],
+    );
+    let dir = temp_dir("bad");
+    let file = dir.join("scatter.toml");
+    std::fs::write(
+        &file,
+        "[[scatter]]\ncoefficient = \"mu\"\ndistribution = \"uniform\"\nlo = 0.1\nhi = 0.5\n\n\
+         [[scatter]]\ncoefficient = \"k_l\"\ndistribution = \"normal\"\nmean = 1.2e10\nsd = -5\n",
+    )
+    .unwrap();
+    let path = file.to_str().unwrap();
+    refused(&["--scatter", path], &["scatter[1] (k_l)", "sd = -5"]);
+    std::fs::write(
+        &file,
+        "[[scatter]]\ncoefficient = \"mu\"\ndistribution = \"uniform\"\nlo = 0.1\nhi = 0.5\nsd = 1\n",
+    )
+    .unwrap();
+    refused(
+        &["--scatter", path],
+        &["scatter[0] (mu)", "`sd` does not belong"],
+    );
+    std::fs::write(&file, "[[scatter]]\ncoefficient = \"mu\"\nspread = 3\n").unwrap();
+    refused(&["--scatter", path], &["spread"]);
+}
+
+#[test]
+fn one_thread_and_two_threads_write_the_same_rows_and_summary() {
+    let base = [
+        "propensity",
+        "--vary",
+        "mu=uniform(0.2,0.45)",
+        "--vary",
+        "k_l=normal(1.215e10,1e9)[1e10,1.4e10]",
+        "--samples",
+        "96",
+        "--sobol-samples",
+        "16",
+        "--seed",
+        "7",
+        "--method",
+        "latin-hypercube",
+    ];
+    for out in ["--csv", "--json"] {
+        let run = |threads: &str| {
+            let mut a = base.to_vec();
+            a.extend_from_slice(&[out, "--threads", threads]);
+            let o = squeal(&a);
+            assert!(o.status.success(), "{}", stderr(&o));
+            stdout(&o)
+        };
+        assert_eq!(run("1"), run("2"), "{out}");
+    }
+}
+
+#[test]
+fn csv_has_one_row_per_sample_with_the_inputs() {
+    let o = squeal(&[
+        "propensity",
+        "--vary",
+        "mu=uniform(0.2,0.45)",
+        "--samples",
+        "20",
+        "--sobol-samples",
+        "0",
+        "--csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    assert_eq!(
+        r.headers().unwrap(),
+        vec![
+            "index",
+            "mu",
+            "squeals",
+            "unstable_modes",
+            "max_growth",
+            "frequency_hz",
+            "nodal_diameters",
+            "wave"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 20);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row[0].parse::<usize>().unwrap(), i);
+        let mu: f64 = row[1].parse().unwrap();
+        assert!((0.2..=0.45).contains(&mu));
+        // The calibrated brake squeals at every mu above 0.1 (9 and 10 nodal diameters).
+        assert_eq!(&row[2], "true");
+        assert!(row[4].parse::<f64>().unwrap() > 0.0);
+    }
+    // The summary line goes to stderr.
+    assert!(
+        stderr(&o).contains("squeals in 20 of 20 samples"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn merged_shards_equal_one_run() {
+    let dir = temp_dir("merge");
+    let base = [
+        "propensity",
+        "--vary",
+        "mu=triangular(0.1,0.3,0.5)",
+        "--samples",
+        "90",
+        "--sobol-samples",
+        "20",
+        "--method",
+        "sobol",
+        "--min-growth",
+        "250",
+    ];
+    let mut whole = base.to_vec();
+    whole.push("--json");
+    let o = squeal(&whole);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let one_run = stdout(&o);
+    let mut files = Vec::new();
+    for k in ["2/3", "0/3", "1/3"] {
+        let mut a = base.to_vec();
+        a.extend_from_slice(&["--shard", k]);
+        let o = squeal(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let f = dir.join(format!("shard-{}.json", &k[..1]));
+        std::fs::write(&f, o.stdout).unwrap();
+        files.push(f.to_str().unwrap().to_string());
+    }
+    let mut m = vec!["propensity", "--json", "--merge"];
+    m.extend(files.iter().map(String::as_str));
+    let o = squeal(&m);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o), one_run);
+    // A shard given twice is refused, naming it.
+    let mut m = vec!["propensity", "--merge"];
+    m.extend(files.iter().map(String::as_str));
+    m.push(&files[0]);
+    let o = squeal(&m);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("two shards"), "{}", stderr(&o));
+}
+
+#[test]
+fn ctrl_c_stops_and_reports_the_samples_done() {
+    let child = Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args([
+            "propensity",
+            "--vary",
+            "mu=uniform(0.2,0.45)",
+            "--samples",
+            "100000000",
+            "--sobol-samples",
+            "0",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough for the handler to be installed (loading the brake takes milliseconds).
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("STOPPED: the summary covers the"), "{text}");
+    assert!(text.contains("samples done of 100000000"), "{text}");
+}
