@@ -1,18 +1,22 @@
-//! Eigen-solution of the 66-dof brake, `K q = nu M q` at the declared `mu`.
+//! Eigen-solution of the 66-dof brake, `s^2 M q + K q = 0` at the declared `mu`, and its damped
+//! variants.
 //!
-//! - `modes_*`: model-core's `modes::solve` (faer `evd_real`, sequential, standard form on the
-//!   diagonal mass, vectors mapped back, complex-unpacked and normalized);
-//! - `modes_values_into`: model-core's values-only path with reused scratch (`EigenWorkspace`);
-//! - `faer_std_*`: bare faer `evd_real` on the pre-scaled `A = M^-1/2 K M^-1/2` (the floor of
-//!   the standard road: no scaling, unpacking or normalization);
+//! - `modes_values`: `modes::eigenvalues` (what sweeps and maps solve at each point: the
+//!   standard form, the bounded real Schur iteration without vectors, `s` from `nu`, sorted);
+//! - `modes_right`, `modes_right_left`: `modes::solve` with right (and left) vectors (Schur form
+//!   with `Z`, back-substitution, mapped back, normalized, residuals checked);
+//! - `faer_std_*`: bare faer `evd_real` on the pre-scaled `A = M^-1/2 K M^-1/2` (a reference:
+//!   no scaling, unpacking or normalization);
 //! - `faer_gen_right`: faer's generalized (QZ) solver on `(K, M)` (`generalized_eigen`); its
 //!   values-only path returns NaN on this pair (printed before timing), so it is not timed;
-//! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur) on the same `A`;
-//! - `fast_values`: `modes::fast::eigenvalues` (what the sweep solves at each point: the
-//!   standard form, nalgebra's Schur, `s` from `nu`, sorted).
+//! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur, no iteration limit) on `A`;
+//! - `damped_*`: `modes::solve_damped` / `damped_eigenvalues` on the 132 x 132 first-order form,
+//!   real with `C = 10 M` (`damped_real_*`), complex with a loss factor 0.01 on `K`
+//!   (`damped_complex_*`).
 //!
 //! `SQUEAL_EXPORT_MATRICES=path cargo bench --bench eigen` writes `M`, `K` and faer's
-//! eigenvalues as JSON to `path` and exits (the input of `benches/scipy_eig.py`).
+//! eigenvalues as JSON to `path` and exits (the input of `benches/scipy_eig.py`, which times
+//! LAPACK's `dgeev` on the same matrices).
 
 mod common;
 
@@ -22,23 +26,11 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::linalg::gevd;
 use faer::{Mat, Par};
-use model_core::modes::{self, eigen::EigenWorkspace, Want};
+use model_core::model::DampingParts;
+use model_core::modes::{self, Want};
 use model_core::Model;
 use nalgebra::DMatrix;
 use std::hint::black_box;
-
-const VALUES: Want = Want {
-    right: false,
-    left: false,
-};
-const RIGHT: Want = Want {
-    right: true,
-    left: false,
-};
-const BOTH: Want = Want {
-    right: true,
-    left: true,
-};
 
 fn flag(b: bool) -> ComputeEigenvectors {
     if b {
@@ -106,7 +98,7 @@ fn faer_gen(k: &Mat<f64>, m: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec
 /// Largest `|a_i - b_j| / max|b|` over the closest-pairs-first matching of `a` to `b`.
 fn max_rel(a: Vec<Complex64>, b: Vec<Complex64>) -> f64 {
     let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let order = modes::fast::nearest_assignment(&a, &b);
+    let order = modes::nearest_assignment(&a, &b);
     a.iter()
         .zip(order)
         .map(|(x, j)| (x - b[j]).norm() / scale)
@@ -125,10 +117,18 @@ fn export(path: &str, m: &DMatrix<f64>, k: &DMatrix<f64>) {
             .map(|i| (0..x.ncols()).map(|j| x[(i, j)]).collect())
             .collect()
     };
-    let nu = modes::solve(m, k, VALUES).expect("solves").nu;
+    let n = m.nrows();
+    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        flag(false),
+        flag(false),
+        Par::Seq,
+        Default::default(),
+    ));
+    let nu = faer_std(&standard(m, k), false, &mut mem);
     let json = serde_json::json!({
         "what": "66-dof brake, calibrated set, declared mu: K q = nu M q",
-        "n": m.nrows(),
+        "n": n,
         "mass": rows(m),
         "stiffness": rows(k),
         "nu_faer": nu.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
@@ -149,8 +149,16 @@ fn eigen(c: &mut Criterion) {
         Mat::from_fn(n, n, |i, j| m[(i, j)]),
     );
     let a_na = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+    let viscous = DampingParts {
+        c: &m * 10.0,
+        k_imag: DMatrix::zeros(n, n),
+    };
+    let structural = DampingParts {
+        c: DMatrix::zeros(n, n),
+        k_imag: &k * 0.01,
+    };
 
-    // Every road finds the same eigenvalues (outside the timed loops).
+    // Every road finds the same eigenvalues (outside the timed loops), compared as nu.
     let mut mem_std = MemBuffer::new(evd::evd_scratch::<f64>(
         n,
         flag(false),
@@ -165,8 +173,13 @@ fn eigen(c: &mut Criterion) {
         Par::Seq,
         Default::default(),
     ));
-    let reference = modes::solve(&m, &k, RIGHT).expect("solves").nu;
-    let mut ws = EigenWorkspace::new(n);
+    let nu_of = |s: &[Complex64]| -> Vec<Complex64> { s.iter().map(|s| -s * s).collect() };
+    let solved = modes::solve(&m, &k, Want::RIGHT).expect("solves");
+    eprintln!(
+        "modes::solve: largest residual {:.1e}",
+        solved.residuals.iter().copied().fold(0.0, f64::max)
+    );
+    let reference = nu_of(&solved.s);
     let checks = [
         ("bare faer", faer_std(&a, false, &mut mem_std)),
         ("faer generalized", faer_gen(&kf, &mf, true, &mut mem_gen)),
@@ -174,7 +187,14 @@ fn eigen(c: &mut Criterion) {
             "nalgebra",
             a_na.clone().complex_eigenvalues().iter().copied().collect(),
         ),
-        ("workspace", ws.values(&m, &k).expect("solves").to_vec()),
+        (
+            "values only",
+            nu_of(&modes::eigenvalues(&m, &k).expect("solves")),
+        ),
+        (
+            "left and right",
+            nu_of(&modes::solve(&m, &k, Want::BOTH).expect("solves").s),
+        ),
     ];
     // The standard road agrees to round-off; faer's QZ on the unscaled pair (K entries up to
     // 1e12, M down to 1e-1) loses digits on the largest eigenvalues: report it, bound it loosely.
@@ -187,6 +207,14 @@ fn eigen(c: &mut Criterion) {
             1e-10
         };
         assert!(d < tol, "{what}: eigenvalues differ by {d:e}");
+    }
+    for (what, d) in [("viscous", &viscous), ("structural", &structural)] {
+        let sol = modes::solve_damped(&m, &k, d, Want::RIGHT).expect("solves");
+        eprintln!(
+            "damped ({what}): {} modes, largest residual {:.1e}",
+            sol.s.len(),
+            sol.residuals.iter().copied().fold(0.0, f64::max)
+        );
     }
 
     // faer 0.24's values-only QZ (`gevd_real` without vectors) returns NaN on this pair, and on
@@ -219,19 +247,13 @@ fn eigen(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("eigen66");
     g.bench_function("modes_values", |b| {
-        b.iter(|| modes::solve(black_box(&m), black_box(&k), VALUES).unwrap())
-    });
-    g.bench_function("modes_values_into", |b| {
-        b.iter(|| black_box(ws.values(black_box(&m), black_box(&k)).unwrap().len()))
-    });
-    g.bench_function("fast_values", |b| {
-        b.iter(|| modes::fast::eigenvalues(black_box(&m), black_box(&k)).unwrap())
+        b.iter(|| modes::eigenvalues(black_box(&m), black_box(&k)).unwrap())
     });
     g.bench_function("modes_right", |b| {
-        b.iter(|| modes::solve(black_box(&m), black_box(&k), RIGHT).unwrap())
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), Want::RIGHT).unwrap())
     });
     g.bench_function("modes_right_left", |b| {
-        b.iter(|| modes::solve(black_box(&m), black_box(&k), BOTH).unwrap())
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), Want::BOTH).unwrap())
     });
     g.bench_function("faer_std_values", |b| {
         b.iter(|| faer_std(black_box(&a), false, &mut mem_std))
@@ -245,6 +267,14 @@ fn eigen(c: &mut Criterion) {
     g.bench_function("nalgebra_values", |b| {
         b.iter(|| black_box(&a_na).clone().complex_eigenvalues())
     });
+    for (what, d) in [("real", &viscous), ("complex", &structural)] {
+        g.bench_function(format!("damped_{what}_values"), |b| {
+            b.iter(|| modes::damped_eigenvalues(black_box(&m), black_box(&k), d).unwrap())
+        });
+        g.bench_function(format!("damped_{what}_right"), |b| {
+            b.iter(|| modes::solve_damped(black_box(&m), black_box(&k), d, Want::RIGHT).unwrap())
+        });
+    }
     g.finish();
 }
 

@@ -1,9 +1,11 @@
 //! Eigenvalue sensitivities against central finite differences, and the left-vector convention.
 
-use model_core::modes::eigen::{solve, Want};
-use model_core::modes::fast;
+use model_core::model::DampingParts;
+use model_core::modes::{self, solve, solve_damped, Want};
 use model_core::studies::sensitivities;
+use model_core::studies::sensitivity::{eigenvalue_derivatives, MatrixDerivatives};
 use model_core::{brakes, Model, RuntimeModel};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 fn brake() -> RuntimeModel {
@@ -14,20 +16,13 @@ fn brake() -> RuntimeModel {
 fn left_vectors_satisfy_y_h_k_equals_nu_y_h_m() {
     let b = brake();
     let (m, k) = (b.mass(), b.stiffness());
-    let sol = solve(
-        &m,
-        &k,
-        Want {
-            right: true,
-            left: true,
-        },
-    )
-    .unwrap();
+    let sol = solve(&m, &k, Want::BOTH).unwrap();
     let y = sol.left.unwrap();
     let c = |a: &nalgebra::DMatrix<f64>| a.map(|v| Complex64::new(v, 0.0));
     let (mc, kc) = (c(&m), c(&k));
     let mut worst = 0.0f64;
-    for (j, &nu) in sol.nu.iter().enumerate() {
+    for (j, &s) in sol.s.iter().enumerate() {
+        let nu = -s * s;
         let yj = y.column(j);
         let lhs = yj.adjoint() * &kc;
         let rhs = yj.adjoint() * &mc * nu;
@@ -50,7 +45,7 @@ fn central(b: &RuntimeModel, name: &str, p: f64, s0: Complex64) -> Vec<(f64, Com
     let at = |v: f64| {
         let mut m = b.clone();
         m.set_coefficient(name, v).unwrap();
-        let s = fast::eigenvalues(&m.mass(), &m.stiffness()).unwrap();
+        let s = modes::eigenvalues(&m.mass(), &m.stiffness()).unwrap();
         s.into_iter()
             .min_by(|a, c| (a - s0).norm().total_cmp(&(c - s0).norm()))
             .unwrap()
@@ -121,4 +116,77 @@ fn sensitivities_agree_with_central_differences_for_every_coefficient() {
         "{} pairs with |p ds/dp|/|s| >= {WEAK:e}: worst {:.2e} ({} on mode {}); {} weaker pairs: worst {:.2e} ({} on mode {})",
         counts[0], worst[0].0, worst[0].1, worst[0].2, counts[1], worst[1].0, worst[1].1, worst[1].2
     );
+}
+
+/// A small damped family `M(p)`, `C(p)`, `K(p)` (non-diagonal mass, unsymmetric stiffness, a loss
+/// factor) with the exact derivatives of each matrix at `p`.
+fn damped_family(p: f64, structural: bool) -> (DMatrix<f64>, DMatrix<f64>, DampingParts) {
+    let m = DMatrix::from_row_slice(
+        3,
+        3,
+        &[2.0 + 0.1 * p, 0.3, 0.0, 0.3, 1.5, 0.1, 0.0, 0.1, 1.0],
+    );
+    let k = DMatrix::from_row_slice(
+        3,
+        3,
+        &[
+            40.0,
+            -5.0 - 2.0 * p,
+            1.0,
+            -7.0,
+            30.0 + 3.0 * p,
+            -2.0,
+            0.5,
+            -2.0,
+            90.0,
+        ],
+    );
+    let c = DMatrix::from_row_slice(3, 3, &[0.4 + p, 0.1, 0.0, 0.1, 0.2, 0.0, 0.0, 0.0, 0.9 * p]);
+    let ki = if structural {
+        DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.8 * p, 0.0, 1.8]))
+    } else {
+        DMatrix::zeros(3, 3)
+    };
+    (m, k, DampingParts { c, k_imag: ki })
+}
+
+#[test]
+fn damped_sensitivities_from_left_and_right_vectors_agree_with_central_differences() {
+    // p is a damping coefficient (it also moves M and K, so every term of the formula counts).
+    for structural in [false, true] {
+        let p = 0.7;
+        let (m, k, d) = damped_family(p, structural);
+        let (m1, k1, d1) = damped_family(p + 1.0, structural);
+        let dp = MatrixDerivatives {
+            mass: &m1 - &m,
+            stiffness: &k1 - &k,
+            damping: Some(DampingParts {
+                c: &d1.c - &d.c,
+                k_imag: &d1.k_imag - &d.k_imag,
+            }),
+        };
+        let sol = solve_damped(&m, &k, &d, Want::BOTH).unwrap();
+        let an = eigenvalue_derivatives(&sol, &m, Some(&d), &dp).unwrap();
+        let at = |v: f64, s0: Complex64| {
+            let (m, k, d) = damped_family(v, structural);
+            modes::damped_eigenvalues(&m, &k, &d)
+                .unwrap()
+                .into_iter()
+                .min_by(|a, c| (a - s0).norm().total_cmp(&(c - s0).norm()))
+                .unwrap()
+        };
+        for (j, &s0) in sol.s.iter().enumerate() {
+            let h = 1e-4;
+            // Richardson-extrapolated central difference: error O(h^4).
+            let d1 = (at(p + h, s0) - at(p - h, s0)) / (2.0 * h);
+            let d2 = (at(p + h / 2.0, s0) - at(p - h / 2.0, s0)) / h;
+            let fd = (d2 * 4.0 - d1) / 3.0;
+            let err = (an[j] - fd).norm() / an[j].norm();
+            assert!(
+                err < 1e-7,
+                "structural {structural}, mode {j}: analytic {}, central {fd}, rel {err:e}",
+                an[j]
+            );
+        }
+    }
 }

@@ -67,3 +67,30 @@ pub fn disc_wave(layout: &Layout, q: &DVector<Complex64>) -> Option<DiscWave> {
 pub fn frequency_hz(s: Complex64) -> f64 {
     s.im / (2.0 * PI)
 }
+
+/// Sort order of every mode list: by frequency (`Im s`), then by decreasing growth (`Re s`), so
+/// the growing member of a flutter pair comes first.
+pub fn by_frequency(a: &Complex64, b: &Complex64) -> std::cmp::Ordering {
+    a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re))
+}
+
+/// For each of `ours`, the index of a distinct entry of `theirs`, closest pairs first (lists of
+/// modes are compared by nearest match, never by position: a flutter pair shares a frequency).
+pub fn nearest_assignment(ours: &[Complex64], theirs: &[Complex64]) -> Vec<usize> {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(ours.len() * theirs.len());
+    for (i, a) in ours.iter().enumerate() {
+        for (j, b) in theirs.iter().enumerate() {
+            pairs.push(((a - b).norm(), i, j));
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    let mut out = vec![usize::MAX; ours.len()];
+    let mut taken = vec![false; theirs.len()];
+    for (_, i, j) in pairs {
+        if out[i] == usize::MAX && !taken[j] {
+            out[i] = j;
+            taken[j] = true;
+        }
+    }
+    out
+}

@@ -1,173 +1,326 @@
-//! The eigen-solution of `K q = nu M q` with faer, through the standard form on the mass metric.
+//! The eigen-solution of `s^2 M q + K q = 0` (`K q = nu M q`, `s^2 = -nu`): one road for
+//! values only and with vectors, both from the [`StandardForm`] and the bounded
+//! [`real_schur`] (docs/model.md, eigenproblem).
 //!
-//! `M` is symmetric positive definite (diagonal with this model's bases), so with `M = L L^T`
-//! the problem becomes `A v = nu v`, `A = L^-1 K L^-T`, `q = L^-T v`. For a diagonal `M`
-//! (every model here) `L = M^1/2` and the transformation is a row and column scaling, which is
-//! cheaper and better conditioned than a generalized (QZ) solve. faer runs sequentially: at
-//! this size its parallel mode costs more than it gains.
+//! **What a result promises.** Every solve ends (the QR iteration has a limit); a solve that
+//! cannot be trusted is an error, never a result: a non-finite eigenvalue, a standard form that
+//! overflows, or (with vectors) a mode whose residual exceeds [`TRUSTED_RESIDUAL`]. The error
+//! carries the magnitudes of the input matrices, since entries far apart (say `1e300` against
+//! `1`) are the usual cause. A values-only solve has no residual to check: it promises finite
+//! eigenvalues from a converged iteration.
 
-use faer::linalg::evd::{self, ComputeEigenvectors};
-use faer::{Mat, Par};
+use super::classify::{by_frequency, s_from_nu};
+use super::schur::{left_vectors, real_schur, right_vectors};
+use super::standard::StandardForm;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
+use std::fmt;
+
+/// Largest residual (see [`residual`]) of a mode that is returned as a result.
+pub const TRUSTED_RESIDUAL: f64 = 1e-8;
+
+/// Smallest and largest magnitude of the non-zero entries of each input matrix.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Magnitudes {
+    /// `(matrix, smallest non-zero |entry|, largest |entry|)`; a zero matrix has `(0, 0)`.
+    pub entries: Vec<(&'static str, f64, f64)>,
+}
+
+impl Magnitudes {
+    /// The magnitudes of the named matrices.
+    pub fn of(matrices: &[(&'static str, &DMatrix<f64>)]) -> Self {
+        Magnitudes {
+            entries: matrices
+                .iter()
+                .map(|(name, x)| {
+                    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+                    for v in x.iter().map(|v| v.abs()).filter(|&v| v > 0.0) {
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                    (*name, if hi > 0.0 { lo } else { 0.0 }, hi)
+                })
+                .collect(),
+        }
+    }
+}
+
+impl fmt::Display for Magnitudes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.entries.is_empty() {
+            return Ok(());
+        }
+        write!(f, "; non-zero entry magnitudes:")?;
+        for (i, (name, lo, hi)) in self.entries.iter().enumerate() {
+            let sep = if i == 0 { "" } else { "," };
+            if *hi == 0.0 {
+                write!(f, "{sep} {name} all zero")?;
+            } else {
+                write!(f, "{sep} {name} {lo:.1e} to {hi:.1e}")?;
+            }
+        }
+        Ok(())
+    }
+}
 
 /// What went wrong in an eigen-solution.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
-    /// `M` is not symmetric positive definite.
-    #[error("the mass matrix is not symmetric positive definite")]
-    MassNotPositive,
+    /// A matrix is not `n x n`.
+    #[error("the {matrix} matrix is {rows} x {cols}, expected {n} x {n}")]
+    Shape {
+        /// Which matrix.
+        matrix: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+        /// The problem size (from `M`).
+        n: usize,
+    },
     /// A matrix holds NaN or infinity.
-    #[error("the {0} matrix holds a non-finite entry")]
-    NonFinite(&'static str),
-    /// The QR iteration did not converge.
-    #[error("the eigenvalue iteration did not converge")]
-    NoConvergence,
+    #[error("the {matrix} matrix holds a non-finite entry ({value} at row {row}, column {col})")]
+    NonFinite {
+        /// Which matrix.
+        matrix: &'static str,
+        /// Row of the first such entry.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// The entry.
+        value: f64,
+    },
+    /// `M` is not symmetric positive definite.
+    #[error("the mass matrix is not symmetric positive definite{}", dof_note(.dof))]
+    MassNotPositive {
+        /// The dof of a non-positive diagonal entry, when that is the reason.
+        dof: Option<usize>,
+    },
+    /// The standard form `M^-1/2 K M^-1/2` (or the damped first-order form) overflowed.
+    #[error("the scaled stiffness overflows{magnitudes}")]
+    Overflow {
+        /// Magnitudes of the inputs.
+        magnitudes: Magnitudes,
+    },
+    /// The QR iteration hit its limit.
+    #[error(
+        "the eigenvalue iteration did not converge ({iterations} iterations, limit {limit} per \
+         eigenvalue window){magnitudes}"
+    )]
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// The limit of one deflation window.
+        limit: usize,
+        /// Magnitudes of the inputs.
+        magnitudes: Magnitudes,
+    },
+    /// An eigenvalue came out NaN or infinite.
+    #[error("an eigenvalue is not finite ({value}){magnitudes}")]
+    NonFiniteEigenvalue {
+        /// The eigenvalue `s`.
+        value: Complex64,
+        /// Magnitudes of the inputs.
+        magnitudes: Magnitudes,
+    },
+    /// A mode's residual is too large for its values to be trusted.
+    #[error(
+        "mode {mode} (s = {s:.6e}, {:.6e} Hz) has residual {residual:.1e} > {:.0e}: \
+         the solution cannot be trusted{magnitudes}",
+        .s.im / (2.0 * std::f64::consts::PI),
+        TRUSTED_RESIDUAL
+    )]
+    Inaccurate {
+        /// Index of the mode (by frequency).
+        mode: usize,
+        /// Its eigenvalue `s`.
+        s: Complex64,
+        /// Its residual.
+        residual: f64,
+        /// Magnitudes of the inputs.
+        magnitudes: Magnitudes,
+    },
+}
+
+/// ` (diagonal entry d is not positive)` when the dof is known.
+fn dof_note(dof: &Option<usize>) -> String {
+    match dof {
+        Some(d) => format!(" (diagonal entry {d} is not positive)"),
+        None => String::new(),
+    }
+}
+
+impl SolveError {
+    /// The same error with the magnitudes of `matrices` filled in where it has them.
+    pub fn with_magnitudes(self, matrices: &[(&'static str, &DMatrix<f64>)]) -> Self {
+        match self {
+            SolveError::NoConvergence {
+                iterations, limit, ..
+            } => SolveError::NoConvergence {
+                iterations,
+                limit,
+                magnitudes: Magnitudes::of(matrices),
+            },
+            other => other,
+        }
+    }
 }
 
 /// Which eigenvectors to compute.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Want {
-    /// Right vectors `q` (`K q = nu M q`).
+    /// Right vectors `q` (`(s^2 M + s C + K) q = 0`).
     pub right: bool,
-    /// Left vectors `y` (`y^H K = nu y^H M`).
+    /// Left vectors `y` (`y^H (s^2 M + s C + K) = 0`).
     pub left: bool,
 }
 
-/// Eigenvalues `nu` of `K q = nu M q`, with the vectors asked for (columns, in `nu` order).
+impl Want {
+    /// No vectors.
+    pub const VALUES: Want = Want {
+        right: false,
+        left: false,
+    };
+    /// Right vectors.
+    pub const RIGHT: Want = Want {
+        right: true,
+        left: false,
+    };
+    /// Right and left vectors.
+    pub const BOTH: Want = Want {
+        right: true,
+        left: true,
+    };
+}
+
+/// Eigenvalues `s` (one per mode, `Im s >= 0`, sorted by [`by_frequency`]) with the vectors
+/// asked for (columns in `s` order).
 #[derive(Clone, Debug)]
 pub struct EigenSolution {
-    /// Eigenvalues `nu` (= `-s^2`).
-    pub nu: Vec<Complex64>,
+    /// Eigenvalues `s`, 1/s.
+    pub s: Vec<Complex64>,
     /// Right vectors `q`, unit 2-norm, largest entry real and positive.
     pub right: Option<DMatrix<Complex64>>,
-    /// Left vectors `y`: `y^H K = nu y^H M`, unit 2-norm.
+    /// Left vectors `y`, unit 2-norm, largest entry real and positive.
     pub left: Option<DMatrix<Complex64>>,
+    /// Residual of every right vector (empty without right vectors), each at most
+    /// [`TRUSTED_RESIDUAL`].
+    pub residuals: Vec<f64>,
 }
 
-/// Off-diagonal mass entries at most this fraction of `sqrt(m_ii m_jj)` count as zero.
-///
-/// The bases are orthogonal, so `M` is diagonal in exact arithmetic, but its integrals leave
-/// round-off off the diagonal (up to about `2e-15` relative on the 66-dof brake, on both roads).
-/// An exact-zero test would send every solve through a Cholesky factor, an explicit inverse,
-/// two dense products and a triangular solve for the vectors; dropping entries this small
-/// changes the eigenvalues by at most about this fraction.
-pub const DIAGONAL_MASS_TOLERANCE: f64 = 1e-12;
+/// The permutation that sorts `s` by [`by_frequency`].
+pub(crate) fn frequency_order(s: &[Complex64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&a, &b| by_frequency(&s[a], &s[b]));
+    order
+}
 
-/// Whether `M` is diagonal up to [`DIAGONAL_MASS_TOLERANCE`] (then [`solve`] takes the
-/// scaling road `A = M^-1/2 K M^-1/2`). With a non-positive diagonal entry only exact zeros
-/// count, as before, so such a mass still gets [`SolveError::MassNotPositive`].
-pub fn is_diagonal(mass: &DMatrix<f64>) -> bool {
-    let n = mass.nrows();
-    let d: Vec<f64> = (0..n).map(|i| mass[(i, i)]).collect();
-    if d.iter().any(|&x| x <= 0.0) {
-        return (0..n).all(|j| (0..n).all(|i| i == j || mass[(i, j)] == 0.0));
+/// Columns of `v` in `order`.
+pub(crate) fn permute_columns(v: &DMatrix<Complex64>, order: &[usize]) -> DMatrix<Complex64> {
+    let mut out = DMatrix::zeros(v.nrows(), order.len());
+    for (j, &o) in order.iter().enumerate() {
+        out.set_column(j, &v.column(o));
     }
-    (0..n).all(|j| {
-        (0..n)
-            .all(|i| i == j || mass[(i, j)].abs() <= DIAGONAL_MASS_TOLERANCE * (d[i] * d[j]).sqrt())
-    })
+    out
 }
 
-/// Solves `K q = nu M q`.
+/// The first non-finite value of `values`, as an error.
+pub(crate) fn check_finite(
+    values: &[Complex64],
+    matrices: &[(&'static str, &DMatrix<f64>)],
+) -> Result<(), SolveError> {
+    match values
+        .iter()
+        .find(|z| !z.re.is_finite() || !z.im.is_finite())
+    {
+        Some(&value) => Err(SolveError::NonFiniteEigenvalue {
+            value,
+            magnitudes: Magnitudes::of(matrices),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The first residual above [`TRUSTED_RESIDUAL`] (or NaN), as an error.
+pub(crate) fn check_residuals(
+    s: &[Complex64],
+    residuals: &[f64],
+    matrices: &[(&'static str, &DMatrix<f64>)],
+) -> Result<(), SolveError> {
+    match residuals
+        .iter()
+        .position(|r| r.is_nan() || *r > TRUSTED_RESIDUAL)
+    {
+        Some(mode) => Err(SolveError::Inaccurate {
+            mode,
+            s: s[mode],
+            residual: residuals[mode],
+            magnitudes: Magnitudes::of(matrices),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Solves `s^2 M q + K q = 0` (undamped), with the vectors asked for.
 pub fn solve(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
     want: Want,
 ) -> Result<EigenSolution, SolveError> {
-    let n = mass.nrows();
-    if mass.iter().any(|x| !x.is_finite()) {
-        return Err(SolveError::NonFinite("mass"));
-    }
-    if stiffness.iter().any(|x| !x.is_finite()) {
-        return Err(SolveError::NonFinite("stiffness"));
-    }
-    let diagonal = is_diagonal(mass);
-    // L (lower) with M = L L^T; A = L^-1 K L^-T.
-    let (a, l) = if diagonal {
-        if (0..n).any(|i| mass[(i, i)] <= 0.0) {
-            return Err(SolveError::MassNotPositive);
-        }
-        let d: Vec<f64> = (0..n).map(|i| mass[(i, i)].sqrt().recip()).collect();
-        let a = Mat::from_fn(n, n, |i, j| d[i] * stiffness[(i, j)] * d[j]);
-        (a, None)
+    let inputs = [("M", mass), ("K", stiffness)];
+    let sf = StandardForm::new(mass, stiffness)?;
+    let vectors = want.right || want.left;
+    let schur = real_schur(sf.a, vectors).map_err(|e| e.with_magnitudes(&inputs))?;
+    let nu = schur.eigenvalues();
+    check_finite(&nu, &inputs)?;
+    let s_all: Vec<Complex64> = nu.iter().map(|&z| s_from_nu(z)).collect();
+    let order = frequency_order(&s_all);
+    let s: Vec<Complex64> = order.iter().map(|&j| s_all[j]).collect();
+    let mut residual_list = Vec::new();
+    let right = if want.right {
+        let q = normalize(permute_columns(
+            &sf.metric.to_dofs(right_vectors(&schur)),
+            &order,
+        ));
+        let nu_sorted: Vec<Complex64> = order.iter().map(|&j| nu[j]).collect();
+        residual_list = residuals(mass, stiffness, &nu_sorted, &q);
+        check_residuals(&s, &residual_list, &inputs)?;
+        Some(q)
     } else {
-        let chol = nalgebra::Cholesky::new(mass.clone()).ok_or(SolveError::MassNotPositive)?;
-        let l = chol.l();
-        let linv = l.clone().try_inverse().ok_or(SolveError::MassNotPositive)?;
-        let an = &linv * stiffness * linv.transpose();
-        (Mat::from_fn(n, n, |i, j| an[(i, j)]), Some(l))
+        None
     };
-    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
-    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
-    let mut ur = want.right.then(|| Mat::<f64>::zeros(n, n));
-    let mut ul = want.left.then(|| Mat::<f64>::zeros(n, n));
-    let flag = |b: bool| {
-        if b {
-            ComputeEigenvectors::Yes
-        } else {
-            ComputeEigenvectors::No
-        }
-    };
-    let par = Par::Seq;
-    let scratch = evd::evd_scratch::<f64>(
-        n,
-        flag(want.left),
-        flag(want.right),
-        par,
-        Default::default(),
-    );
-    let mut mem = faer::dyn_stack::MemBuffer::new(scratch);
-    evd::evd_real(
-        a.as_ref(),
-        s_re.as_mut(),
-        s_im.as_mut(),
-        ul.as_mut().map(|u| u.as_mut()),
-        ur.as_mut().map(|u| u.as_mut()),
-        par,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        Default::default(),
-    )
-    .map_err(|_| SolveError::NoConvergence)?;
-    let nu: Vec<Complex64> = (0..n).map(|i| Complex64::new(s_re[i], s_im[i])).collect();
-    // Both vector kinds map back the same way: q = L^-T v, and y = L^-T w (w^H A = nu w^H
-    // gives y^H K = nu y^H M).
-    let unscale = |v: DMatrix<Complex64>| match &l {
-        None => DMatrix::from_fn(n, n, |i, j| v[(i, j)] / mass[(i, i)].sqrt()),
-        Some(l) => {
-            let lt = l.transpose().map(|x| Complex64::new(x, 0.0));
-            lt.solve_upper_triangular(&v).expect("L is invertible")
-        }
-    };
-    let right = ur.map(|u| normalize(unscale(to_complex(&u, &s_im))));
-    let left = ul.map(|u| normalize(unscale(to_complex(&u, &s_im))));
-    Ok(EigenSolution { nu, right, left })
+    let left = want.left.then(|| {
+        normalize(permute_columns(
+            &sf.metric.to_dofs(left_vectors(&schur)),
+            &order,
+        ))
+    });
+    Ok(EigenSolution {
+        s,
+        right,
+        left,
+        residuals: residual_list,
+    })
 }
 
-/// faer's real packing of complex-pair vectors (`re` in column `j`, `im` in `j+1`) as complex columns.
-fn to_complex(u: &Mat<f64>, s_im: &faer::diag::Diag<f64>) -> DMatrix<Complex64> {
-    let n = u.nrows();
-    let mut out = DMatrix::zeros(n, n);
-    let mut j = 0;
-    while j < n {
-        if s_im[j] == 0.0 {
-            for i in 0..n {
-                out[(i, j)] = Complex64::new(u[(i, j)], 0.0);
-            }
-            j += 1;
-        } else {
-            for i in 0..n {
-                out[(i, j)] = Complex64::new(u[(i, j)], u[(i, j + 1)]);
-                out[(i, j + 1)] = Complex64::new(u[(i, j)], -u[(i, j + 1)]);
-            }
-            j += 2;
-        }
-    }
-    out
+/// Eigenvalues `s` of `s^2 M q + K q = 0` (no vectors: the cheapest solve), sorted by
+/// [`by_frequency`].
+pub fn eigenvalues(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+) -> Result<Vec<Complex64>, SolveError> {
+    let inputs = [("M", mass), ("K", stiffness)];
+    let sf = StandardForm::new(mass, stiffness)?;
+    let schur = real_schur(sf.a, false).map_err(|e| e.with_magnitudes(&inputs))?;
+    let nu = schur.eigenvalues();
+    check_finite(&nu, &inputs)?;
+    let mut s: Vec<Complex64> = nu.into_iter().map(s_from_nu).collect();
+    s.sort_by(by_frequency);
+    Ok(s)
 }
 
 /// Each column to unit 2-norm with its largest entry real and positive (a reproducible phase).
-fn normalize(mut v: DMatrix<Complex64>) -> DMatrix<Complex64> {
+pub(crate) fn normalize(mut v: DMatrix<Complex64>) -> DMatrix<Complex64> {
     for mut col in v.column_iter_mut() {
         let norm = col.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         let big = col.iter().copied().fold(Complex64::new(0.0, 0.0), |a, z| {
@@ -199,7 +352,11 @@ pub fn residuals(
     let qi = vectors.map(|z| z.im);
     let (kr, ki) = (stiffness * &qr, stiffness * &qi);
     let (mr, mi) = (mass * &qr, mass * &qi);
-    let knorm = stiffness.norm();
+    // A zero K (no stiffness at all) has nu = 0 and a zero residual: measure it absolutely.
+    let knorm = match stiffness.norm() {
+        x if x > 0.0 => x,
+        _ => 1.0,
+    };
     (0..vectors.ncols())
         .map(|j| {
             let l = nu[j];
@@ -215,7 +372,8 @@ pub fn residuals(
         .collect()
 }
 
-/// `||K q + s^2 M q|| / (||K||_F ||q||)` for `s^2 = -nu`.
+/// `||K q + s^2 M q|| / (||K||_F ||q||)` for `s^2 = -nu`: the residual of an undamped mode
+/// (`||K||_F` taken as 1 for a zero `K`).
 pub fn residual(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
@@ -225,113 +383,18 @@ pub fn residual(
     let kc = stiffness.map(|x| Complex64::new(x, 0.0));
     let mc = mass.map(|x| Complex64::new(x, 0.0));
     let r = &kc * q - &mc * q * nu;
-    r.norm() / (stiffness.norm() * q.norm())
-}
-
-/// Reused buffers for many values-only solves of one size (sweeps): the scaled matrix, faer's
-/// scratch and the eigenvalue storage are allocated once, not per solve.
-pub struct EigenWorkspace {
-    n: usize,
-    a: Mat<f64>,
-    s_re: faer::diag::Diag<f64>,
-    s_im: faer::diag::Diag<f64>,
-    scale: Vec<f64>,
-    mem: faer::dyn_stack::MemBuffer,
-    nu: Vec<Complex64>,
-}
-
-impl std::fmt::Debug for EigenWorkspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("EigenWorkspace")
-            .field("n", &self.n)
-            .finish_non_exhaustive()
-    }
-}
-
-impl EigenWorkspace {
-    /// Buffers for `n`-dof problems.
-    pub fn new(n: usize) -> Self {
-        let scratch = evd::evd_scratch::<f64>(
-            n,
-            ComputeEigenvectors::No,
-            ComputeEigenvectors::No,
-            Par::Seq,
-            Default::default(),
-        );
-        EigenWorkspace {
-            n,
-            a: Mat::zeros(n, n),
-            s_re: faer::diag::Diag::zeros(n),
-            s_im: faer::diag::Diag::zeros(n),
-            scale: vec![0.0; n],
-            mem: faer::dyn_stack::MemBuffer::new(scratch),
-            nu: Vec::with_capacity(n),
-        }
-    }
-
-    /// Eigenvalues `nu` of `K q = nu M q`, in the order [`solve`] gives them (the same values,
-    /// bit for bit, for a diagonal `M`; a non-diagonal `M` goes through [`solve`]).
-    pub fn values(
-        &mut self,
-        mass: &DMatrix<f64>,
-        stiffness: &DMatrix<f64>,
-    ) -> Result<&[Complex64], SolveError> {
-        let n = mass.nrows();
-        if n != self.n {
-            *self = EigenWorkspace::new(n);
-        }
-        if mass.iter().any(|x| !x.is_finite()) {
-            return Err(SolveError::NonFinite("mass"));
-        }
-        if stiffness.iter().any(|x| !x.is_finite()) {
-            return Err(SolveError::NonFinite("stiffness"));
-        }
-        if !is_diagonal(mass) {
-            let sol = solve(mass, stiffness, Want::default())?;
-            self.nu.clear();
-            self.nu.extend_from_slice(&sol.nu);
-            return Ok(&self.nu);
-        }
-        for i in 0..n {
-            let m = mass[(i, i)];
-            if m <= 0.0 {
-                return Err(SolveError::MassNotPositive);
-            }
-            self.scale[i] = m.sqrt().recip();
-        }
-        let d = &self.scale;
-        for j in 0..n {
-            for i in 0..n {
-                self.a[(i, j)] = d[i] * stiffness[(i, j)] * d[j];
-            }
-        }
-        evd::evd_real(
-            self.a.as_ref(),
-            self.s_re.as_mut(),
-            self.s_im.as_mut(),
-            None,
-            None,
-            Par::Seq,
-            faer::dyn_stack::MemStack::new(&mut self.mem),
-            Default::default(),
-        )
-        .map_err(|_| SolveError::NoConvergence)?;
-        self.nu.clear();
-        self.nu
-            .extend((0..n).map(|i| Complex64::new(self.s_re[i], self.s_im[i])));
-        Ok(&self.nu)
-    }
+    let knorm = match stiffness.norm() {
+        x if x > 0.0 => x,
+        _ => 1.0,
+    };
+    r.norm() / (knorm * q.norm())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::modes::standard::is_diagonal;
     use crate::{brakes, Model, RuntimeModel};
-
-    const RIGHT: Want = Want {
-        right: true,
-        left: false,
-    };
 
     #[test]
     fn the_brake_mass_counts_as_diagonal_and_round_off_does_not_matter() {
@@ -339,13 +402,9 @@ mod tests {
         let (m, k) = (model.mass(), model.stiffness());
         assert!(is_diagonal(&m));
         let exact = DMatrix::from_diagonal(&m.diagonal());
-        let a = solve(&m, &k, Want::default()).unwrap().nu;
-        let b = solve(&exact, &k, Want::default()).unwrap().nu;
-        let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
-        for (x, y) in a.iter().zip(&b) {
-            assert_eq!(x, y, "the same scaled matrix, so the same values");
-        }
-        assert!(scale > 0.0);
+        let a = eigenvalues(&m, &k).unwrap();
+        let b = eigenvalues(&exact, &k).unwrap();
+        assert_eq!(a, b, "the same scaled matrix, so the same values");
         // A real coupling is not dropped.
         let mut coupled = m.clone();
         coupled[(0, 1)] = 1e-6 * (m[(0, 0)] * m[(1, 1)]).sqrt();
@@ -354,30 +413,82 @@ mod tests {
     }
 
     #[test]
-    fn batched_residuals_equal_the_per_mode_ones() {
+    fn batched_residuals_equal_the_per_mode_ones_and_are_tiny_on_the_brake() {
         let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
         let (m, k) = (model.mass(), model.stiffness());
-        let sol = solve(&m, &k, RIGHT).unwrap();
+        let sol = solve(&m, &k, Want::RIGHT).unwrap();
         let q = sol.right.unwrap();
-        let batch = residuals(&m, &k, &sol.nu, &q);
+        let nu: Vec<Complex64> = sol.s.iter().map(|s| -s * s).collect();
+        let batch = residuals(&m, &k, &nu, &q);
         for (j, r) in batch.iter().enumerate() {
-            let one = residual(&m, &k, sol.nu[j], &q.column(j).into_owned());
+            let one = residual(&m, &k, nu[j], &q.column(j).into_owned());
             assert!((r - one).abs() <= 1e-13 + 1e-6 * one, "{j}: {r} vs {one}");
-            assert!(*r < 1e-10);
+            assert!(*r < 1e-12, "mode {j}: residual {r:e}");
+        }
+        assert_eq!(sol.residuals.len(), batch.len());
+    }
+
+    #[test]
+    fn left_vectors_are_left_vectors_on_the_brake() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        let (m, k) = (model.mass(), model.stiffness());
+        let sol = solve(&m, &k, Want::BOTH).unwrap();
+        let y = sol.left.unwrap();
+        let (kc, mc) = (
+            k.map(|x| Complex64::new(x, 0.0)),
+            m.map(|x| Complex64::new(x, 0.0)),
+        );
+        for (j, s) in sol.s.iter().enumerate() {
+            let yj = y.column(j);
+            let r = kc.adjoint() * yj + mc.adjoint() * yj * (s * s).conj();
+            let rel = r.norm() / (k.norm() * yj.norm());
+            assert!(rel < 1e-12, "mode {j}: left residual {rel:e}");
         }
     }
 
     #[test]
-    fn the_workspace_gives_the_values_of_solve() {
+    fn values_only_and_vector_solves_agree() {
         let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
         let (m, k) = (model.mass(), model.stiffness());
-        let mut ws = EigenWorkspace::new(3);
-        let a = ws.values(&m, &k).unwrap().to_vec();
-        assert_eq!(a, solve(&m, &k, Want::default()).unwrap().nu);
-        assert_eq!(
-            ws.values(&m, &k).unwrap(),
-            &a[..],
-            "reused buffers, same result"
+        let a = eigenvalues(&m, &k).unwrap();
+        let b = solve(&m, &k, Want::RIGHT).unwrap().s;
+        let scale = a.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).norm() < 1e-12 * scale, "{x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_typed_errors() {
+        let m = DMatrix::<f64>::identity(3, 3);
+        let mut k = DMatrix::<f64>::identity(3, 3);
+        k[(1, 2)] = f64::NAN;
+        let e = eigenvalues(&m, &k).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SolveError::NonFinite {
+                    matrix: "stiffness",
+                    row: 1,
+                    col: 2,
+                    ..
+                }
+            ),
+            "{e}"
         );
+        let e = eigenvalues(&m, &DMatrix::identity(2, 2)).unwrap_err();
+        assert!(matches!(e, SolveError::Shape { .. }), "{e}");
+        let mut bad = m.clone();
+        bad[(2, 2)] = 0.0;
+        let e = eigenvalues(&bad, &m).unwrap_err();
+        assert_eq!(e, SolveError::MassNotPositive { dof: Some(2) });
+        // Entries 1e300 apart: a tiny mass under a huge stiffness overflows the scaling.
+        let mut tiny = m.clone();
+        tiny[(0, 0)] = 1e-300;
+        let mut huge = m.clone();
+        huge[(0, 0)] = 1e300;
+        let e = eigenvalues(&tiny, &huge).unwrap_err();
+        assert!(matches!(e, SolveError::Overflow { .. }), "{e}");
+        assert!(e.to_string().contains("1.0e300"), "{e}");
     }
 }

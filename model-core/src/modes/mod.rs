@@ -1,11 +1,26 @@
-//! Complex modes of a model (MODEL.md 5): eigenvalues `s`, frequencies, growth, disc waves.
+//! Complex modes of a model (docs/model.md, eigenproblem): eigenvalues `s`, frequencies, growth,
+//! disc waves.
+//!
+//! One entry point per question, each dispatching on [`Model::damping_parts`]: `None` runs the
+//! undamped `n`-size road ([`eigen::solve`], [`eigen::eigenvalues`]), `Some` the first-order
+//! `2n` road ([`damped`]). Both start from the [`StandardForm`] / [`MassMetric`] (the finite
+//! checks and the mass scaling, written once) and end in the bounded [`schur`] iteration, so
+//! every solve terminates; a solve that cannot be trusted is a [`SolveError`].
+//! - [`complex_modes`]: every mode with its shape, classified;
+//! - [`eigenvalues_of`]: values only (what sweeps and maps solve at each point);
+//! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
+//! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`].
 
 pub mod classify;
+pub mod damped;
 pub mod eigen;
-pub mod fast;
+pub mod schur;
+pub mod standard;
 
-pub use classify::{disc_wave, is_unstable, s_from_nu, DiscWave};
-pub use eigen::{solve, EigenSolution, SolveError, Want};
+pub use classify::{by_frequency, disc_wave, is_unstable, nearest_assignment, s_from_nu, DiscWave};
+pub use damped::{damped_eigenvalues, solve_damped};
+pub use eigen::{eigenvalues, solve, EigenSolution, Magnitudes, SolveError, Want};
+pub use standard::{MassMetric, StandardForm};
 
 use crate::model::{Layout, Model};
 use nalgebra::{DMatrix, DVector};
@@ -23,11 +38,12 @@ pub struct ComplexMode {
     pub growth_rate: f64,
     /// `-Re s / |s|` (negative for a growing mode).
     pub damping_ratio: f64,
-    /// Whether the mode squeals (MODEL.md 5 thresholds).
+    /// Whether the mode squeals (the thresholds of [`classify::is_unstable`]).
     pub unstable: bool,
     /// The disc wave, when the model has a disc.
     pub wave: Option<DiscWave>,
-    /// `||K q + s^2 M q|| / (||K||_F ||q||)`.
+    /// Undamped: `||K q + s^2 M q|| / (||K||_F ||q||)` ([`eigen::residual`]); damped: the
+    /// backward error of [`damped::damped_residuals`]. At most [`eigen::TRUSTED_RESIDUAL`].
     pub residual: f64,
     /// Mode shape `q` (unit 2-norm, largest entry real and positive).
     pub vector: DVector<Complex64>,
@@ -53,12 +69,10 @@ impl fmt::Display for ComplexMode {
             self.frequency_hz, self.growth_rate
         )?;
         if let Some(w) = self.wave {
-            let dir = if w.direction > 0.5 {
-                "forward wave"
-            } else if w.direction < -0.5 {
-                "backward wave"
-            } else {
-                "standing"
+            let dir = match wave_name(w.direction) {
+                "standing" => "standing",
+                "forward" => "forward wave",
+                _ => "backward wave",
             };
             write!(
                 f,
@@ -90,36 +104,103 @@ impl Modes {
     pub fn max_residual(&self) -> f64 {
         self.modes.iter().map(|m| m.residual).fold(0.0, f64::max)
     }
+
+    /// Index of the mode nearest `hz` in frequency; of a flutter pair at that frequency (two modes
+    /// within 1e-6 relative), the growing one, since that is the one a user asking for it means.
+    /// `None` when there are no modes or `hz` is not finite.
+    pub fn nearest(&self, hz: f64) -> Option<usize> {
+        if !hz.is_finite() {
+            return None;
+        }
+        let m = &self.modes;
+        let best = (0..m.len()).min_by(|&a, &b| {
+            (m[a].frequency_hz - hz)
+                .abs()
+                .total_cmp(&(m[b].frequency_hz - hz).abs())
+        })?;
+        let f = m[best].frequency_hz;
+        (0..m.len())
+            .filter(|&i| (m[i].frequency_hz - f).abs() <= 1e-6 * f.abs().max(1.0))
+            .max_by(|&a, &b| m[a].growth_rate.total_cmp(&m[b].growth_rate))
+    }
 }
 
-/// Complex modes of a model, with vectors.
+/// The name of a disc wave by its travelling direction `D`: `forward` (D > 0.5), `backward`
+/// (D < -0.5) or `standing` (|D| <= 0.5).
+pub fn wave_name(direction: f64) -> &'static str {
+    if direction > 0.5 {
+        "forward"
+    } else if direction < -0.5 {
+        "backward"
+    } else {
+        "standing"
+    }
+}
+
+/// Complex modes of a model, with vectors (damped when the model declares damping).
 pub fn complex_modes(model: &dyn Model) -> Result<Modes, SolveError> {
-    modes_of(&model.mass(), &model.stiffness(), &model.layout())
+    Ok(classified(
+        solve_model(model, Want::RIGHT)?,
+        &model.layout(),
+    ))
 }
 
-/// Complex modes of `s^2 M q + K q = 0`, with vectors, classified on `layout`.
+/// `s` of every mode of a model with the vectors asked for (damped when it declares damping).
+pub fn solve_model<M: Model + ?Sized>(model: &M, want: Want) -> Result<EigenSolution, SolveError> {
+    let (m, k) = (model.mass(), model.stiffness());
+    match model.damping_parts() {
+        None => solve(&m, &k, want),
+        Some(d) => solve_damped(&m, &k, &d, want),
+    }
+}
+
+/// Eigenvalues `s` of a model (no vectors), sorted by [`by_frequency`]; damped when it declares
+/// damping.
+pub fn eigenvalues_of<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, SolveError> {
+    let (m, k) = (model.mass(), model.stiffness());
+    match model.damping_parts() {
+        None => eigenvalues(&m, &k),
+        Some(d) => damped_eigenvalues(&m, &k, &d),
+    }
+}
+
+/// Right vectors of a model (columns, unit 2-norm) in the order of `s` (a list from
+/// [`eigenvalues_of`] on the same model): each of `s` takes the nearest eigenvalue of the vector
+/// solve not yet taken (the two solves agree to round-off, not bit for bit).
+pub fn aligned_vectors<M: Model + ?Sized>(
+    model: &M,
+    s: &[Complex64],
+) -> Result<DMatrix<Complex64>, SolveError> {
+    let sol = solve_model(model, Want::RIGHT)?;
+    let right = sol.right.unwrap_or_else(|| DMatrix::zeros(model.ndof(), 0));
+    let order = nearest_assignment(s, &sol.s);
+    let mut out = DMatrix::zeros(right.nrows(), s.len());
+    for (i, &j) in order.iter().enumerate() {
+        if j < right.ncols() {
+            out.set_column(i, &right.column(j));
+        }
+    }
+    Ok(out)
+}
+
+/// Complex modes of `s^2 M q + K q = 0` (undamped), with vectors, classified on `layout`.
 pub fn modes_of(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
     layout: &Layout,
 ) -> Result<Modes, SolveError> {
-    let sol = solve(
-        mass,
-        stiffness,
-        Want {
-            right: true,
-            left: false,
-        },
-    )?;
-    let right = sol.right.expect("asked for");
-    let residuals = eigen::residuals(mass, stiffness, &sol.nu, &right);
-    let mut modes: Vec<ComplexMode> = sol
-        .nu
+    Ok(classified(solve(mass, stiffness, Want::RIGHT)?, layout))
+}
+
+/// The modes of a solution with right vectors (already sorted by [`by_frequency`]).
+fn classified(sol: EigenSolution, layout: &Layout) -> Modes {
+    let right = sol.right.unwrap_or_else(|| DMatrix::zeros(0, 0));
+    let modes = sol
+        .s
         .iter()
         .enumerate()
-        .map(|(j, &nu)| {
+        .map(|(j, &s)| {
             let q = right.column(j).into_owned();
-            let s = s_from_nu(nu);
             ComplexMode {
                 s,
                 frequency_hz: classify::frequency_hz(s),
@@ -131,26 +212,10 @@ pub fn modes_of(
                 },
                 unstable: is_unstable(s),
                 wave: disc_wave(layout, &q),
-                residual: residuals[j],
+                residual: sol.residuals[j],
                 vector: q,
             }
         })
         .collect();
-    modes.sort_by(|a, b| {
-        a.frequency_hz
-            .total_cmp(&b.frequency_hz)
-            .then(b.growth_rate.total_cmp(&a.growth_rate))
-    });
-    Ok(Modes { modes })
-}
-
-/// Eigenvalues `s` only (no vectors: cheaper), sorted by frequency.
-pub fn eigenvalues(
-    mass: &DMatrix<f64>,
-    stiffness: &DMatrix<f64>,
-) -> Result<Vec<Complex64>, SolveError> {
-    let sol = solve(mass, stiffness, Want::default())?;
-    let mut s: Vec<Complex64> = sol.nu.into_iter().map(s_from_nu).collect();
-    s.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
-    Ok(s)
+    Modes { modes }
 }

@@ -1,0 +1,162 @@
+//! Damped complex modes on the full (unsymmetric) brake against closed forms: mass-proportional
+//! damping, damping proportional to the whole stiffness, a uniform loss factor, and zero damping
+//! given explicitly (docs/model.md, damping).
+//!
+//! How close two roads can agree: each is backward stable to round-off of the largest matrix
+//! entries, so an eigenvalue carries an error of about `eps |s|max^2 / |s|` on either road (the
+//! brake's `|s|` spans about three decades, so the lowest modes hold about 1e-10 relative). The
+//! tests hold every mode to its own `|s|` where the brief asks for that (mass-proportional
+//! damping, 1e-10) and to the largest `|s|` elsewhere (1e-12), printing both.
+
+use model_core::model::DampingParts;
+use model_core::modes::{self, nearest_assignment, solve_damped, Want};
+use model_core::{brakes, Model, RuntimeModel};
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+fn brake() -> (DMatrix<f64>, DMatrix<f64>) {
+    let b = RuntimeModel::new(&brakes::calibrated()).unwrap();
+    (b.mass(), b.stiffness())
+}
+
+/// Largest `|a_i - b_j| / |b_j|` over the nearest matching of `a` to `b`, where, and the
+/// largest `|a_i - b_j| / max|b|`.
+fn worst_relative(a: &[Complex64], b: &[Complex64]) -> (f64, Complex64, f64) {
+    assert_eq!(a.len(), b.len());
+    let order = nearest_assignment(a, b);
+    let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let (mut own, mut at, mut of_max) = (0.0f64, Complex64::new(0.0, 0.0), 0.0f64);
+    for (x, j) in a.iter().zip(order) {
+        let d = (x - b[j]).norm();
+        if d / b[j].norm() > own {
+            own = d / b[j].norm();
+            at = b[j];
+        }
+        of_max = of_max.max(d / scale);
+    }
+    println!("worst {own:.1e} of |s| (at {at:.1}), {of_max:.1e} of max |s|");
+    (own, at, of_max)
+}
+
+/// The root of `s^2 + a s + b = 0` that the damped road reports for one mode: `Im s >= 0`, and
+/// of two real roots the larger.
+fn reported_root(a: Complex64, b: Complex64) -> Complex64 {
+    let r = (a * a / 4.0 - b).sqrt();
+    let (p, m) = (-a / 2.0 + r, -a / 2.0 - r);
+    if p.im > m.im || (p.im == m.im && p.re >= m.re) {
+        p
+    } else {
+        m
+    }
+}
+
+#[test]
+fn mass_proportional_damping_shifts_every_eigenvalue_by_the_closed_form() {
+    let (m, k) = brake();
+    let n = m.nrows();
+    let s0 = modes::eigenvalues(&m, &k).unwrap();
+    assert!(
+        s0.iter().any(|s| modes::is_unstable(*s)),
+        "the brake flutters at its declared mu, so the test sees flutter pairs"
+    );
+    for alpha in [0.5, 20.0, 300.0] {
+        let d = DampingParts {
+            c: &m * alpha,
+            k_imag: DMatrix::zeros(n, n),
+        };
+        // s = -alpha/2 + sqrt(alpha^2/4 + s0^2), the branch with Im s >= 0 (the other sign for
+        // the decaying partner of a flutter pair).
+        let want: Vec<Complex64> = s0
+            .iter()
+            .map(|&s| {
+                let r = (alpha * alpha / 4.0 + s * s).sqrt();
+                let p = -alpha / 2.0 + r;
+                if p.im >= 0.0 {
+                    p
+                } else {
+                    -alpha / 2.0 - r
+                }
+            })
+            .collect();
+        let values = modes::damped_eigenvalues(&m, &k, &d).unwrap();
+        let (err, at, _) = worst_relative(&values, &want);
+        assert!(err < 1e-10, "alpha {alpha}: {err:e} at {at}");
+        let sol = solve_damped(&m, &k, &d, Want::RIGHT).unwrap();
+        let (err, at, _) = worst_relative(&sol.s, &want);
+        assert!(err < 1e-10, "alpha {alpha}, with vectors: {err:e} at {at}");
+        let worst = sol.residuals.iter().copied().fold(0.0, f64::max);
+        assert!(worst < 1e-12, "alpha {alpha}: residual {worst:e}");
+    }
+}
+
+#[test]
+fn damping_proportional_to_the_whole_stiffness_follows_the_scalar_quadratic() {
+    // C = beta K commutes with M^-1 K: every mode solves s^2 + beta nu s + nu = 0.
+    let (m, k) = brake();
+    let n = m.nrows();
+    let beta = 2e-7;
+    let nu: Vec<Complex64> = modes::eigenvalues(&m, &k)
+        .unwrap()
+        .iter()
+        .map(|s| -s * s)
+        .collect();
+    let want: Vec<Complex64> = nu.iter().map(|&b| reported_root(b * beta, b)).collect();
+    let d = DampingParts {
+        c: &k * beta,
+        k_imag: DMatrix::zeros(n, n),
+    };
+    let got = modes::damped_eigenvalues(&m, &k, &d).unwrap();
+    let (_, at, err) = worst_relative(&got, &want);
+    assert!(err < 1e-12, "{err:e} at {at}");
+}
+
+#[test]
+fn a_uniform_loss_factor_rotates_nu_on_the_complex_road() {
+    // K (1 + i eta): s^2 = -nu (1 + i eta), the root with Im s >= 0.
+    let (m, k) = brake();
+    let eta = 0.02;
+    let want: Vec<Complex64> = modes::eigenvalues(&m, &k)
+        .unwrap()
+        .iter()
+        .map(|s| reported_root(Complex64::new(0.0, 0.0), -s * s * Complex64::new(1.0, eta)))
+        .collect();
+    let d = DampingParts {
+        c: DMatrix::zeros(m.nrows(), m.nrows()),
+        k_imag: &k * eta,
+    };
+    let got = modes::damped_eigenvalues(&m, &k, &d).unwrap();
+    let (_, at, err) = worst_relative(&got, &want);
+    assert!(err < 1e-12, "values: {err:e} at {at}");
+    let sol = solve_damped(&m, &k, &d, Want::BOTH).unwrap();
+    let (_, at, err) = worst_relative(&sol.s, &want);
+    assert!(err < 1e-12, "with vectors: {err:e} at {at}");
+    let worst = sol.residuals.iter().copied().fold(0.0, f64::max);
+    assert!(worst < 1e-12, "residual {worst:e}");
+}
+
+#[test]
+fn zero_damping_given_explicitly_equals_the_undamped_road() {
+    let (m, k) = brake();
+    let n = m.nrows();
+    let zero = DampingParts {
+        c: DMatrix::zeros(n, n),
+        k_imag: DMatrix::zeros(n, n),
+    };
+    let undamped = modes::solve(&m, &k, Want::RIGHT).unwrap();
+    let damped = solve_damped(&m, &k, &zero, Want::RIGHT).unwrap();
+    // Matched by nearest eigenvalue (a flutter pair's members share a frequency to round-off,
+    // so their order may differ), the shapes compared by MAC.
+    let (_, _, err) = worst_relative(&damped.s, &undamped.s);
+    assert!(err < 1e-12, "{err:e} of max |s|");
+    let order = nearest_assignment(&damped.s, &undamped.s);
+    let (qu, qd) = (undamped.right.unwrap(), damped.right.unwrap());
+    for (j, &u) in order.iter().enumerate() {
+        let mac = qd.column(j).dotc(&qu.column(u)).norm_sqr();
+        assert!(mac > 1.0 - 1e-6, "mode {j}: MAC {mac}");
+        assert!(
+            damped.residuals[j] < 1e-12,
+            "mode {j}: residual {}",
+            damped.residuals[j]
+        );
+    }
+}

@@ -1,0 +1,134 @@
+//! Degenerate and bad models end in modes or a typed error after a bounded number of iterations,
+//! never a hang: zero stiffness, a disc with `ei = 1e-6`, entries `1e300` apart, NaN.
+
+use model_core::modes::schur::{iteration_limit, real_schur};
+use model_core::modes::{self, SolveError, StandardForm, Want};
+use model_core::{brakes, Model, RuntimeModel};
+use nalgebra::DMatrix;
+
+/// Every outcome allowed for a degenerate input: finite modes, or one of the typed errors.
+fn ends_cleanly(what: &str, r: Result<Vec<num_complex::Complex64>, SolveError>) {
+    match r {
+        Ok(s) => assert!(
+            s.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+            "{what}: a non-finite value returned as a result"
+        ),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(!msg.is_empty(), "{what}: an empty message");
+            println!("{what}: {msg}");
+        }
+    }
+}
+
+#[test]
+fn a_disc_with_ei_1e_minus_6_ends_within_the_iteration_limit() {
+    for spec in [brakes::calibrated(), brakes::appendix_b()] {
+        let mut b = RuntimeModel::new(&spec).unwrap();
+        b.set_coefficient("bodies.disc.ei", 1e-6).unwrap();
+        let (m, k) = (b.mass(), b.stiffness());
+        let n = m.nrows();
+        // The bound is on iterations: the Schur iteration itself reports how many it took.
+        let sf = StandardForm::new(&m, &k).unwrap();
+        for vectors in [false, true] {
+            match real_schur(sf.a.clone(), vectors) {
+                Ok(schur) => assert!(schur.iterations <= n * iteration_limit(n)),
+                Err(SolveError::NoConvergence {
+                    iterations, limit, ..
+                }) => {
+                    assert_eq!(limit, iteration_limit(n));
+                    assert!(iterations <= n * limit);
+                }
+                Err(e) => panic!("unexpected error {e}"),
+            }
+        }
+        ends_cleanly("ei = 1e-6, values", modes::eigenvalues(&m, &k));
+        ends_cleanly(
+            "ei = 1e-6, vectors",
+            modes::solve(&m, &k, Want::RIGHT).map(|s| s.s),
+        );
+    }
+}
+
+#[test]
+fn zero_stiffness_gives_zero_frequencies_not_a_hang() {
+    let b = RuntimeModel::new(&brakes::calibrated()).unwrap();
+    let m = b.mass();
+    let k = DMatrix::zeros(m.nrows(), m.nrows());
+    let sol = modes::solve(&m, &k, Want::BOTH).unwrap();
+    assert!(sol.s.iter().all(|s| s.norm() == 0.0));
+    let s = modes::eigenvalues(&m, &k).unwrap();
+    assert!(s.iter().all(|s| s.norm() == 0.0));
+}
+
+#[test]
+fn entries_1e300_apart_and_nan_are_typed_errors_naming_the_matrix() {
+    let b = RuntimeModel::new(&brakes::calibrated()).unwrap();
+    let (m, k) = (b.mass(), b.stiffness());
+    // A mass scaled down by 1e300 under the brake's stiffness: the standard form overflows,
+    // and the message says how far apart the entries are.
+    let tiny = &m * 1e-300;
+    let e = modes::eigenvalues(&tiny, &k).unwrap_err();
+    assert!(matches!(e, SolveError::Overflow { .. }), "{e}");
+    assert!(
+        e.to_string().contains("e-299"),
+        "the magnitudes are named: {e}"
+    );
+    let e = modes::solve(&tiny, &k, Want::RIGHT).unwrap_err();
+    assert!(matches!(e, SolveError::Overflow { .. }), "{e}");
+    // One entry 1e300 off the others, still finite after scaling: ends, in modes or an error.
+    let mut spike = k.clone();
+    spike[(3, 7)] = 1e300 * 1e-30;
+    ends_cleanly("one entry 1e270", modes::eigenvalues(&m, &spike));
+    ends_cleanly(
+        "one entry 1e270, vectors",
+        modes::solve(&m, &spike, Want::RIGHT).map(|s| s.s),
+    );
+    let mut nan = m.clone();
+    nan[(2, 2)] = f64::NAN;
+    let e = modes::eigenvalues(&nan, &k).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SolveError::NonFinite {
+                matrix: "mass",
+                row: 2,
+                col: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_untrustworthy_mode_is_an_error_not_a_result() {
+    // A mass of round-off size on one dof of a well-posed stiffness: the scaled problem has
+    // eigenvalues 1e32 apart, so the vectors of the small ones cannot be resolved; whatever
+    // comes back is finite with residuals under the threshold, or a typed error.
+    let n = 6;
+    let mut m = DMatrix::<f64>::identity(n, n);
+    m[(0, 0)] = 1e-32;
+    let k = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            2.0
+        } else if i.abs_diff(j) == 1 {
+            -1.0 + 0.3 * (i as f64 - j as f64)
+        } else {
+            0.0
+        }
+    });
+    match modes::solve(&m, &k, Want::RIGHT) {
+        Ok(sol) => assert!(sol
+            .residuals
+            .iter()
+            .all(|&r| r <= modes::eigen::TRUSTED_RESIDUAL)),
+        Err(e) => assert!(
+            matches!(
+                e,
+                SolveError::Inaccurate { .. } | SolveError::NoConvergence { .. }
+            ),
+            "{e}"
+        ),
+    }
+}
