@@ -363,3 +363,69 @@ fn set_coefficient_is_validated_alike_on_both_roads() {
         .set_coefficient("mu", 0.0)
         .expect("zero friction is valid");
 }
+
+/// Exact derivatives from the shared engine: the same on both roads, and equal to central
+/// differences of the assembled matrices (for a coefficient of every kind, damping included).
+#[test]
+fn exact_derivatives_match_central_differences_on_both_roads() {
+    let generated = specs::HeavyVehicleAirDiscDamped::default();
+    let spec = Model::spec(&generated).expect("a beam brake");
+    let runtime = RuntimeModel::new(&spec).expect("valid");
+    let coefs = generated.coefficients();
+    let names = [
+        "mu",
+        "k_l",
+        "t",
+        "zeta_pad",
+        "bodies.disc.ei",
+        "bodies.disc.mass",
+        "bodies.disc.damping_ratio",
+        "bodies.outer.loss_factor",
+        "linings[0].damping",
+        "springs[6].damping[1]",
+        "damping.beta",
+    ];
+    let all = |m: &dyn Model| {
+        let d = m.damping_parts().expect("damped");
+        let k = m.stiffness_parts();
+        [m.mass(), k.k0, k.kff, k.kld, d.c, d.k_imag]
+    };
+    for name in names {
+        let i = coefs.iter().position(|c| c.name == name).expect(name);
+        let dg = generated.derivatives(i).expect("exact");
+        let dr = runtime.derivatives(i).expect("exact");
+        let flat = |d: &model_core::Derivatives| {
+            let c = d.damping.clone().expect("damped");
+            [
+                d.mass.clone(),
+                d.stiffness.k0.clone(),
+                d.stiffness.kff.clone(),
+                d.stiffness.kld.clone(),
+                c.c,
+                c.k_imag,
+            ]
+        };
+        let (g, r) = (flat(&dg), flat(&dr));
+        let x = coefs[i].value;
+        let h = 1e-6 * x.abs().max(1e-12);
+        let mut up = runtime.clone();
+        let mut down = runtime.clone();
+        up.set_coefficient(name, x + h).expect("valid");
+        down.set_coefficient(name, x - h).expect("valid");
+        let (a, b) = (all(&up), all(&down));
+        for k in 0..6 {
+            let fd = (&a[k] - &b[k]) / (2.0 * h);
+            let scale = fd.norm().max(r[k].norm());
+            if scale == 0.0 {
+                continue;
+            }
+            assert!(
+                (&g[k] - &r[k]).norm() <= 1e-10 * scale,
+                "{name}, part {k}: roads differ"
+            );
+            let e = (&r[k] - &fd).norm() / scale;
+            assert!(e < 1e-5, "{name}, part {k}: exact vs difference {e:e}");
+        }
+    }
+    assert!(generated.derivatives(coefs.len()).is_none());
+}

@@ -167,7 +167,7 @@ impl Rule {
             Rule::Finite => None,
             Rule::NonNegative if x < 0.0 => Some(format!("must be >= 0, got {x}")),
             Rule::Friction if x < 0.0 => Some(format!(
-                "friction coefficient must be >= 0, got {x} (the direction the disc turns is the lining's own `rotation` setting, not the sign of friction)"
+                "friction coefficient must be >= 0, got {x} (the turning direction is the lining's `rotation` setting)"
             )),
             Rule::Positive if x <= 0.0 => Some(format!("must be > 0, got {x}")),
             _ => None,

@@ -34,7 +34,7 @@ pub mod variant;
 pub use assembly::RuntimeModel;
 pub use coefficient::{Coefficient, CoefficientError, CoefficientId};
 #[cfg(feature = "linalg")]
-pub use model::{DampingParts, Model, StiffnessParts};
+pub use model::{DampingParts, Derivatives, Model, StiffnessParts};
 pub use spec::Spec;
 
 /// The engine behind `brake_model!`: what the macro uses at compile time (plan, exact tables,
@@ -46,7 +46,7 @@ pub mod __private {
         coefficient_list, rebuild_spec, Baked, BakedModal, BakedTerm, Block, Tables,
     };
     pub use crate::assembly::plan::{Integrand, Part, Plan, TableKey, Term};
-    pub use crate::assembly::tables::{bake, evaluate_one, Method};
+    pub use crate::assembly::tables::{bake, evaluate_one, Method, Table};
     pub use crate::check::rules::{did_you_mean, edit_distance};
     pub use crate::coefficient::{
         find_checked, for_each_value_mut, value_fields, Field, Owner, Rule,

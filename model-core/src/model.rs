@@ -33,6 +33,17 @@ pub struct DampingParts {
     pub k_imag: DMatrix<f64>,
 }
 
+/// Exact derivatives of a model's matrices with respect to one runtime coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derivatives {
+    /// `dM/dp`.
+    pub mass: DMatrix<f64>,
+    /// `dK0/dp`, `dK_FF/dp`, `dK_LD/dp`.
+    pub stiffness: StiffnessParts,
+    /// `dC/dp` and `dK_imag/dp` when the model declares damping.
+    pub damping: Option<DampingParts>,
+}
+
 /// Kind of a body, as far as the dof layout needs to know.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BodyTag {
@@ -118,6 +129,13 @@ pub trait Model: Send + Sync {
     fn spec(&self) -> Option<Spec>;
     /// Every runtime coefficient (named parameters, then literal fields by path).
     fn coefficients(&self) -> Vec<Coefficient>;
+    /// Exact derivatives of every matrix with respect to coefficient `index` of
+    /// [`Model::coefficients`], or `None` when the model cannot give them (then a caller uses
+    /// differences) or `index` is out of range.
+    fn derivatives(&self, index: usize) -> Option<Derivatives> {
+        let _ = index;
+        None
+    }
     /// Sets a runtime coefficient by name once the value obeys the coefficient's rule (the rule
     /// table of spec validation: finite; friction >= 0; stiffness, mass, length, EI > 0; ...).
     fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError>;

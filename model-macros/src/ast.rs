@@ -19,6 +19,8 @@ pub struct ModelDecl {
     pub vis: Visibility,
     /// Name of the generated struct.
     pub name: Ident,
+    /// `: from "file.toml"`: the base file the statements change (crate::variant).
+    pub base: Option<syn::LitStr>,
     /// The statements, in order.
     pub items: Vec<Item>,
 }
@@ -31,8 +33,8 @@ pub enum Item {
     Body(BodyDecl),
     /// `lining DISC ~ PAD { field: value, ... }`.
     Lining(LiningDecl),
-    /// `spring A [at X] -- B [at Y] stiffness K [damping C];`.
-    Spring(SpringDecl),
+    /// `spring A [at X] -- B [at Y] stiffness K [damping C];` (boxed: the largest statement).
+    Spring(Box<SpringDecl>),
     /// `damping { alpha: A, beta: B }`: global Rayleigh damping.
     Damping(DampingDecl),
 }
@@ -62,6 +64,9 @@ pub struct Num {
     pub integer: bool,
     /// The tokens, for error spans.
     pub tokens: TokenStream,
+    /// The dimension of its unit, when one was written (`250 mm`; the value is SI), or why the
+    /// unit does not read (reported with the field path by `crate::units::check`).
+    pub unit: Option<Result<model_core::units::Dimension, String>>,
 }
 
 /// A field value.
@@ -144,6 +149,19 @@ impl Parse for ModelDecl {
         let vis: Visibility = input.parse()?;
         input.parse::<Token![struct]>()?;
         let name: Ident = input.parse()?;
+        let base = if input.peek(Token![:]) {
+            input.parse::<Token![:]>()?;
+            let from = input.call(Ident::parse_any)?;
+            if from != "from" {
+                return Err(syn::Error::new(
+                    from.span(),
+                    "expected `from \"base.toml\"`",
+                ));
+            }
+            Some(input.parse::<syn::LitStr>()?)
+        } else {
+            None
+        };
         input.parse::<Token![;]>()?;
         let mut items = Vec::new();
         while !input.is_empty() {
@@ -153,6 +171,7 @@ impl Parse for ModelDecl {
             attrs,
             vis,
             name,
+            base,
             items,
         })
     }
@@ -240,7 +259,7 @@ impl Parse for Item {
                     None
                 };
                 input.parse::<Token![;]>()?;
-                return Ok(Item::Spring(SpringDecl {
+                return Ok(Item::Spring(Box::new(SpringDecl {
                     keyword: kw,
                     a,
                     at_a,
@@ -248,7 +267,7 @@ impl Parse for Item {
                     at_b,
                     stiffness,
                     damping,
-                }));
+                })));
             }
             "damping" => {
                 let fields = parse_fields(input)?;
@@ -396,6 +415,18 @@ fn parse_num(input: ParseStream) -> syn::Result<Num> {
             )
         })?;
         lit.to_tokens(&mut tokens);
+        if let Some(q) = crate::units::unit_after(input, &lit, &mut tokens)? {
+            let (si, unit) = match q {
+                Ok((v, d)) => (v, Ok(d)),
+                Err(m) => (f64::NAN, Err(m)),
+            };
+            return Ok(Num {
+                value: if negative { -si } else { si },
+                integer: false,
+                tokens,
+                unit: Some(unit),
+            });
+        }
         match &lit {
             Lit::Float(f) => {
                 check_suffix(f.suffix(), &lit)?;
@@ -422,6 +453,7 @@ fn parse_num(input: ParseStream) -> syn::Result<Num> {
         value: if negative { -value } else { value },
         integer: integer && !signed,
         tokens,
+        unit: None,
     })
 }
 

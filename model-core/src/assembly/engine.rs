@@ -102,6 +102,79 @@ impl<D: AsRef<[f64]>> Tables<'_, D> {
         t.factor * slots.iter().map(|&s| values[s]).product::<f64>()
     }
 
+    /// The exact derivative of a term's coefficient product with respect to `values[slot]`
+    /// (zero when the term does not use it; a repeated slot counts once per occurrence).
+    pub fn coefficient_derivative(&self, t: &BakedTerm, values: &[f64], slot: usize) -> f64 {
+        let slots = &self.slots[t.slot_start..t.slot_start + t.slot_len];
+        let mut d = 0.0;
+        for (k, &sk) in slots.iter().enumerate() {
+            if sk == slot {
+                let others: f64 = slots
+                    .iter()
+                    .enumerate()
+                    .filter(|&(l, _)| l != k)
+                    .map(|(_, &s)| values[s])
+                    .product();
+                d += others;
+            }
+        }
+        t.factor * d
+    }
+
+    /// Adds the exact derivative of `part` with respect to `values[slot]` into `out` (`n x n`,
+    /// column-major): the same terms and tables as [`Self::add_part`], each with the derivative
+    /// of its coefficient product. For `Part::Damping` add [`Self::add_modal_derivative`] too.
+    pub fn add_part_derivative(
+        &self,
+        part: Part,
+        values: &[f64],
+        slot: usize,
+        out: &mut [f64],
+        n: usize,
+    ) {
+        for t in self.terms.iter().filter(|t| t.part == part) {
+            let d = self.coefficient_derivative(t, values, slot);
+            if d != 0.0 {
+                self.add_block(t, d, out, n);
+            }
+        }
+    }
+
+    /// Adds the exact derivative of the modal damping `2 zeta sqrt(k_jj m_jj)` with respect to
+    /// `values[slot]` (through `zeta`, and through the body's own mass and stiffness).
+    pub fn add_modal_derivative(&self, values: &[f64], slot: usize, out: &mut [f64], n: usize) {
+        for m in self.modal {
+            let zeta = values[m.zeta];
+            let dzeta = if m.zeta == slot { 1.0 } else { 0.0 };
+            let mass = &self.modal_terms[m.mass_start..m.mass_start + m.mass_len];
+            let stiffness =
+                &self.modal_terms[m.stiffness_start..m.stiffness_start + m.stiffness_len];
+            for j in 0..m.len {
+                // (value, derivative) of a diagonal entry summed over the body's own terms.
+                let diagonal = |terms: &[usize]| -> (f64, f64) {
+                    terms.iter().fold((0.0, 0.0), |(v, d), &k| {
+                        let t = &self.terms[k];
+                        let e = self.block_diagonal(t, j);
+                        (
+                            v + self.coefficient(t, values) * e,
+                            d + self.coefficient_derivative(t, values, slot) * e,
+                        )
+                    })
+                };
+                let ((mjj, dm), (kjj, dk)) = (diagonal(mass), diagonal(stiffness));
+                let root = (kjj.max(0.0) * mjj.max(0.0)).sqrt();
+                if root == 0.0 {
+                    continue;
+                }
+                let dc = 2.0 * dzeta * root + zeta * (dk * mjj + kjj * dm) / root;
+                let d = m.offset + j;
+                if let Some(o) = out.get_mut(d * n + d) {
+                    *o += dc;
+                }
+            }
+        }
+    }
+
     /// Whether a term of `part` uses a coefficient whose value differs between `old` and `new`.
     pub fn part_changed(&self, part: Part, old: &[f64], new: &[f64]) -> bool {
         self.terms.iter().any(|t| {

@@ -10,4 +10,4 @@ pub(crate) mod tables;
 pub use plan::Part;
 #[cfg(feature = "linalg")]
 pub use runtime::RuntimeModel;
-pub use tables::{Method, Table};
+pub use tables::Method;

@@ -6,7 +6,7 @@ use super::plan::{Part, Plan};
 use super::tables::{self, Method};
 use crate::check::{self, CheckOptions, CheckedSpec, Problems};
 use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId};
-use crate::model::{DampingParts, Layout, Model, StiffnessParts};
+use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
 
@@ -60,6 +60,20 @@ impl RuntimeModel {
         t.add_part(part, &self.values, m.as_mut_slice(), n);
         if part == Part::Damping {
             t.add_modal(&self.values, m.as_mut_slice(), n);
+        }
+        m
+    }
+}
+
+impl RuntimeModel {
+    /// The exact derivative of one part with respect to coefficient `slot`.
+    fn derivative(&self, part: Part, slot: usize) -> DMatrix<f64> {
+        let n = self.checked.ndof();
+        let mut m = DMatrix::zeros(n, n);
+        let t = self.baked.tables();
+        t.add_part_derivative(part, &self.values, slot, m.as_mut_slice(), n);
+        if part == Part::Damping {
+            t.add_modal_derivative(&self.values, slot, m.as_mut_slice(), n);
         }
         m
     }
@@ -174,6 +188,24 @@ impl Model for RuntimeModel {
         self.damped.then(|| DampingParts {
             c: self.assemble(Part::Damping),
             k_imag: self.assemble(Part::KImag),
+        })
+    }
+
+    fn derivatives(&self, index: usize) -> Option<Derivatives> {
+        if index >= self.values.len() {
+            return None;
+        }
+        Some(Derivatives {
+            mass: self.derivative(Part::Mass, index),
+            stiffness: StiffnessParts {
+                k0: self.derivative(Part::K0, index),
+                kff: self.derivative(Part::Kff, index),
+                kld: self.derivative(Part::Kld, index),
+            },
+            damping: self.damped.then(|| DampingParts {
+                c: self.derivative(Part::Damping, index),
+                k_imag: self.derivative(Part::KImag, index),
+            }),
         })
     }
 

@@ -54,6 +54,16 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             m
         }
 
+        /// The exact derivative of one part with respect to coefficient `slot` (engine's).
+        fn __bm_derivative(values: &[f64], part: #bm::Part, slot: usize) -> #na::DMatrix<f64> {
+            let mut m = #na::DMatrix::zeros(#n, #n);
+            __BM_TABLES.add_part_derivative(part, values, slot, m.as_mut_slice(), #n);
+            if part == #bm::Part::Damping {
+                __BM_TABLES.add_modal_derivative(values, slot, m.as_mut_slice(), #n);
+            }
+            m
+        }
+
         fn __bm_dense(m: &#mat) -> #na::DMatrix<f64> {
             #na::DMatrix::from_column_slice(#n, #n, m.as_slice())
         }
@@ -141,6 +151,22 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
                 }
                 let (c, k_imag) = #name::damping(self);
                 ::core::option::Option::Some(::model_core::DampingParts { c: __bm_dense(&c), k_imag: __bm_dense(&k_imag) })
+            }
+            fn derivatives(&self, index: usize) -> ::core::option::Option<::model_core::Derivatives> {
+                if index >= #nc {
+                    return ::core::option::Option::None;
+                }
+                let v = self.coefficient_values();
+                let d = |part| __bm_derivative(&v, part, index);
+                ::core::option::Option::Some(::model_core::Derivatives {
+                    mass: d(#bm::Part::Mass),
+                    stiffness: ::model_core::StiffnessParts { k0: d(#bm::Part::K0), kff: d(#bm::Part::Kff), kld: d(#bm::Part::Kld) },
+                    damping: if Self::DAMPED {
+                        ::core::option::Option::Some(::model_core::DampingParts { c: d(#bm::Part::Damping), k_imag: d(#bm::Part::KImag) })
+                    } else {
+                        ::core::option::Option::None
+                    },
+                })
             }
             fn spec(&self) -> ::core::option::Option<::model_core::spec::Spec> {
                 ::core::option::Option::Some(#name::spec(self))
