@@ -93,9 +93,12 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     // Every value is checked by the model's own rules before the first solve.
     check_values(&loaded.model, &args.param, &values, "--param")?;
     let progress = bar(values.len() as u64, &format!("sweeping {}", args.param));
-    // Vectors only where tracking is ambiguous and where a wave is reported: memory stays
-    // bounded whatever --steps is.
+    // Tables report waves only at onsets and peaks: vectors only where tracking is ambiguous
+    // and where a wave is reported. CSV and JSON rows carry the wave at every value, so they
+    // take vectors everywhere. Memory stays bounded whatever --steps is on both roads (the
+    // study keeps one chunk of vectors at a time).
     let options = SweepOptions {
+        vectors_everywhere: out.mode != Mode::Text,
         progress: Some(callback(&progress)),
         ..SweepOptions::default()
     };
@@ -251,8 +254,7 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
 }
 
 /// One CSV row of `squeal sweep --csv`: a track at a value (the `value` column is named after
-/// the coefficient). The wave cells are filled where the wave was computed (the first and last
-/// value, the growth peak of an unstable track), empty elsewhere.
+/// the coefficient; empty wave cells where the mode does not move the disc).
 #[derive(Debug, Default, Serialize)]
 pub struct SweepRow {
     /// The coefficient's value.
@@ -332,9 +334,7 @@ pub struct TrackJson {
     pub growth_rate: Vec<f64>,
     /// Whether unstable at each value.
     pub unstable: Vec<bool>,
-    /// Dominant nodal diameters at each value where the wave was computed (the first and last
-    /// value, the growth peak of an unstable track); null elsewhere and where the mode does not
-    /// move the disc.
+    /// Dominant nodal diameters at each value (null: the mode does not move the disc).
     pub nodal_diameters: Vec<Option<usize>>,
     /// Values where the mode turns unstable.
     pub onsets: Vec<f64>,
