@@ -198,3 +198,64 @@ proptest! {
         prop_assert!((got - want).abs() <= 1e-6 * want.max(1.0), "{} vs {}", got, want);
     }
 }
+
+/// The destabilisation paradox on the paper's brake (docs/model.md, damping): the onset of the
+/// 8-nodal-diameter pair (the paper's 11.3 kHz squeal) as disc and pad damping go to zero.
+mod brake_paradox {
+    use model_core::brakes;
+    use model_core::studies::{onsets, paradox, OnsetOptions, ParadoxOptions};
+    use model_core::RuntimeModel;
+
+    #[test]
+    fn the_8_diameter_onset_drops_below_the_undamped_one_as_damping_vanishes() {
+        // Around the 8-diameter merge only (mu 0.15 to 0.25), to keep the damped solves few.
+        let options = ParadoxOptions {
+            from: 0.15,
+            to: 0.25,
+            ratios: vec![0.0, 1e-6, 1e-4, 1e-2],
+            onset: OnsetOptions {
+                steps: 11,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let study = paradox(&brakes::calibrated(), &options).unwrap();
+        // The undamped brake on its own (n-size) road.
+        let undamped = onsets(
+            &RuntimeModel::new(&brakes::calibrated()).unwrap(),
+            "mu",
+            options.from,
+            options.to,
+            &options.onset,
+        )
+        .unwrap();
+        let mu0 = undamped
+            .onsets
+            .iter()
+            .find(|o| o.nodal_diameters() == Some(8))
+            .expect("the 8-diameter merge")
+            .value;
+        for p in &study.paths {
+            let name = p.path.name();
+            // At zero damping the first-order road finds the undamped onsets.
+            let at_zero: Vec<f64> = p.boundary.scans[0].onsets.iter().map(|o| o.value).collect();
+            let want: Vec<f64> = undamped.onsets.iter().map(|o| o.value).collect();
+            assert_eq!(at_zero.len(), want.len(), "{name}");
+            for (a, b) in at_zero.iter().zip(&want) {
+                assert!((a - b).abs() <= 1e-8 * b, "{name}: {a} vs {b}");
+            }
+            let pair = p.pair(8, 11_280.0).expect("the 8-diameter pair");
+            let on: Vec<Option<f64>> = pair.onsets.iter().map(|o| o.map(|o| o.value)).collect();
+            println!("{name}: 8-diameter onset {on:?} at zeta {:?}", study.ratios);
+            let (tiny, small) = (on[1].unwrap(), on[2].unwrap());
+            // Vanishing damping: the limit depends on how the damping is spread, not on its
+            // size (zeta 1e-6 and 1e-4 agree), and lies below the undamped onset (Bottema,
+            // Kirillov: never above it); the undamped value holds only at exactly zero.
+            assert!(
+                (tiny - small).abs() <= 1e-3 * tiny,
+                "{name}: {tiny} vs {small}"
+            );
+            assert!(tiny < mu0 - 1e-3, "{name}: {tiny} is not below {mu0}");
+        }
+    }
+}

@@ -8,13 +8,15 @@
 //! - [`sensitivity`]: `ds/dp` of every mode to every runtime coefficient (left and right vectors);
 //! - [`shapes`]: deflection of every body over one cycle (Fig. 7) and the basis trust flag;
 //! - [`stability_map`](mod@stability_map): the largest growth rate on a grid of two coefficients;
-//! - [`onset`]: exact onsets along one coefficient and the stability boundary against a second.
+//! - [`onset`]: exact onsets along one coefficient and the stability boundary against a second;
+//! - [`paradox`](mod@paradox): the onsets as disc and pad damping go to zero (destabilisation paradox).
 //!
 //! Every list of modes in the studies is sorted by [`crate::modes::by_frequency`].
 
 pub mod convergence;
 pub mod mechanism;
 pub mod onset;
+pub mod paradox;
 pub mod propensity;
 pub mod sensitivity;
 pub mod shapes;
@@ -26,6 +28,7 @@ pub use mechanism::{mechanism_split, MechanismSplit};
 pub use onset::{
     onsets, stability_boundary, BoundaryBranch, Onset, OnsetOptions, Onsets, StabilityBoundary,
 };
+pub use paradox::{paradox, DampingPath, Paradox, ParadoxOptions, ParadoxPath};
 pub use sensitivity::{sensitivities, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
 pub use stability_map::{stability_map, stability_map_with, MapOptions, StabilityMap};

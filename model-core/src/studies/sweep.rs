@@ -38,12 +38,14 @@
 //! `event_tolerance` relative in the coefficient, by bracketed root finding (Illinois regula
 //! falsi with bisection safeguards, at most [`MAX_EVENT_ITERATIONS`] solves) on the tracked
 //! mode(s), re-identified at each trial value by nearest assignment to the interpolated tracks:
-//! - a coalescence: the zero of `Re (s_a - s_b)^2`, analytic and simple through the
-//!   exceptional point (negative while the two are neutral at different frequencies, `4 sigma^2`
-//!   after the merge);
-//! - any other event of a mode that is damped (`Re s < 0`) on its stable side: the zero of
-//!   `Re s` of the tracked mode (the threshold of [`is_unstable`] is for round-off on neutral
-//!   modes; a damped mode crosses `Re s = 0` itself, and that is the onset reported);
+//! - an event of a mode that is damped on its stable side (`Re s < -DAMPED_RELATIVE |s|` there,
+//!   beyond round-off): the zero of `Re s` of the tracked mode, found from the last value where
+//!   `Re s < 0` (the threshold of [`is_unstable`] is for round-off on neutral modes; a damped
+//!   mode crosses `Re s = 0` itself, and that is the onset reported, also when a near-mirror
+//!   partner makes it a coalescence);
+//! - a coalescence of neutral (undamped) modes: the zero of `Re (s_a - s_b)^2`, analytic and
+//!   simple through the exceptional point (negative while the two are neutral at different
+//!   frequencies, `4 sigma^2` after the merge);
 //! - an event of an undamped (neutral) mode: bisection on [`is_unstable`] itself.
 
 use super::{point_values, point_vectors, StudyError};
@@ -58,6 +60,10 @@ use std::sync::Arc;
 
 /// Number of grid points solved (in parallel) before they are tracked and dropped.
 pub const CHUNK: usize = 256;
+
+/// Decay `-Re s / |s|` above which a mode counts as damped rather than neutral with round-off
+/// (both eigen roads put neutral modes within about 1e-15 of the imaginary axis).
+pub const DAMPED_RELATIVE: f64 = 1e-12;
 
 /// Most solves spent refining one event.
 pub const MAX_EVENT_ITERATIONS: usize = 100;
@@ -921,10 +927,10 @@ fn identify<M: Model>(
 
 /// For an event of a track with path `s` in step `k`: the step `i` (`s[i]..s[i + 1]`) where
 /// `Re s` changes sign (from `< 0` to `>= 0` on the way from the stable side), when the mode is
-/// clearly damped (`Re s < -1e-9 |s|`, beyond round-off) at some value on the stable side before
+/// clearly damped (`Re s < -DAMPED_RELATIVE |s|`, beyond round-off) at some value on the stable side before
 /// any other unstable value; None for a neutral (undamped) mode.
 fn growth_crossing(s: &[Complex64], k: usize, onset: bool) -> Option<usize> {
-    let damped = |z: Complex64| z.re < -1e-9 * z.norm();
+    let damped = |z: Complex64| z.re < -DAMPED_RELATIVE * z.norm();
     // The values on the stable side, nearest the event first.
     let side: Vec<usize> = if onset {
         (0..=k).rev().collect()
@@ -977,25 +983,25 @@ fn refine<M: Model>(
         s: at(k + 1),
         f: 0.0,
     };
-    let mut level = match ev.partner {
-        Some(p) => Level::Pair(u, p),
-        None => match growth_crossing(&sweep.tracks[u].s, k, ev.onset) {
-            // The mode is damped on its stable side: bracket its own `Re s = 0`, which may lie
-            // a few values before the first value classified unstable (growth below the
-            // threshold of `is_unstable` in between).
-            Some(j) => {
-                lo = End {
-                    v: sweep.values[j],
-                    s: at(j),
-                    f: 0.0,
-                };
-                hi = End {
-                    v: sweep.values[j + 1],
-                    s: at(j + 1),
-                    f: 0.0,
-                };
-                Level::Growth(u)
-            }
+    // A mode damped on its stable side: bracket its own `Re s = 0`, which may lie a few values
+    // before the first value classified unstable (growth below the threshold of
+    // `is_unstable` in between). Otherwise a merge of neutral modes, or a neutral mode alone.
+    let mut level = match growth_crossing(&sweep.tracks[u].s, k, ev.onset) {
+        Some(j) => {
+            lo = End {
+                v: sweep.values[j],
+                s: at(j),
+                f: 0.0,
+            };
+            hi = End {
+                v: sweep.values[j + 1],
+                s: at(j + 1),
+                f: 0.0,
+            };
+            Level::Growth(u)
+        }
+        None => match ev.partner {
+            Some(p) => Level::Pair(u, p),
             None => Level::Threshold(u),
         },
     };
