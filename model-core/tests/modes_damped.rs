@@ -160,3 +160,96 @@ fn zero_damping_given_explicitly_equals_the_undamped_road() {
         );
     }
 }
+
+/// The calibrated brake with global Rayleigh damping and a dashpot on each lining.
+fn damped_brake(alpha: f64, beta: f64, lining: Option<f64>) -> RuntimeModel {
+    let mut spec = brakes::calibrated();
+    spec.damping = Some(model_core::spec::Damping {
+        alpha: alpha.into(),
+        beta: beta.into(),
+    });
+    for l in &mut spec.linings {
+        l.damping = lining.map(Into::into);
+    }
+    RuntimeModel::new(&spec).unwrap()
+}
+
+#[test]
+fn a_model_that_declares_damping_takes_the_damped_road() {
+    // Mass-proportional damping declared in the spec: complex_modes and eigenvalues_of dispatch
+    // on damping_parts and follow the closed form of the undamped brake.
+    let alpha = 20.0;
+    let model = damped_brake(alpha, 0.0, None);
+    assert!(model.damping_parts().is_some());
+    let s0 = modes::eigenvalues_of(&RuntimeModel::new(&brakes::calibrated()).unwrap()).unwrap();
+    let want: Vec<Complex64> = s0
+        .iter()
+        .map(|&s| reported_root(Complex64::new(alpha, 0.0), -s * s))
+        .collect();
+    let (err, at, _) = worst_relative(&modes::eigenvalues_of(&model).unwrap(), &want);
+    assert!(err < 1e-10, "values: {err:e} at {at}");
+    let found = modes::complex_modes(&model).unwrap();
+    let s: Vec<Complex64> = found.modes.iter().map(|m| m.s).collect();
+    let (err, at, _) = worst_relative(&s, &want);
+    assert!(err < 1e-10, "modes: {err:e} at {at}");
+    assert!(found.max_residual() < 1e-12, "{}", found.max_residual());
+    for m in &found.modes {
+        assert!((m.damping_ratio - (-m.s.re / m.s.norm())).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn sensitivities_of_damping_coefficients_agree_with_central_differences() {
+    use model_core::studies::sensitivities;
+    let model = damped_brake(2.0, 1e-7, Some(2.0e4));
+    let sens = sensitivities(&model).unwrap();
+    let names: Vec<String> = sens
+        .coefficients
+        .iter()
+        .map(|c| c.name.clone())
+        .filter(|n| n.contains("damping") || n == "mu")
+        .collect();
+    assert!(names.len() >= 3, "alpha, beta, lining dashpots: {names:?}");
+    let unstable: Vec<usize> = (0..sens.s.len())
+        .filter(|&j| modes::is_unstable(sens.s[j]))
+        .collect();
+    let mut checked = 0;
+    for name in &names {
+        let ci = sens.column(name).unwrap();
+        let p = sens.coefficients[ci].value;
+        for &j in unstable.iter().chain(&[0, 15, 30]) {
+            let an = sens.ds[(j, ci)];
+            let s0 = sens.s[j];
+            let at = |v: f64| {
+                let mut m = model.clone();
+                m.set_coefficient(name, v).unwrap();
+                modes::eigenvalues_of(&m)
+                    .unwrap()
+                    .into_iter()
+                    .min_by(|a, c| (a - s0).norm().total_cmp(&(c - s0).norm()))
+                    .unwrap()
+            };
+            // Damping enters C linearly and s smoothly: a Richardson-extrapolated central
+            // difference at 1e-3 relative resolves it well past the tolerance.
+            let h = 1e-3 * p;
+            let d1 = (at(p + h) - at(p - h)) / (2.0 * h);
+            let d2 = (at(p + h / 2.0) - at(p - h / 2.0)) / h;
+            let fd = (d2 * 4.0 - d1) / 3.0;
+            // Weak pairs (|p ds/dp| far below round-off of s) are not resolvable by differences.
+            if (an * p).norm() < 1e-7 * s0.norm() {
+                continue;
+            }
+            // The differences cannot resolve below the eigenvalues' own round-off (about 1e-10
+            // of |s| on the lowest modes, see the module docs): that floor, over the step, is
+            // added to the tolerance.
+            let floor = 1e-9 * s0.norm() / h;
+            let err = (an - fd).norm();
+            assert!(
+                err < 1e-5 * an.norm() + floor,
+                "{name}, mode {j} ({s0:.1}): analytic {an:.6e}, central {fd:.6e}, diff {err:.1e}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 10, "{checked} pairs checked");
+}
