@@ -6,7 +6,10 @@
 //!
 //! ```text
 //! cargo run --release -p model-core --example matrix_scale -- 2000
+//! cargo run --release -p model-core --example matrix_scale -- 2000 diagonal
 //! ```
+//!
+//! `diagonal` makes `M` diagonal (the scaling road instead of the Cholesky road).
 
 use model_core::matrix_model::MatrixModel;
 use model_core::{modes, Model};
@@ -56,8 +59,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(2000);
     let dir = std::env::temp_dir().join(format!("matrix_scale_{n}_{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
+    let diagonal = std::env::args().nth(2).is_some_and(|a| a == "diagonal");
     let mut draw = Draw(0x9e37_79b9_7f4a_7c15);
-    let m = banded(n, 3, 4.0, &mut draw);
+    let m = banded(n, if diagonal { 0 } else { 3 }, 4.0, &mut draw);
     let k0 = banded(n, 6, 1e4, &mut draw);
     // Friction couples neighbouring dofs unsymmetrically, as a lining does.
     let kmu: Vec<_> = (1..n)
@@ -95,7 +99,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let unstable =
         |s: &[num_complex::Complex64]| s.iter().filter(|s| modes::is_unstable(**s)).count();
     println!(
-        "{n} dofs: load {:.2} s, undamped values {:.2} s ({} modes, {} unstable), damped values {:.2} s ({} modes, {} unstable)",
+        "{n} dofs ({} mass): load {:.2} s, undamped values {:.2} s ({} modes, {} unstable), damped values {:.2} s ({} modes, {} unstable)",
+        if diagonal { "diagonal" } else { "banded" },
         load.as_secs_f64(),
         values.as_secs_f64(),
         s.len(),

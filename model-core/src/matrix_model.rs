@@ -50,6 +50,9 @@ use std::path::{Path, PathBuf};
 pub const MAX_MATRIX_FILE_BYTES: u64 = 200 * 1024 * 1024;
 /// Largest manifest read, in bytes.
 pub const MAX_MANIFEST_BYTES: u64 = 1024 * 1024;
+/// Most coefficient-affine parts in one model (each is read as a dense matrix before it is
+/// stored sparse).
+pub const MAX_PARTS: usize = 64;
 /// `|M_ij - M_ji|` above this fraction of the largest `|M|` entry makes `M` unsymmetric.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 
@@ -116,6 +119,16 @@ pub enum MatrixModelError {
         name: String,
         /// The value.
         value: f64,
+    },
+    /// More parts than [`MAX_PARTS`].
+    #[error("{file}: {count} parts, more than the limit of {limit}")]
+    TooManyParts {
+        /// The manifest.
+        file: String,
+        /// Parts given.
+        count: usize,
+        /// The limit.
+        limit: usize,
     },
     /// A part with neither a stiffness nor a damping matrix.
     #[error("{file}: part `{name}` gives neither `stiffness` nor `damping`")]
@@ -318,25 +331,26 @@ impl MatrixModel {
         damping: Option<DMatrix<f64>>,
         parts: Vec<MatrixPart>,
     ) -> Result<MatrixModel, MatrixModelError> {
-        let labelled = parts
+        let parts = parts
             .into_iter()
             .map(|p| {
                 let c = p.coefficient.clone();
-                LabelledPart {
+                let label = |what: &str, m| Source::Memory(format!("parts.{c}.{what}"), m);
+                SourcePart {
+                    stiffness: p.stiffness.map(|m| label("stiffness", m)),
+                    damping: p.damping.map(|m| label("damping", m)),
                     coefficient: p.coefficient,
                     value: p.value,
-                    stiffness: p.stiffness.map(|m| (format!("parts.{c}.stiffness"), m)),
-                    damping: p.damping.map(|m| (format!("parts.{c}.damping"), m)),
                 }
             })
             .collect();
         build(
             "model",
             name.into(),
-            ("mass".into(), mass),
-            ("stiffness".into(), stiffness),
-            damping.map(|d| ("damping".to_string(), d)),
-            labelled,
+            Source::Memory("mass".into(), mass),
+            Source::Memory("stiffness".into(), stiffness),
+            damping.map(|d| Source::Memory("damping".into(), d)),
+            parts,
         )
     }
 
@@ -350,41 +364,31 @@ impl MatrixModel {
             file: file.clone(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        // Manifest-level checks first: a duplicate or bad name is reported before any matrix
-        // is read.
-        check_names(&file, m.parts.iter().map(|p| (&p.coefficient, p.value)))?;
-        for p in &m.parts {
-            if p.stiffness.is_none() && p.damping.is_none() {
-                return Err(MatrixModelError::EmptyPart {
-                    file,
-                    name: p.coefficient.clone(),
-                });
-            }
-        }
         let dir = path.parent().unwrap_or(Path::new(""));
-        let read = |p: &Path| -> Result<(String, DMatrix<f64>), MatrixModelError> {
-            let full = dir.join(p);
-            let matrix = read_matrix_market(&full)?;
-            Ok((full.display().to_string(), matrix))
-        };
-        let mass = read(&m.mass)?;
-        let stiffness = read(&m.stiffness)?;
-        let damping = m.damping.as_deref().map(read).transpose()?;
-        let mut parts = Vec::with_capacity(m.parts.len());
-        for p in m.parts {
-            parts.push(LabelledPart {
-                stiffness: p.stiffness.as_deref().map(read).transpose()?,
-                damping: p.damping.as_deref().map(read).transpose()?,
+        let source = |p: PathBuf| Source::File(dir.join(p));
+        let parts = m
+            .parts
+            .into_iter()
+            .map(|p| SourcePart {
                 coefficient: p.coefficient,
                 value: p.value,
-            });
-        }
+                stiffness: p.stiffness.map(source),
+                damping: p.damping.map(source),
+            })
+            .collect();
         let name = m.name.unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "matrices".into())
         });
-        build(&file, name, mass, stiffness, damping, parts)
+        build(
+            &file,
+            name,
+            source(m.mass),
+            source(m.stiffness),
+            m.damping.map(source),
+            parts,
+        )
     }
 
     /// The model's name.
@@ -422,12 +426,32 @@ impl MatrixModel {
     }
 }
 
-/// A part whose matrices carry the label (file) errors name.
-struct LabelledPart {
+/// Where a matrix comes from: a file not read yet, or a matrix in memory with the label its
+/// errors name. Matrices are taken one at a time, so at most one dense part is held besides
+/// the model's own.
+enum Source {
+    File(PathBuf),
+    Memory(String, DMatrix<f64>),
+}
+
+impl Source {
+    fn take(self) -> Result<(String, DMatrix<f64>), MatrixModelError> {
+        match self {
+            Source::File(path) => {
+                let m = read_matrix_market(&path)?;
+                Ok((path.display().to_string(), m))
+            }
+            Source::Memory(label, m) => Ok((label, m)),
+        }
+    }
+}
+
+/// A part whose matrices are not taken yet.
+struct SourcePart {
     coefficient: String,
     value: f64,
-    stiffness: Option<(String, DMatrix<f64>)>,
-    damping: Option<(String, DMatrix<f64>)>,
+    stiffness: Option<Source>,
+    damping: Option<Source>,
 }
 
 /// Coefficient names: unique (O(n log n)), usable on a command line, values finite.
@@ -471,97 +495,115 @@ fn check_names<'a>(
     Ok(())
 }
 
-/// Checks sizes, finiteness and the mass matrix, and builds the model.
+/// Checks the parts' names, then takes each matrix in turn (mass first: the others must have
+/// its size) and checks it, and builds the model.
 fn build(
     manifest: &str,
     name: String,
-    (mass_file, mass): (String, DMatrix<f64>),
-    (k_file, k0): (String, DMatrix<f64>),
-    damping: Option<(String, DMatrix<f64>)>,
-    parts: Vec<LabelledPart>,
+    mass: Source,
+    stiffness: Source,
+    damping: Option<Source>,
+    parts: Vec<SourcePart>,
 ) -> Result<MatrixModel, MatrixModelError> {
-    check_names(manifest, parts.iter().map(|p| (&p.coefficient, p.value)))?;
-    for p in &parts {
-        if p.stiffness.is_none() && p.damping.is_none() {
-            return Err(MatrixModelError::EmptyPart {
-                file: manifest.into(),
-                name: p.coefficient.clone(),
-            });
-        }
+    if parts.len() > MAX_PARTS {
+        return Err(MatrixModelError::TooManyParts {
+            file: manifest.into(),
+            count: parts.len(),
+            limit: MAX_PARTS,
+        });
     }
-    let (rows, cols) = mass.shape();
+    // A duplicate or bad name is reported before any matrix is read.
+    check_names(manifest, parts.iter().map(|p| (&p.coefficient, p.value)))?;
+    if let Some(p) = parts
+        .iter()
+        .find(|p| p.stiffness.is_none() && p.damping.is_none())
+    {
+        return Err(MatrixModelError::EmptyPart {
+            file: manifest.into(),
+            name: p.coefficient.clone(),
+        });
+    }
+    let (mass_file, mass) = mass.take()?;
+    check_matrix(&mass_file, &mass, None)?;
+    let mass = checked_mass(&mass_file, mass)?;
+    let n = mass.nrows();
+    let next = |s: Source| -> Result<DMatrix<f64>, MatrixModelError> {
+        let (file, m) = s.take()?;
+        check_matrix(&file, &m, Some((n, &mass_file)))?;
+        Ok(m)
+    };
+    let k0 = next(stiffness)?;
+    let c0 = damping.map(next).transpose()?;
+    let sparse = |s: Option<Source>| s.map(|s| next(s).map(|m| Sparse::of(&m))).transpose();
+    let mut checked = Vec::with_capacity(parts.len());
+    for p in parts {
+        checked.push(Part {
+            stiffness: sparse(p.stiffness)?,
+            damping: sparse(p.damping)?,
+            coefficient: p.coefficient,
+            value: p.value,
+        });
+    }
+    Ok(MatrixModel {
+        name,
+        mass,
+        k0,
+        c0,
+        parts: checked,
+    })
+}
+
+/// A matrix of at least one and at most [`MAX_DOFS`] rows, square, of the mass matrix's size
+/// (`against`: its size and file) and finite.
+fn check_matrix(
+    file: &str,
+    m: &DMatrix<f64>,
+    against: Option<(usize, &str)>,
+) -> Result<(), MatrixModelError> {
+    let (rows, cols) = m.shape();
     if rows == 0 || cols == 0 {
         return Err(MatrixModelError::Empty {
-            file: mass_file,
+            file: file.into(),
             rows,
             cols,
         });
     }
     if rows > MAX_DOFS || cols > MAX_DOFS {
         return Err(MatrixModelError::TooManyDofs {
-            file: mass_file,
+            file: file.into(),
             rows,
             cols,
             limit: MAX_DOFS,
         });
     }
-    let n = rows;
-    let mut all: Vec<(&str, &DMatrix<f64>)> = vec![(&mass_file, &mass), (&k_file, &k0)];
-    if let Some((f, m)) = &damping {
-        all.push((f, m));
+    if rows != cols {
+        return Err(MatrixModelError::NotSquare {
+            file: file.into(),
+            rows,
+            cols,
+        });
     }
-    for p in &parts {
-        for (f, m) in p.stiffness.iter().chain(p.damping.iter()) {
-            all.push((f, m));
-        }
-    }
-    for (file, m) in &all {
-        let (r, c) = m.shape();
-        if r != c {
-            return Err(MatrixModelError::NotSquare {
-                file: file.to_string(),
-                rows: r,
-                cols: c,
-            });
-        }
-        if r != n {
+    if let Some((n, mass_file)) = against {
+        if rows != n {
             return Err(MatrixModelError::SizeMismatch {
-                file: file.to_string(),
-                size: r,
-                mass_file: mass_file.clone(),
+                file: file.into(),
+                size: rows,
+                mass_file: mass_file.into(),
                 expected: n,
             });
         }
-        if let Some(((i, j), &x)) = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .map(|ij| (ij, &m[ij]))
-            .find(|(_, x)| !x.is_finite())
-        {
-            return Err(MatrixModelError::NonFinite {
-                file: file.to_string(),
-                line: None,
-                row: i + 1,
-                col: j + 1,
-                value: x,
-            });
-        }
     }
-    let mass = checked_mass(&mass_file, mass)?;
-    Ok(MatrixModel {
-        name,
-        mass,
-        k0,
-        c0: damping.map(|(_, c)| c),
-        parts: parts
-            .into_iter()
-            .map(|p| Part {
-                coefficient: p.coefficient,
-                value: p.value,
-                stiffness: p.stiffness.map(|(_, m)| Sparse::of(&m)),
-                damping: p.damping.map(|(_, m)| Sparse::of(&m)),
-            })
-            .collect(),
-    })
+    // Column-major, as the matrix stores it: the first bad entry in file order for arrays.
+    if let Some(k) = m.iter().position(|x| !x.is_finite()) {
+        return Err(MatrixModelError::NonFinite {
+            file: file.into(),
+            line: None,
+            row: k % rows + 1,
+            col: k / rows + 1,
+            value: m[(k % rows, k / rows)],
+        });
+    }
+    Ok(())
 }
 
 /// `M` symmetric (to [`SYMMETRY_TOLERANCE`], then symmetrised so the eigen-solver's Cholesky

@@ -708,6 +708,14 @@ fn bad_inputs_are_errors_naming_the_file() {
             vec!["K.mtx", "empty"],
         ),
         (
+            "too_many_parts",
+            (0..=model_core::matrix_model::MAX_PARTS).fold(GOOD.to_string(), |m, i| {
+                m + &format!("[[parts]]\ncoefficient = \"p{i}\"\nvalue = 0.0\nstiffness = \"Kmu.mtx\"\n")
+            }),
+            vec![],
+            vec!["model.toml", "parts, more than the limit of 64"],
+        ),
+        (
             "folder",
             bad_k0("."),
             vec![],
