@@ -8,6 +8,8 @@ mod emit;
 mod errors;
 mod fields;
 mod lower;
+mod units;
+mod variant;
 
 use model_core::__private::{bake, Method, Plan};
 use proc_macro2::TokenStream;
@@ -31,7 +33,17 @@ fn expand(input: TokenStream) -> TokenStream {
 fn try_expand(input: TokenStream) -> syn::Result<TokenStream> {
     let decl: ast::ModelDecl = syn::parse2(input)?;
     let mut errors = errors::Errors::default();
-    let lowered = lower::lower(&decl, &mut errors);
+    // Unit mistakes first: a quantity of the wrong dimension would bring follow-on problems.
+    if !units::check(&decl, &mut errors) {
+        return Err(errors.into_error(syn::Error::new_spanned(&decl.name, "unit errors")));
+    }
+    let (lowered, files) = match &decl.base {
+        None => (lower::lower(&decl, &mut errors), Vec::new()),
+        Some(base) => match variant::lower(&decl, base, &mut errors) {
+            Some(b) => (b.lowered, b.files),
+            None => return Err(errors.into_error(syn::Error::new(base.span(), "invalid base"))),
+        },
+    };
     // A stage that returns nothing has said why; the fallback only guards that promise.
     let failed = || syn::Error::new_spanned(&decl.name, "brake_model!: the model is invalid");
     if !lowered.complete {
@@ -48,7 +60,9 @@ fn try_expand(input: TokenStream) -> syn::Result<TokenStream> {
     // Exact integrals on the shared plan: the same engine data the runtime road builds by
     // quadrature.
     let baked = bake(&checked, &Plan::new(&checked), Method::Exact);
-    Ok(emit::emit(&lowered, &checked, &fields, &baked))
+    let mut out = emit::emit(&lowered, &checked, &fields, &baked);
+    out.extend(variant::tracking(&files));
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ pub struct Spans {
 }
 
 impl Spans {
-    fn insert(&mut self, path: impl Into<String>, tokens: TokenStream) {
+    pub(crate) fn insert(&mut self, path: impl Into<String>, tokens: TokenStream) {
         self.map.entry(path.into()).or_insert(tokens);
     }
 

@@ -24,13 +24,14 @@ const STOP: [&str; 3] = ["at", "stiffness", "damping"];
 const MAX_NESTING: usize = 8;
 
 /// Reads the unit tokens after a number literal, if there are any, and converts the number to
-/// SI: `Some((value, dimension))`. The unit tokens are appended to `tokens` (the quantity's
-/// span); a unit that does not parse is an error on the whole quantity.
+/// SI: `Some(Ok((value, dimension)))`, or `Some(Err(why))` for a unit that does not read (the
+/// error goes on the quantity with its field path in [`check`]). The unit tokens are appended
+/// to `tokens` (the quantity's span).
 pub fn unit_after(
     input: ParseStream,
     lit: &Lit,
     tokens: &mut TokenStream,
-) -> syn::Result<Option<(f64, Dimension)>> {
+) -> syn::Result<Option<Result<(f64, Dimension), String>>> {
     let (digits, suffix) = match lit {
         Lit::Float(f) => (f.base10_digits().to_string(), f.suffix().to_string()),
         Lit::Int(i) => (i.base10_digits().to_string(), i.suffix().to_string()),
@@ -45,10 +46,11 @@ pub fn unit_after(
     if text.is_empty() {
         return Ok(None);
     }
-    match units::parse(&format!("{digits} {text}")) {
-        Ok(q) => Ok(Some((q.value, q.dimension.unwrap_or(Dimension::NONE)))),
-        Err(e) => Err(syn::Error::new_spanned(&*tokens, e.to_string())),
-    }
+    Ok(Some(
+        units::parse(&format!("{digits} {text}"))
+            .map(|q| (q.value, q.dimension.unwrap_or(Dimension::NONE)))
+            .map_err(|e| e.to_string()),
+    ))
 }
 
 /// Appends the unit tokens at the front of `input` to `text` (as the unit parser reads them)
@@ -134,19 +136,22 @@ fn unit_tokens(
 
 /// Checks the dimension of every quantity written with a unit against its field, and that each
 /// parameter is used with one dimension (its own unit's, or its first use's). Errors go on the
-/// quantity or the parameter's use, with the field path the TOML road uses.
-pub fn check(decl: &ModelDecl, errors: &mut Errors) {
+/// quantity or the parameter's use, with the field path the TOML road uses; `false` if any.
+pub fn check(decl: &ModelDecl, errors: &mut Errors) -> bool {
     let mut params = ParamDimensions::default();
     let mut c = Checker {
         params: &mut params,
         errors,
+        ok: true,
     };
     for item in &decl.items {
         if let Item::Params(ps) = item {
             for p in ps {
-                if let Some(d) = p.value.unit {
-                    c.params
-                        .declare(&p.name.to_string(), d, &format!("params.{}", p.name));
+                let path = format!("params.{}", p.name);
+                match &p.value.unit {
+                    Some(Ok(d)) => c.params.declare(&p.name.to_string(), *d, &path),
+                    Some(Err(m)) => c.error(&p.value.tokens, format!("{path}: {m}")),
+                    None => {}
                 }
             }
         }
@@ -176,16 +181,19 @@ pub fn check(decl: &ModelDecl, errors: &mut Errors) {
                             format!("bodies.{}.{name}", b.name),
                         ),
                     };
-                    if let Some(kind) = kind {
-                        c.value(&path, kind, &f.value);
+                    match kind {
+                        Some(kind) => c.value(&path, kind, &f.value),
+                        None => c.no_unit(&path, section, &name, &f.value),
                     }
                 }
             }
             Item::Lining(l) => {
                 for f in &l.fields {
                     let name = f.name.to_string();
-                    if let Some(kind) = field_kind(Section::Lining, &name) {
-                        c.value(&format!("linings[{lining}].{name}"), kind, &f.value);
+                    let path = format!("linings[{lining}].{name}");
+                    match field_kind(Section::Lining, &name) {
+                        Some(kind) => c.value(&path, kind, &f.value),
+                        None => c.no_unit(&path, Section::Lining, &name, &f.value),
                     }
                 }
                 lining += 1;
@@ -216,29 +224,36 @@ pub fn check(decl: &ModelDecl, errors: &mut Errors) {
             }
         }
     }
+    c.ok
 }
 
 struct Checker<'a> {
     params: &'a mut ParamDimensions,
     errors: &'a mut Errors,
+    ok: bool,
 }
 
 impl Checker<'_> {
+    fn error(&mut self, tokens: &dyn ToTokens, message: String) {
+        self.errors.push(syn::Error::new_spanned(tokens, message));
+        self.ok = false;
+    }
+
     /// One field value: a quantity checked, a parameter use recorded, a list element-wise.
     fn value(&mut self, path: &str, kind: FieldKind, v: &Val) {
         match v {
-            Val::Num(n) => {
-                if let Some(d) = n.unit {
-                    if let Err(m) = kind.check(d) {
-                        self.errors
-                            .push(syn::Error::new_spanned(&n.tokens, format!("{path}: {m}")));
+            Val::Num(n) => match &n.unit {
+                Some(Ok(d)) => {
+                    if let Err(m) = kind.check(*d) {
+                        self.error(&n.tokens, format!("{path}: {m}"));
                     }
                 }
-            }
+                Some(Err(m)) => self.error(&n.tokens, format!("{path}: {m}")),
+                None => {}
+            },
             Val::Ident(name) => {
                 if let Err(m) = self.params.use_at(&name.to_string(), kind, path) {
-                    self.errors
-                        .push(syn::Error::new_spanned(name, format!("{path}: {m}")));
+                    self.error(name, format!("{path}: {m}"));
                 }
             }
             Val::List(items, _) => {
@@ -247,6 +262,25 @@ impl Checker<'_> {
                 }
             }
             Val::Side(..) | Val::Bool(..) => {}
+        }
+    }
+
+    /// A known field that holds no quantity (`functions`, `side`, ...) given a unit.
+    fn no_unit(&mut self, path: &str, section: Section, name: &str, v: &Val) {
+        let known = units::fields(section).iter().any(|(f, _)| *f == name);
+        match v {
+            Val::Num(n) if known && n.unit.is_some() => {
+                self.error(
+                    &n.tokens,
+                    format!("{path}: takes a plain number, not a unit"),
+                );
+            }
+            Val::List(items, _) => {
+                for item in items {
+                    self.no_unit(path, section, name, item);
+                }
+            }
+            _ => {}
         }
     }
 }
@@ -258,7 +292,9 @@ mod tests {
 
     /// Reads `number unit...` and returns the SI value, the dimension, the tokens taken and
     /// what is left.
-    fn read(src: &str) -> syn::Result<(Option<(f64, Dimension)>, String, String)> {
+    type Read = (Option<Result<(f64, Dimension), String>>, String, String);
+
+    fn read(src: &str) -> syn::Result<Read> {
         let parser = |input: ParseStream| {
             let lit: Lit = input.parse()?;
             let mut tokens = lit.to_token_stream();
@@ -270,7 +306,7 @@ mod tests {
     }
 
     fn si(src: &str) -> (f64, Dimension) {
-        read(src).unwrap().0.unwrap()
+        read(src).unwrap().0.unwrap().unwrap()
     }
 
     #[test]
@@ -299,7 +335,7 @@ mod tests {
     #[test]
     fn the_unit_ends_where_the_grammar_goes_on() {
         let (q, taken, rest) = read("0.125 m stiffness 4e8 N/m;").unwrap();
-        assert_eq!(q, Some((0.125, Dimension::LENGTH)));
+        assert_eq!(q, Some(Ok((0.125, Dimension::LENGTH))));
         assert_eq!(
             (taken.as_str(), rest.as_str()),
             ("0.125 m", "stiffness 4e8 N / m ;")
@@ -315,7 +351,7 @@ mod tests {
 
     #[test]
     fn bad_units_are_errors_on_the_quantity() {
-        let e = |src: &str| read(src).unwrap_err().to_string();
+        let e = |src: &str| read(src).unwrap().0.unwrap().unwrap_err();
         assert_eq!(e("3 Nm"), "unknown unit `Nm` (did you mean `N m`?)");
         assert!(e("3 ^2").contains("a power needs a unit"));
         assert!(e("3 mmm").contains("did you mean `mm`"));

@@ -349,3 +349,49 @@ pub fn tracking(files: &[PathBuf]) -> TokenStream {
         #( const _: &[u8] = include_bytes!(#paths); )*
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The compile errors (or the expansion) of a variant of the example brake.
+    fn expand(statements: &str) -> String {
+        let src = format!("pub struct V: from \"../examples/heavy_vehicle.toml\";\n{statements}");
+        crate::expand(src.parse().unwrap()).to_string()
+    }
+
+    #[test]
+    fn overrides_name_existing_items_and_fields() {
+        let out = expand("pad outr { length: 0.2 }");
+        assert!(
+            out.contains("no body named \\\"outr\\\" in the base (did you mean `outer`?)"),
+            "{out}"
+        );
+        let out = expand("pad outer { lenght: 0.2 }");
+        assert!(
+            out.contains("bodies.outer.lenght: unknown field (did you mean `length`?)"),
+            "{out}"
+        );
+        let out = expand("rigid outer { mass: 1.0 }");
+        assert!(out.contains("a body's kind cannot change"), "{out}");
+        let out = expand("lining disc ~ iner { friction: 0.3 }");
+        assert!(out.contains("(did you mean `inner`?)"), "{out}");
+        let out = expand("spring outer -- finger at 0.1 stiffness 1.0;");
+        assert!(
+            out.contains("no spring with a = \\\"outer\\\", b = \\\"finger\\\", at = [0.1]"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn the_base_file_is_tracked_and_validated() {
+        let out = expand("pad outer { ei: 1.2 kN m^2 }");
+        assert!(!out.contains("compile_error"), "{out}");
+        assert!(out.contains("include_bytes"), "{out}");
+        assert!(out.contains("heavy_vehicle.toml"), "{out}");
+        // The merged brake goes through the one validation: a pad too short for its springs.
+        let out = expand("pad outer { length: 50 mm }");
+        assert!(out.contains("lies outside `outer`"), "{out}");
+        let out =
+            crate::expand("pub struct V: from \"nowhere.toml\";".parse().unwrap()).to_string();
+        assert!(out.contains("cannot read"), "{out}");
+    }
+}
