@@ -288,6 +288,11 @@ impl Model for BrakeModel {
     fn coefficients(&self) -> Vec<Coefficient> {
         self.inner().coefficients()
     }
+    // Every method the inner models may override is delegated (a default here would hide
+    // their exact derivatives from the sensitivities).
+    fn derivatives(&self, index: usize) -> Option<model_core::model::Derivatives> {
+        self.inner().derivatives(index)
+    }
     fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
         match self {
             BrakeModel::Spec(m) => m.set_coefficient(name, value),
@@ -910,16 +915,32 @@ mod tests {
         assert!(e.message.contains("mode 1 is not finite"), "{}", e.message);
     }
 
-    #[test]
-    fn units_come_from_the_fields_a_coefficient_sets() {
-        let args = BrakeArgs {
+    /// The options of a plain `squeal analyze`.
+    fn calibrated() -> BrakeArgs {
+        BrakeArgs {
             brake: BuiltIn::Calibrated,
             spec: None,
             matrices: None,
             mu: None,
             form: None,
+        }
+    }
+
+    #[test]
+    fn the_model_enum_delegates_what_the_inner_model_overrides() {
+        let Loaded { model, .. } = calibrated().model().unwrap();
+        let BrakeModel::Spec(inner) = &model else {
+            panic!("a spec brake")
         };
-        let Loaded { brake, model } = args.model().unwrap();
+        assert!(inner.derivatives(0).is_some());
+        assert!(model.derivatives(0).is_some());
+        assert_eq!(model.stiffness(), inner.stiffness());
+        assert_eq!(model.coefficients(), inner.coefficients());
+    }
+
+    #[test]
+    fn units_come_from_the_fields_a_coefficient_sets() {
+        let Loaded { brake, model } = calibrated().model().unwrap();
         assert_eq!(unit_of(&brake, &model, "mu"), Some("-"));
         assert_eq!(unit_of(&brake, &model, "k_p6"), Some("N/m"));
         assert_eq!(unit_of(&brake, &model, "bodies.disc.ei"), Some("N m^2"));
