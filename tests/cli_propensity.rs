@@ -259,3 +259,29 @@ fn ctrl_c_stops_and_reports_the_samples_done() {
     assert!(text.contains("STOPPED: the summary covers the"), "{text}");
     assert!(text.contains("samples done of 100000000"), "{text}");
 }
+
+#[test]
+fn the_example_scatter_file_is_the_same_as_the_flags() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cluster/scatter.toml");
+    let common = [
+        "propensity",
+        "--samples",
+        "12",
+        "--sobol-samples",
+        "4",
+        "--json",
+    ];
+    let mut a = common.to_vec();
+    a.extend_from_slice(&["--scatter", file]);
+    let mut b = common.to_vec();
+    b.extend_from_slice(&[
+        "--vary",
+        "mu=uniform(0.1,0.5)",
+        "--vary",
+        "k_l=normal(1.215e10,1e9)[1e10,1.4e10]",
+    ]);
+    let (oa, ob) = (squeal(&a), squeal(&b));
+    assert!(oa.status.success(), "{}", stderr(&oa));
+    assert!(ob.status.success(), "{}", stderr(&ob));
+    assert_eq!(stdout(&oa), stdout(&ob));
+}

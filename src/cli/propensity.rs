@@ -536,7 +536,7 @@ pub struct Summary {
     pub sobol_samples: u64,
     /// The growth histogram, coarse (for plots): `[lo, hi, count]` rows.
     #[serde(skip)]
-    pub histogram: Vec<(f64, f64, u64)>,
+    pub histogram: Vec<(f64, f64, f64)>,
 }
 
 impl Summary {
@@ -639,20 +639,31 @@ fn criterion_text(c: Criterion) -> String {
     }
 }
 
-/// The growth histogram re-binned into `n` equal bins between the exact extremes.
-fn coarse(t: &Tally, n: usize) -> Vec<(f64, f64, u64)> {
+/// The growth histogram re-binned into `n` equal bins between the exact extremes; each fine bin's
+/// count is spread over the coarse bins it overlaps (uniform inside the fine bin), so the
+/// 2.3 % log bins do not alias into spikes.
+fn coarse(t: &Tally, n: usize) -> Vec<(f64, f64, f64)> {
     let (Some(lo), Some(hi)) = (t.growth_min, t.growth_max) else {
         return Vec::new();
     };
     let width = if hi > lo { (hi - lo) / n as f64 } else { 1.0 };
-    let mut out: Vec<(f64, f64, u64)> = (0..n)
-        .map(|i| (lo + i as f64 * width, lo + (i + 1) as f64 * width, 0))
+    let mut out: Vec<(f64, f64, f64)> = (0..n)
+        .map(|i| (lo + i as f64 * width, lo + (i + 1) as f64 * width, 0.0))
         .collect();
     for (&k, &c) in &t.growth {
         let (a, b) = model_core::studies::propensity::tally::bin_range(k);
-        let mid = (0.5 * (a + b)).clamp(lo, hi);
-        let i = (((mid - lo) / width) as usize).min(n - 1);
-        out[i].2 += c;
+        let (a, b) = (a.clamp(lo, hi), b.clamp(lo, hi));
+        if b <= a {
+            let i = (((a - lo) / width) as usize).min(n - 1);
+            out[i].2 += c as f64;
+            continue;
+        }
+        let first = (((a - lo) / width) as usize).min(n - 1);
+        let last = (((b - lo) / width) as usize).min(n - 1);
+        for bin in out.iter_mut().take(last + 1).skip(first) {
+            let overlap = (b.min(bin.1) - a.max(bin.0)).max(0.0);
+            bin.2 += c as f64 * overlap / (b - a);
+        }
     }
     out
 }
@@ -812,7 +823,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         * 1.1;
     let mut chart = ChartBuilder::on(&left)
         .margin(16)
-        .caption("share of samples squealing, by third-octave band", label)
+        .caption(
+            "share of samples squealing, by third-octave band (lines: Wilson 95 %)",
+            label,
+        )
         .x_label_area_size(48)
         .y_label_area_size(60)
         .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)
@@ -859,7 +873,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         (Some(a), Some(b)) => (a.0, b.1),
         _ => (0.0, 1.0),
     };
-    let cmax = h.iter().map(|b| b.2).max().unwrap_or(1).max(1) as f64;
+    let cmax = h.iter().map(|b| b.2).fold(1.0, f64::max);
     let total = s.samples.max(1) as f64;
     let mut chart = ChartBuilder::on(&right)
         .margin(16)
@@ -878,28 +892,36 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         .draw()
         .map_err(err)?;
     let red = plot::colour(1);
-    // Bins above the criterion's growth threshold in red (the default's is 1e-3 1/s, about 0).
+    // Bins above the criterion's growth threshold in red (the default's is 1e-3 1/s, about 0);
+    // a damping-ratio criterion has no growth threshold: every bin in one colour.
     let threshold = match s.run.options.criterion {
-        Criterion::MinGrowth(g) => g,
-        _ => UNSTABLE_GROWTH,
+        Criterion::MinGrowth(g) => Some(g),
+        Criterion::Default => Some(UNSTABLE_GROWTH),
+        Criterion::MaxDampingRatio(_) => None,
     };
-    let side = |a: f64, b: f64| 0.5 * (a + b) > threshold;
+    let side = |a: f64, b: f64| threshold.is_none_or(|t| 0.5 * (a + b) > t);
+    let above = match threshold {
+        Some(t) => format!("growth above {} 1/s", format::value(t)),
+        None => "samples (squeal judged on the damping ratio)".to_string(),
+    };
     chart
         .draw_series(
             h.iter()
                 .filter(|b| side(b.0, b.1))
-                .map(|&(a, b, c)| Rectangle::new([(a, 0.0), (b, c as f64 / total)], red.filled())),
+                .map(|&(a, b, c)| Rectangle::new([(a, 0.0), (b, c / total)], red.filled())),
         )
         .map_err(err)?
-        .label(format!("growth above {} 1/s", format::value(threshold)))
+        .label(above)
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], red.filled()));
-    chart
-        .draw_series(h.iter().filter(|b| !side(b.0, b.1)).map(|&(a, b, c)| {
-            Rectangle::new([(a, 0.0), (b, c as f64 / total)], plot::STABLE.filled())
-        }))
-        .map_err(err)?
-        .label("below")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], plot::STABLE.filled()));
+    if threshold.is_some() {
+        chart
+            .draw_series(h.iter().filter(|b| !side(b.0, b.1)).map(|&(a, b, c)| {
+                Rectangle::new([(a, 0.0), (b, c / total)], plot::STABLE.filled())
+            }))
+            .map_err(err)?
+            .label("below")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], plot::STABLE.filled()));
+    }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
