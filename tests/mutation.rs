@@ -6,7 +6,7 @@
 //! Every run must end within the watchdog with exit 0, 1 (the solve failed or cannot be
 //! trusted) or 2 (bad input), never a panic (101) or a signal; a failing run must say why on
 //! stderr; a run that exits 0 must print JSON with no `null` anywhere (a documented number that
-//! was NaN or infinite). 100 cases by default (each is up to two processes; the in-process test
+//! was NaN or infinite). 300 cases by default (each is up to two processes; the in-process test
 //! in model-core runs 12,000); `MUTATION_CLI_CASES=N` changes the count. Cases slower than 5 s
 //! are listed on stderr, not failed.
 
@@ -168,7 +168,7 @@ fn mutated_specs_through_the_cli() {
     let counter = AtomicUsize::new(0);
     let c = drive(
         EXAMPLE,
-        cases("MUTATION_CLI_CASES", 100),
+        cases("MUTATION_CLI_CASES", 300),
         &ENDS,
         |text| case(&text, counter.fetch_add(1, Ordering::Relaxed)),
         |_, _| {},
