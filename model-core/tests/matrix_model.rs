@@ -840,3 +840,51 @@ fn two_thousand_dofs_load() {
         "K0 symmetric plus mu K_mu above the diagonal"
     );
 }
+
+/// One token of a fuzzed Matrix Market line: numbers of every kind the reader might choke on.
+fn token() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (0usize..5).prop_map(|i| i.to_string()),
+        Just("0".to_string()),
+        Just("99999999999999999999999".to_string()),
+        Just("4294967296".to_string()),
+        Just("5000000000".to_string()),
+        Just("nan".to_string()),
+        Just("-inf".to_string()),
+        Just("1e999".to_string()),
+        Just("-1.5e-3".to_string()),
+        Just("x".to_string()),
+        Just("%".to_string()),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Whatever a file holds, reading it is a value or an error, never a panic or a hang.
+    #[test]
+    fn reading_never_panics(
+        sparsity in prop_oneof![Just("coordinate"), Just("array"), Just("bogus")],
+        field in prop_oneof![Just("real"), Just("integer"), Just("pattern"), Just("complex")],
+        storage in prop_oneof![
+            Just("general"), Just("symmetric"), Just("skew-symmetric"), Just("hermitian")
+        ],
+        size in proptest::collection::vec(token(), 0..4),
+        lines in proptest::collection::vec(proptest::collection::vec(token(), 0..5), 0..8),
+        crlf in any::<bool>(),
+    ) {
+        let eol = if crlf { "\r\n" } else { "\n" };
+        let mut text = format!("%%MatrixMarket matrix {sparsity} {field} {storage}{eol}");
+        text.push_str(&size.join(" "));
+        for l in &lines {
+            text.push_str(eol);
+            text.push_str(&l.join(" "));
+        }
+        let dir = scratch("fuzz");
+        let path = write(&dir, "A.mtx", &text);
+        match model_core::matrix_model::read_matrix_market(&path) {
+            Ok(m) => prop_assert!(m.nrows() <= 3000 && m.ncols() <= 3000),
+            Err(e) => prop_assert!(e.to_string().contains("A.mtx"), "{e}"),
+        }
+    }
+}
