@@ -64,7 +64,10 @@ fn same(a: &dyn Model, b: &dyn Model) {
 fn variants_equal_the_full_declarations() {
     same(&ShortPads::default(), &specs::ShortPads::default());
     same(&OffsetPads::default(), &specs::OffsetPads::default());
-    same(&Reduced::default(), &specs::HeavyVehicleAirDiscReduced::default());
+    same(
+        &Reduced::default(),
+        &specs::HeavyVehicleAirDiscReduced::default(),
+    );
 }
 
 #[test]
