@@ -130,3 +130,43 @@ fn bad_onset_arguments_exit_2() {
         assert!(!stderr(&o).is_empty());
     }
 }
+
+#[test]
+fn paradox_lowers_the_8_diameter_onset_on_every_path() {
+    let doc = json(&[
+        "onset",
+        "--paradox",
+        "--from",
+        "0.15",
+        "--to",
+        "0.25",
+        "--steps",
+        "11",
+        "--ratios",
+        "0,1e-4",
+        "--json",
+    ]);
+    let paths = doc["paths"].as_array().unwrap();
+    let names: Vec<&str> = paths.iter().map(|p| p["path"].as_str().unwrap()).collect();
+    assert_eq!(names, ["even", "disc only", "pads only"]);
+    for p in paths {
+        let eight = p["branches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["nodal_diameters"] == 8)
+            .expect("the 8-diameter pair");
+        let points = eight["points"].as_array().unwrap();
+        let at = |zeta: f64| {
+            points
+                .iter()
+                .find(|q| q["at"].as_f64() == Some(zeta))
+                .map(|q| q["onset"]["value"].as_f64().unwrap())
+                .expect("an onset")
+        };
+        // Small damping, however spread, lowers the onset below the undamped coalescence.
+        assert!(at(1e-4) < at(0.0) - 1e-3, "{}: {eight}", p["path"]);
+    }
+    let o = squeal(&["onset", "--ratios", "0,1e-3"]);
+    assert_eq!(o.status.code(), Some(2), "--ratios needs --paradox");
+}

@@ -7,7 +7,7 @@
 //! `Re (s_a - s_b)^2`, a damped mode where its `Re s` crosses 0). `--steps` only has to separate
 //! the onsets; it does not limit their precision.
 
-use super::brake::{finite, unit_of, BrakeArgs};
+use super::brake::{finite, non_negative, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
 use super::grid::{check_values, grid, parse_axis, Axis};
@@ -18,7 +18,8 @@ use super::table::{Align, Table};
 use clap::Args;
 use model_core::modes::wave_name;
 use model_core::studies::{
-    onsets, stability_boundary, Onset, OnsetOptions, Onsets, StabilityBoundary, SweepOptions,
+    onsets, paradox, stability_boundary, BoundaryBranch, Onset, OnsetOptions, Onsets, Paradox,
+    ParadoxOptions, StabilityBoundary, SweepOptions,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -55,6 +56,16 @@ pub struct OnsetArgs {
     /// Repeat for N values of a second coefficient, NAME:FROM:TO:N: the stability boundary.
     #[arg(long, value_name = "NAME:FROM:TO:N", value_parser = parse_axis, allow_hyphen_values = true)]
     pub vs: Option<Axis>,
+
+    /// The destabilisation paradox: repeat for disc and pad damping ratios scaled from 0
+    /// (evenly, disc only, pads only), the ratios given by --ratios.
+    #[arg(long, conflicts_with = "vs")]
+    pub paradox: bool,
+
+    /// Damping ratios of --paradox, comma-separated (start with 0 for the undamped onsets).
+    #[arg(long, value_delimiter = ',', requires = "paradox",
+          default_value = "0,1e-6,1e-5,1e-4,1e-3,3e-3,1e-2", value_parser = non_negative)]
+    pub ratios: Vec<f64>,
 }
 
 /// Runs `squeal onset` and returns what goes to stdout.
@@ -65,19 +76,22 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
             format::value(args.from)
         )));
     }
-    if args.output.plot.is_some() && args.vs.is_none() {
+    if args.output.plot.is_some() && args.vs.is_none() && !args.paradox {
         return Err(CliError::usage(
-            "--plot draws the stability boundary: it needs --vs NAME:FROM:TO:N",
+            "--plot draws the stability boundary: it needs --vs NAME:FROM:TO:N or --paradox",
         ));
     }
     let out = args.output.check(
         "onset",
         Supports {
             csv: false,
-            plot: args.vs.is_some(),
+            plot: args.vs.is_some() || args.paradox,
         },
         &args.brake.inputs(),
     )?;
+    if args.paradox {
+        return run_paradox(args, &out);
+    }
     if let Some(vs) = &args.vs {
         if vs.name == args.param {
             return Err(CliError::usage(format!(
@@ -154,6 +168,78 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
             }
         }
     }
+}
+
+/// `squeal onset --paradox`: the onsets along each damping path.
+fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliError> {
+    let brake = args.brake.load()?;
+    let spec = brake.beam("onset --paradox")?.clone();
+    let values = grid(args.from, args.to, args.steps as usize);
+    let probe = model_core::RuntimeModel::new(&spec)
+        .map_err(|p| CliError::from(p).within(&brake.source))?;
+    check_values(&probe, &args.param, &values, "--param")?;
+    let progress = bar(
+        (3 * values.len() * args.ratios.len()) as u64,
+        "onsets along three damping paths",
+    );
+    let options = ParadoxOptions {
+        coefficient: args.param.clone(),
+        from: args.from,
+        to: args.to,
+        ratios: args.ratios.clone(),
+        onset: OnsetOptions {
+            steps: args.steps as usize,
+            sweep: SweepOptions {
+                progress: Some(callback(&progress)),
+                ..SweepOptions::default()
+            },
+        },
+    };
+    let result = paradox(&spec, &options);
+    progress.finish_and_clear();
+    let study = result.map_err(|e| CliError::from(e).within("paradox study"))?;
+    let title = brake.title();
+    if let Some((path, _)) = &out.plot {
+        plot::render(
+            path,
+            (1500, 620),
+            |root| draw_paradox(root, &study, &title),
+            |root| draw_paradox(root, &study, &title),
+        )?;
+    }
+    match out.mode {
+        Mode::Json => output::json(&ParadoxJson::new(&study, &title, args.steps)),
+        _ => {
+            let mut text = paradox_text(&study, &title);
+            if let Some((path, _)) = &out.plot {
+                let _ = writeln!(text, "\nParadox plot written to {}", path.display());
+            }
+            Ok(text)
+        }
+    }
+}
+
+/// The paradox tables: per path, the onset of each pair against the damping ratio.
+fn paradox_text(study: &Paradox, title: &str) -> String {
+    let first = &study.paths[0].boundary;
+    let mut out = format!(
+        "{title}: onset of {} for each pair as the damping ratio zeta of the disc and pads \
+         is scaled from 0\n",
+        first.coefficient
+    );
+    for p in &study.paths {
+        let _ = writeln!(out, "\nDamping {}:", p.path.name());
+        out.push_str(&boundary_table(&p.boundary, "zeta"));
+    }
+    let _ = writeln!(
+        out,
+        "\n- : no onset of that pair between {} and {}. Where the onset at the smallest zeta \
+         differs from zeta = 0, vanishing damping spread that way changes the onset \
+         (the destabilisation paradox when it is lower).",
+        format::value(first.scans[0].from),
+        format::value(first.scans[0].to)
+    );
+    out
 }
 
 /// `8` or `-` (no disc wave).
@@ -233,7 +319,7 @@ fn text(found: &Onsets, title: &str, steps: u32) -> String {
 }
 
 /// A branch's label: `8 nd, 11.3 kHz` (frequency at its first onset).
-fn branch_label(b: &model_core::studies::BoundaryBranch) -> String {
+fn branch_label(b: &BoundaryBranch) -> String {
     let f = b
         .onsets
         .iter()
@@ -260,8 +346,23 @@ fn boundary_text(b: &StabilityBoundary, title: &str) -> String {
         );
         return out;
     }
+    out.push_str(&boundary_table(b, &b.second));
+    let _ = writeln!(
+        out,
+        "\n- : no onset of that pair between {} and {}.",
+        format::value(b.scans[0].from),
+        format::value(b.scans[0].to)
+    );
+    out
+}
+
+/// The table of a boundary, its first column headed `second`.
+fn boundary_table(b: &StabilityBoundary, second: &str) -> String {
+    if b.branches.is_empty() {
+        return "  No mode turns unstable in this range.\n".into();
+    }
     let labels: Vec<String> = b.branches.iter().map(branch_label).collect();
-    let mut columns: Vec<(&str, &str, Align)> = vec![(&b.second, "", Align::Right)];
+    let mut columns: Vec<(&str, &str, Align)> = vec![(second, "", Align::Right)];
     for l in &labels {
         columns.push((l, &b.coefficient, Align::Right));
     }
@@ -273,14 +374,7 @@ fn boundary_text(b: &StabilityBoundary, title: &str) -> String {
         }
         t.row(row);
     }
-    out.push_str(&t.render(2));
-    let _ = writeln!(
-        out,
-        "\n- : no onset of that pair between {} and {}.",
-        format::value(b.scans[0].from),
-        format::value(b.scans[0].to)
-    );
-    out
+    t.render(2)
 }
 
 /// One onset in JSON (`nodal_diameters`, `wave` and `partner` absent when they do not apply).
@@ -409,26 +503,194 @@ impl BoundaryJson {
             steps,
             vs: b.second.clone(),
             vs_values: b.second_values.clone(),
-            branches: b
-                .branches
+            branches: branches_json(b),
+        }
+    }
+}
+
+/// The branches of a boundary in JSON.
+fn branches_json(b: &StabilityBoundary) -> Vec<BranchJson> {
+    b.branches
+        .iter()
+        .map(|branch| BranchJson {
+            nodal_diameters: branch.nodal_diameters,
+            points: branch
+                .onsets
                 .iter()
-                .map(|branch| BranchJson {
-                    nodal_diameters: branch.nodal_diameters,
-                    points: branch
-                        .onsets
-                        .iter()
-                        .zip(&b.second_values)
-                        .filter_map(|(o, &at)| {
-                            o.map(|o| BoundaryPointJson {
-                                at,
-                                onset: OnsetJson::new(&o),
-                            })
-                        })
-                        .collect(),
+                .zip(&b.second_values)
+                .filter_map(|(o, &at)| {
+                    o.map(|o| BoundaryPointJson {
+                        at,
+                        onset: OnsetJson::new(&o),
+                    })
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// One damping path of `squeal onset --paradox --json`.
+#[derive(Serialize)]
+pub struct ParadoxPathJson {
+    /// `even`, `disc only` or `pads only`.
+    pub path: &'static str,
+    /// One branch per pair; `at` is the damping ratio.
+    pub branches: Vec<BranchJson>,
+}
+
+/// The JSON document of `squeal onset --paradox --json`.
+#[derive(Serialize)]
+pub struct ParadoxJson {
+    /// The brake, as `name (source)`.
+    pub model: String,
+    /// Coefficient searched for onsets.
+    pub coefficient: String,
+    /// First value searched.
+    pub from: f64,
+    /// Last value searched.
+    pub to: f64,
+    /// Grid values of each search.
+    pub steps: u32,
+    /// Damping ratios zeta of the bodies on a path.
+    pub ratios: Vec<f64>,
+    /// The three paths.
+    pub paths: Vec<ParadoxPathJson>,
+}
+
+impl ParadoxJson {
+    fn new(study: &Paradox, model: &str, steps: u32) -> ParadoxJson {
+        let first = &study.paths[0].boundary;
+        ParadoxJson {
+            model: model.to_string(),
+            coefficient: first.coefficient.clone(),
+            from: first.scans[0].from,
+            to: first.scans[0].to,
+            steps,
+            ratios: study.ratios.clone(),
+            paths: study
+                .paths
+                .iter()
+                .map(|p| ParadoxPathJson {
+                    path: p.path.name(),
+                    branches: branches_json(&p.boundary),
                 })
                 .collect(),
         }
     }
+}
+
+/// The paradox plot: one panel per path, the onset of each pair against the damping ratio on a
+/// log axis, the onset at zero damping as a thin line of the pair's colour.
+fn draw_paradox<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    study: &Paradox,
+    title: &str,
+) -> Result<(), String> {
+    use plotters::coord::combinators::IntoLogRange;
+    root.fill(&WHITE).map_err(err)?;
+    let first = &study.paths[0].boundary;
+    let root = root
+        .titled(
+            &format!(
+                "Onset of {} as disc and pad damping vanish, {title}",
+                first.coefficient
+            ),
+            (plot::FAMILY, 20),
+        )
+        .map_err(err)?;
+    let (charts, key_area) = root.split_horizontally(1180);
+    let panels = charts.split_evenly((1, 3));
+    let positive: Vec<f64> = study.ratios.iter().copied().filter(|&r| r > 0.0).collect();
+    let (rmin, rmax) = positive
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| {
+            (a.min(r), b.max(r))
+        });
+    let (rmin, rmax) = if rmin.is_finite() && rmax > rmin {
+        (rmin / 2.0, rmax * 2.0)
+    } else {
+        (1e-6, 1e-2)
+    };
+    let (lo, hi) = (
+        first.scans[0].from.min(first.scans[0].to),
+        first.scans[0].from.max(first.scans[0].to),
+    );
+    // The pairs unstable without damping (all pairs when zeta = 0 is not among the ratios):
+    // the ones whose onset the damping moves.
+    let zero = study.ratios.iter().position(|&r| r == 0.0);
+    let shown = |b: &BoundaryBranch| zero.is_none_or(|j| b.onsets[j].is_some());
+    // One colour per pair across the panels, by its label (nodal diameters and frequency at
+    // its first onset, the undamped one).
+    let key_of = |b: &BoundaryBranch| branch_label(b);
+    let mut keys: Vec<String> = Vec::new();
+    for p in &study.paths {
+        for b in p.boundary.branches.iter().filter(|b| shown(b)) {
+            let k = key_of(b);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+    }
+    for (p, area) in study.paths.iter().zip(panels.iter()) {
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("damping {}", p.path.name()), (plot::FAMILY, 18))
+            .margin(12)
+            .x_label_area_size(46)
+            .y_label_area_size(70)
+            .build_cartesian_2d((rmin..rmax).log_scale(), lo..hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("damping ratio zeta (dimensionless)")
+            .y_desc(format!("onset {} (dimensionless)", first.coefficient))
+            .label_style((plot::FAMILY, 13))
+            .axis_desc_style((plot::FAMILY, 15))
+            .light_line_style(RGBColor(238, 238, 238))
+            .x_label_formatter(&|v| format::value(*v))
+            .y_label_formatter(&|v| format::value(*v))
+            .draw()
+            .map_err(err)?;
+        let b = &p.boundary;
+        for branch in b.branches.iter().filter(|b| shown(b)) {
+            let c = colour(keys.iter().position(|k| *k == key_of(branch)).unwrap_or(0));
+            if let Some(zero) = b
+                .second_values
+                .iter()
+                .position(|&r| r == 0.0)
+                .and_then(|j| branch.onsets[j])
+            {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(rmin, zero.value), (rmax, zero.value)],
+                        c.mix(0.5).stroke_width(1),
+                    ))
+                    .map_err(err)?;
+            }
+            let pts: Vec<(f64, f64)> = branch
+                .onsets
+                .iter()
+                .zip(&b.second_values)
+                .filter(|(_, &r)| r > 0.0)
+                .filter_map(|(o, &r)| o.map(|o| (r, o.value)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                .map_err(err)?;
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 3, c.filled())))
+                .map_err(err)?;
+        }
+    }
+    let entries: Vec<(String, RGBColor, Key)> = keys
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (l.clone(), colour(k), Key::Line))
+        .collect();
+    legend(
+        &key_area,
+        "pair unstable undamped (thin: zeta = 0)",
+        &entries,
+    )
 }
 
 /// The boundary plot: onset value of each pair against the second coefficient, the legend in
