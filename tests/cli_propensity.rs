@@ -285,3 +285,42 @@ fn the_example_scatter_file_is_the_same_as_the_flags() {
     assert!(ob.status.success(), "{}", stderr(&ob));
     assert_eq!(stdout(&oa), stdout(&ob));
 }
+
+#[test]
+fn matrix_models_squeal_above_their_closed_form_onsets() {
+    // examples/minimal_2dof: the onsets are closed forms (coalescence undamped, Routh-Hurwitz
+    // damped); with mu uniform on [0, 1] the probability of squeal is 1 - onset.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/minimal_2dof/");
+    for (manifest, onset) in [
+        ("model.toml", 0.508333),
+        ("model_damped_even.toml", 0.51875),
+        ("model_damped_uneven.toml", 0.368919),
+    ] {
+        let path = format!("{dir}{manifest}");
+        let o = squeal(&[
+            "propensity",
+            "--matrices",
+            &path,
+            "--vary",
+            "mu=uniform(0,1)",
+            "--samples",
+            "20000",
+            "--sobol-samples",
+            "0",
+            "--min-growth",
+            "0",
+            "--json",
+        ]);
+        assert!(o.status.success(), "{manifest}: {}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let (lo, hi) = (
+            doc["squeal"]["lo"].as_f64().unwrap(),
+            doc["squeal"]["hi"].as_f64().unwrap(),
+        );
+        let exact = 1.0 - onset;
+        assert!(
+            lo <= exact && exact <= hi,
+            "{manifest}: {exact} not in [{lo}, {hi}]"
+        );
+    }
+}

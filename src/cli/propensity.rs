@@ -713,7 +713,8 @@ fn text(s: &Summary) -> String {
         }
         format!("\n{title}\n{}", t.render(2))
     };
-    if !s.families.is_empty() {
+    // A model without a disc (e.g. one given as matrices) has no waves: no family tables.
+    if !s.nodal_diameters.is_empty() {
         out.push_str(&share_table(
             "By mode family (share of samples in which a mode of the family squeals):",
             "nodal diameters, wave",
