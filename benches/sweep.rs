@@ -4,7 +4,12 @@
 //!
 //! - `*/1_thread`: the grid solved in a rayon pool of one thread;
 //! - `*/N_threads`: in a pool of all `N` hardware threads (`available_parallelism`);
-//! - `*/serial`: `parallel: false` (no rayon at all), for the overhead of the pool.
+//! - `*/serial`: `parallel: false` (no rayon at all), for the overhead of the pool;
+//! - `*/vectors_everywhere`: one thread, eigenvectors at every point (MAC on every step, a wave
+//!   at every track point), the road `squeal sweep` took before the fast sweep.
+//!
+//! Every sweep refines its onsets and coalescences to 1e-9 relative (a few extra
+//! eigenvalue-only solves per event) and computes the disc wave where it is reported.
 //!
 //! Generated (`specs::HeavyVehicleAirDisc`) and runtime (`RuntimeModel`, cached tables) roads.
 
@@ -52,12 +57,13 @@ fn bench_road<M: Model + Clone>(c: &mut Criterion, road: &str, model: &M) {
         );
     }
     eprintln!(
-        "sweep {road}: {} points ({} refined), {} tracks, {} vector solves, {} unresolved",
+        "sweep {road}: {} points ({} refined), {} tracks, {} vector solves, {} unresolved, {} coalescences",
         a.values.len(),
         a.refinements,
         a.tracks.len(),
         a.vector_solves,
-        a.unresolved.len()
+        a.unresolved.len(),
+        a.coalescences.len()
     );
 
     let mut g = c.benchmark_group(format!("sweep701_{road}"));
@@ -71,6 +77,13 @@ fn bench_road<M: Model + Clone>(c: &mut Criterion, road: &str, model: &M) {
         bch.iter(|| all.install(|| black_box(run(model, &parallel))))
     });
     g.bench_function("serial", |bch| bch.iter(|| black_box(run(model, &serial))));
+    let everywhere = SweepOptions {
+        vectors_everywhere: true,
+        ..SweepOptions::default()
+    };
+    g.bench_function("vectors_everywhere", |bch| {
+        bch.iter(|| one.install(|| black_box(run(model, &everywhere))))
+    });
     g.finish();
 }
 
