@@ -1,5 +1,5 @@
 //! End-to-end tests of `squeal onset`: the minimal 2-dof model of Hoffmann et al. against its
-//! closed forms (docs/model.md, the minimal model), the brake's merges, the stability boundary.
+//! closed forms (docs/model.md section 9.1), the brake's merges, the stability boundary.
 
 use std::process::{Command, Output};
 

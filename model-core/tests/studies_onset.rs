@@ -1,5 +1,5 @@
 //! Exact onsets on the minimal 2-dof model of Hoffmann et al.: `M = I`, `C = diag(c1, c2)`,
-//! `K = [[k11, k12 - mu kn], [k21, k22]]`, against its closed forms (docs/model.md, the minimal
+//! `K = [[k11, k12 - mu kn], [k21, k22]]`, against its closed forms (docs/model.md section 9.1, the minimal
 //! model): undamped, the coalescence `mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn`; damped, the
 //! Hurwitz condition of the characteristic quartic.
 
@@ -199,7 +199,7 @@ proptest! {
     }
 }
 
-/// The destabilisation paradox on the paper's brake (docs/model.md, damping): the onset of the
+/// The destabilisation paradox on the paper's brake (docs/model.md section 8): the onset of the
 /// 8-nodal-diameter pair (the paper's 11.3 kHz squeal) as disc and pad damping go to zero.
 mod brake_paradox {
     use model_core::brakes;
