@@ -1,6 +1,6 @@
 //! Exact onsets on the minimal 2-dof model of Hoffmann et al.: `M = I`, `C = diag(c1, c2)`,
-//! `K = [[k11, k12 - mu kn], [k21, k22]]`, against its closed forms (docs/model.md section 9.1, the minimal
-//! model): undamped, the coalescence `mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn`; damped, the
+//! `K = [[k11, k12 - mu kn], [k21, k22]]`, against its closed forms (docs/model.md section 9.1):
+//! undamped, the coalescence `mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn`; damped, the
 //! Hurwitz condition of the characteristic quartic.
 
 use model_core::matrix_model::{MatrixModel, MatrixPart};

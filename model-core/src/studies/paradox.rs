@@ -7,8 +7,8 @@
 //! tends to a limit below the undamped coalescence value, and the undamped value is recovered
 //! only at exactly zero damping (Hoffmann & Gaul 2003; Kirillov: the Ziegler-Bottema paradox).
 //! This study measures it with [`stability_boundary`]: each path is the brake with the damping
-//! ratio `zeta` (docs/model.md section 8: `c_ii = 2 zeta sqrt(k_ii m_ii)` on a body's own blocks)
-//! of the bodies on the path tied to one parameter, and that parameter stepped over `ratios`.
+//! ratio `zeta` (docs/model.md section 8: `c_ii = 2 zeta sqrt(k_ii m_ii)` on a body's own
+//! blocks) of the bodies on the path tied to one parameter, and that parameter stepped over `ratios`.
 
 use super::onset::{stability_boundary, BoundaryBranch, OnsetOptions, StabilityBoundary};
 use super::StudyError;
