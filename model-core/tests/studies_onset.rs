@@ -4,7 +4,9 @@
 //! Hurwitz condition of the characteristic quartic.
 
 use model_core::matrix_model::{MatrixModel, MatrixPart};
-use model_core::studies::{onsets, stability_boundary, OnsetOptions};
+use model_core::studies::{
+    onsets, stability_boundary, sweep, CoalescenceKind, CrossingKind, OnsetOptions, SweepOptions,
+};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 
@@ -154,6 +156,37 @@ fn boundary_against_the_coupling_stiffness_follows_the_closed_form() {
             (got - want).abs() <= 1e-9 * want,
             "dk12 = {d}: {got} vs {want}"
         );
+    }
+}
+
+#[test]
+fn a_downward_sweep_restabilizes_at_the_same_values() {
+    // mu from 1 down to 0: the flutter pair splits at mu0 (undamped) and the damped mode's
+    // Re s crosses 0 at the Hurwitz value, now as restabilizations.
+    let values: Vec<f64> = (0..=40).map(|i| 1.0 - i as f64 / 40.0).collect();
+    let cases = [(None, mu0(PAPER, 1.0)), (Some((0.01, 0.001)), 0.368919)];
+    for (c, want) in cases {
+        let r = sweep(
+            &minimal(PAPER, 1.0, c),
+            "mu",
+            &values,
+            &SweepOptions::default(),
+        )
+        .unwrap();
+        let crossings: Vec<_> = r.tracks.iter().flat_map(|t| t.crossings.iter()).collect();
+        assert_eq!(crossings.len(), 1, "{c:?}: {crossings:?}");
+        let x = crossings[0];
+        assert_eq!(x.kind, CrossingKind::Restabilization, "{c:?}");
+        assert!(
+            (x.value - want).abs() < 1e-6,
+            "{c:?}: {} vs {want}",
+            x.value
+        );
+        if c.is_none() {
+            assert!((x.value - want).abs() <= 1e-9 * want);
+            assert_eq!(r.coalescences.len(), 1);
+            assert_eq!(r.coalescences[0].kind, CoalescenceKind::Split);
+        }
     }
 }
 
