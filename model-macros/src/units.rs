@@ -20,6 +20,11 @@ use syn::{parenthesized, Ident, Lit, LitInt, Token};
 /// Identifiers that end a unit: the words that follow a value in a spring statement.
 const STOP: [&str; 3] = ["at", "stiffness", "damping"];
 
+/// Rust's numeric literal suffixes other than `f64`.
+const RUST_SUFFIXES: [&str; 13] = [
+    "f32", "i8", "i16", "i32", "i64", "i128", "isize", "u8", "u16", "u32", "u64", "u128", "usize",
+];
+
 /// Deepest parentheses read in a unit.
 const MAX_NESTING: usize = 8;
 
@@ -37,6 +42,10 @@ pub fn unit_after(
         Lit::Int(i) => (i.base10_digits().to_string(), i.suffix().to_string()),
         _ => return Ok(None),
     };
+    // A Rust type suffix is not a unit: the parser says to drop it (`f64` is allowed).
+    if RUST_SUFFIXES.contains(&suffix.as_str()) {
+        return Ok(None);
+    }
     let mut text = if suffix == "f64" {
         String::new()
     } else {
@@ -347,6 +356,9 @@ mod tests {
         let (q, _, rest) = read("0.35, n0 = 1").unwrap();
         assert_eq!((q, rest.as_str()), (None, ", n0 = 1"));
         assert_eq!(read("1.0f64").unwrap().0, None);
+        // Type suffixes are left for the parser's own message.
+        let (q, taken, _) = read("1.0f32 m").unwrap();
+        assert_eq!((q, taken.as_str()), (None, "1.0f32"));
     }
 
     #[test]
