@@ -371,7 +371,7 @@ impl<M: Model> Worker<M> {
         };
         let (xa, units) = draw(&mut rng, 0);
         self.set(plan, &xa)?;
-        let (point, mut vectors) =
+        let (point, vectors) =
             Vectors::solve(&self.model).map_err(|e| solve_error(plan, &xa, e))?;
         let c = o.criterion;
         let top = point
@@ -384,14 +384,14 @@ impl<M: Model> Worker<M> {
         let mut bands = Vec::new();
         let mut top_wave = None;
         let mut unstable_modes = 0;
-        for (j, &s) in point.iter().enumerate().filter(|&(_, &s)| c.squeals(s)) {
+        for &s in point.iter().filter(|&&s| c.squeals(s)) {
             unstable_modes += 1;
             let band = tally::band_of(frequency_hz(s));
             if !bands.contains(&band) {
                 bands.push(band);
             }
             let wave = if plan.layout.disc().is_some() {
-                wave_of(&mut vectors, plan.layout, j, s)
+                wave_of(&vectors, plan.layout, s)
             } else {
                 None
             };
@@ -474,13 +474,8 @@ fn wave_label(direction: f64) -> &'static str {
 }
 
 /// Nodal diameters and wave of the mode with eigenvalue `s`, from its right vector.
-pub fn wave_of(
-    vectors: &mut Vectors,
-    layout: &Layout,
-    j: usize,
-    s: Complex64,
-) -> Option<(usize, &'static str)> {
-    let q = vectors.vector(j, s)?;
+pub fn wave_of(vectors: &Vectors, layout: &Layout, s: Complex64) -> Option<(usize, &'static str)> {
+    let q = vectors.vector(s)?;
     let w = disc_wave(layout, &q)?;
     Some((w.nodal_diameters, wave_label(w.direction)))
 }

@@ -1,15 +1,17 @@
 //! Eigenvalues of a sample, and the vectors of the squealing modes only (for their disc wave).
 //!
-//! Undamped: the standard form `A = L^-1 K L^-T` and its real Schur form with `Z` (the bounded
-//! iteration of [`crate::modes::schur`]); accumulating `Z` costs about what the values-only
-//! iteration costs, so the eigenvalues and, only when something squeals, the vectors
-//! (back-substitution on `T`, then `Z` and `L^-T`) come from one factorisation. Damped: the
+//! Undamped: the standard form `A = L^-1 K L^-T` and its real Schur form `A = Z T Z^T` (the
+//! bounded iteration of [`crate::modes::schur`]); accumulating `Z` costs about what the
+//! values-only iteration costs, so the eigenvalues and, only for the squealing modes, their
+//! vectors come from one factorisation: inverse iteration on the quasi-triangular `T` (an upper
+//! Hessenberg matrix, so its LU with partial pivoting costs `O(n^2)`: row swaps only between
+//! neighbours), then `Z` and `L^-T`. Damped: the
 //! values from [`crate::modes::eigenvalues_of`], and per squealing mode inverse iteration on the
 //! quadratic `Q(s) = s^2 M + s C + K + i K_imag` with a dense complex LU.
 
 use crate::model::{DampingParts, Model};
 use crate::modes::classify::s_from_nu;
-use crate::modes::schur::{real_schur, right_vectors, RealSchur};
+use crate::modes::schur::{real_schur, RealSchur};
 use crate::modes::{eigenvalues_of, MassMetric, SolveError, StandardForm};
 use faer::linalg::solvers::Solve;
 use nalgebra::{DMatrix, DVector};
@@ -28,8 +30,6 @@ pub enum Vectors {
         schur: RealSchur,
         /// Maps standard-form vectors back to dofs.
         metric: MassMetric,
-        /// Right vectors in dof coordinates, computed on the first request.
-        right: Option<DMatrix<Complex64>>,
     },
     /// Damped: the matrices of the quadratic problem.
     Quadratic {
@@ -73,27 +73,25 @@ impl Vectors {
                     Vectors::Schur {
                         schur,
                         metric: sf.metric,
-                        right: None,
                     },
                 ))
             }
         }
     }
 
-    /// The right vector (unit 2-norm, dof coordinates) of eigenvalue number `j` of
-    /// [`Vectors::solve`]'s list, whose value is `s`.
-    pub fn vector(&mut self, j: usize, s: Complex64) -> Option<DVector<Complex64>> {
+    /// The right vector (unit 2-norm, dof coordinates) of the mode with eigenvalue `s` (one of
+    /// [`Vectors::solve`]'s list).
+    pub fn vector(&self, s: Complex64) -> Option<DVector<Complex64>> {
         let v = match self {
-            Vectors::Schur {
-                schur,
-                metric,
-                right,
-            } => {
-                let r = right.get_or_insert_with(|| metric.to_dofs(right_vectors(schur)));
-                if j >= r.ncols() {
-                    return None;
-                }
-                r.column(j).into_owned()
+            Vectors::Schur { schur, metric } => {
+                let zt = schur.z.as_ref()?;
+                let nu = -(s * s) * Complex64::new(1.0 + SHIFT, SHIFT);
+                let w = hessenberg_inverse_iteration(&schur.t, nu)?;
+                let n = zt.nrows();
+                let y = DMatrix::from_fn(n, 1, |i, _| {
+                    (0..n).map(|k| w[k] * zt[(i, k)]).sum::<Complex64>()
+                });
+                metric.to_dofs(y).column(0).into_owned()
             }
             Vectors::Quadratic {
                 mass,
@@ -104,6 +102,76 @@ impl Vectors {
         let norm = v.norm();
         (norm.is_finite() && norm > 0.0).then(|| v / Complex64::new(norm, 0.0))
     }
+}
+
+/// Inverse iteration on the upper Hessenberg `h - nu I` (LU with partial pivoting, where only
+/// rows `k` and `k + 1` hold column `k` below the diagonal).
+fn hessenberg_inverse_iteration(h: &DMatrix<f64>, nu: Complex64) -> Option<Vec<Complex64>> {
+    let n = h.nrows();
+    // Row-major copy: the elimination and the back-substitution walk rows.
+    let mut t: Vec<Complex64> = (0..n * n)
+        .map(|ij| {
+            let (i, j) = (ij / n, ij % n);
+            let x = Complex64::new(h[(i, j)], 0.0);
+            if i == j {
+                x - nu
+            } else {
+                x
+            }
+        })
+        .collect();
+    let mut swap = vec![false; n];
+    let mut factor = vec![Complex64::new(0.0, 0.0); n];
+    // A pivot this small stands for an exact zero (the shifted matrix is nearly singular by
+    // design; a tiny pivot just makes that direction dominate, as inverse iteration wants).
+    let tiny = (f64::EPSILON * h.norm() * 1e-6).max(f64::MIN_POSITIVE);
+    for k in 0..n.saturating_sub(1) {
+        if t[(k + 1) * n + k].norm() > t[k * n + k].norm() {
+            swap[k] = true;
+            for j in k..n {
+                t.swap(k * n + j, (k + 1) * n + j);
+            }
+        }
+        if t[k * n + k].norm() < tiny {
+            t[k * n + k] = Complex64::new(tiny, 0.0);
+        }
+        let l = t[(k + 1) * n + k] / t[k * n + k];
+        factor[k] = l;
+        for j in k..n {
+            let a = t[k * n + j];
+            t[(k + 1) * n + j] -= l * a;
+        }
+    }
+    if n > 0 && t[(n - 1) * n + n - 1].norm() < tiny {
+        t[(n - 1) * n + n - 1] = Complex64::new(tiny, 0.0);
+    }
+    let mut x: Vec<Complex64> = (0..n)
+        .map(|i| Complex64::new(1.0, 0.1 * i as f64))
+        .collect();
+    for _ in 0..STEPS {
+        for k in 0..n.saturating_sub(1) {
+            if swap[k] {
+                x.swap(k, k + 1);
+            }
+            let a = x[k];
+            x[k + 1] -= factor[k] * a;
+        }
+        for i in (0..n).rev() {
+            let mut acc = x[i];
+            for j in i + 1..n {
+                acc -= t[i * n + j] * x[j];
+            }
+            x[i] = acc / t[i * n + i];
+        }
+        let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
+        }
+        for z in &mut x {
+            *z /= norm;
+        }
+    }
+    Some(x)
 }
 
 /// Inverse iteration `Q(sigma) y = M x` on the damped quadratic problem (dense complex LU).
@@ -151,12 +219,12 @@ mod tests {
         let _: Layout = model.layout();
         let sol = solve(&model.mass(), &model.stiffness(), Want::RIGHT).unwrap();
         let right = sol.right.unwrap();
-        let (s, mut v) = Vectors::solve(&model).unwrap();
+        let (s, v) = Vectors::solve(&model).unwrap();
         for (j, &z) in s.iter().enumerate() {
             let i = (0..sol.s.len())
                 .min_by(|&a, &b| (sol.s[a] - z).norm().total_cmp(&(sol.s[b] - z).norm()))
                 .unwrap();
-            let q = v.vector(j, z).unwrap();
+            let q = v.vector(z).unwrap();
             let r = right.column(i).into_owned();
             let dot = q.dotc(&r).norm() / r.norm();
             assert!((dot - 1.0).abs() < 1e-6, "mode {j}: {dot}");
