@@ -191,6 +191,26 @@ fn a_downward_sweep_restabilizes_at_the_same_values() {
 }
 
 #[test]
+fn sweeps_longer_than_a_chunk_are_the_same_serial_and_on_two_threads() {
+    let values: Vec<f64> = (0..1000).map(|i| i as f64 / 999.0).collect();
+    let model = minimal(PAPER, 1.0, Some((0.01, 0.001)));
+    let serial = SweepOptions {
+        parallel: false,
+        ..Default::default()
+    };
+    let a = sweep(&model, "mu", &values, &serial).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let b = pool
+        .install(|| sweep(&model, "mu", &values, &SweepOptions::default()))
+        .unwrap();
+    assert!(values.len() > 3 * model_core::studies::sweep::CHUNK);
+    assert_eq!(a, b);
+}
+
+#[test]
 fn bad_onset_inputs_are_errors() {
     let model = minimal(PAPER, 1.0, None);
     let o = OnsetOptions::default();
