@@ -72,6 +72,37 @@ fn legendre(n: usize, x: f64) -> (f64, f64) {
 /// half-width `h` (m) to round-off: twice the `rate * h / 2` that resolves the oscillation,
 /// plus a margin for the hyperbolic boundary layers. The tests hold it to 1e-12 against the
 /// closed forms for 60-function pads and discs.
+///
+/// Capped at [`MAX_ORDER`]: a degenerate geometry (a length of `5e-324` makes `rate` infinite) must
+/// give a bounded rule, and the non-finite integrals it leads to are refused by the solver.
 pub fn order_for(rate: f64, h: f64) -> usize {
-    (rate * h).ceil() as usize + 24
+    let x = rate * h;
+    if x.is_finite() && x >= 0.0 && x < (MAX_ORDER - 24) as f64 {
+        x.ceil() as usize + 24
+    } else {
+        MAX_ORDER
+    }
+}
+
+/// The most points [`order_for`] asks for: 1000 functions of a disc or pad need about 1600.
+pub const MAX_ORDER: usize = 4096;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degenerate_rates_give_a_bounded_rule() {
+        assert_eq!(order_for(f64::INFINITY, 0.0), MAX_ORDER);
+        assert_eq!(order_for(f64::INFINITY, 1.0), MAX_ORDER);
+        assert_eq!(order_for(f64::NAN, 1.0), MAX_ORDER);
+        assert_eq!(order_for(1e300, 1e300), MAX_ORDER);
+        assert_eq!(order_for(0.0, 0.0), 24);
+        // 20 disc functions on the paper's disc: kappa_10 = 2 pi 10 / 1.301, twice, over L/2.
+        let rate = 2.0 * 2.0 * PI * 10.0 / 1.301;
+        assert_eq!(
+            order_for(rate, 1.301 / 2.0),
+            (rate * 1.301 / 2.0).ceil() as usize + 24
+        );
+    }
 }
