@@ -249,3 +249,36 @@ fn a_non_finite_mu_is_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("mu"), "{}", stderr(&o));
 }
+
+#[test]
+fn squeal_onset_gives_the_minimal_models_table() {
+    // The closed forms: mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn undamped, the Routh-Hurwitz
+    // boundary damped (model-core/tests/matrix_model.rs derives it).
+    for (file, table) in [
+        ("model.toml", 0.3 + 0.25 / 1.2),
+        ("model_damped_even.toml", 0.51875),
+        ("model_damped_uneven.toml", 0.368919),
+        ("model_damped_first.toml", 0.3),
+    ] {
+        let manifest = example(file);
+        let o = squeal(&[
+            "onset",
+            "--matrices",
+            &manifest,
+            "--from",
+            "0",
+            "--to",
+            "1",
+            "--json",
+        ]);
+        assert!(o.status.success(), "{file}: {}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON document");
+        let onsets = doc["onsets"].as_array().expect("onsets");
+        assert_eq!(onsets.len(), 1, "{file}: one pair, one onset: {onsets:?}");
+        let value = onsets[0]["value"].as_f64().expect("value");
+        assert!(
+            (value - table).abs() < 1e-6,
+            "{file}: onset {value}, table {table}"
+        );
+    }
+}
