@@ -14,6 +14,10 @@
 //!   real with `C = 10 M` (`damped_real_*`), complex with a loss factor 0.01 on `K`
 //!   (`damped_complex_*`).
 //!
+//! `SQUEAL_EIGEN_MEDIANS=1 cargo bench --bench eigen` instead prints the median of single
+//! calls of each road and of each stage of `modes::solve` (the statistic `scipy_eig.py`
+//! prints, robust when other processes share the core) and exits.
+//!
 //! `SQUEAL_EXPORT_MATRICES=path cargo bench --bench eigen` writes `M`, `K` and faer's
 //! eigenvalues as JSON to `path` and exits (the input of `benches/scipy_eig.py`, which times
 //! LAPACK's `dgeev` on the same matrices).
@@ -284,7 +288,130 @@ criterion_group! {
     targets = eigen
 }
 
+/// Median of single calls of `f` over about a second (at least 200 calls), in ms.
+fn median_ms(mut f: impl FnMut()) -> f64 {
+    f();
+    let start = std::time::Instant::now();
+    let mut t = Vec::new();
+    while t.len() < 200 || start.elapsed().as_secs_f64() < 1.0 {
+        let s = std::time::Instant::now();
+        f();
+        t.push(s.elapsed().as_secs_f64() * 1e3);
+    }
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// Per-call medians of every road and of the stages of `modes::solve`.
+fn medians() {
+    use model_core::modes::schur::{left_vectors, real_schur, right_vectors_packed};
+    faer::set_global_parallelism(Par::Seq);
+    let model = common::brake66();
+    let (m, k) = (model.mass(), model.stiffness());
+    let n = m.nrows();
+    let a = standard(&m, &k);
+    let a_na = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        flag(false),
+        flag(true),
+        Par::Seq,
+        Default::default(),
+    ));
+    let sf = modes::StandardForm::new(&m, &k).unwrap();
+    let schur = real_schur(sf.a.clone(), true).unwrap();
+    let p = right_vectors_packed(&schur);
+    let nu = schur.eigenvalues();
+    let rows: Vec<(&str, f64)> = vec![
+        (
+            "modes_values",
+            median_ms(|| {
+                black_box(modes::eigenvalues(&m, &k).unwrap());
+            }),
+        ),
+        (
+            "modes_right",
+            median_ms(|| {
+                black_box(modes::solve(&m, &k, Want::RIGHT).unwrap());
+            }),
+        ),
+        (
+            "modes_right_left",
+            median_ms(|| {
+                black_box(modes::solve(&m, &k, Want::BOTH).unwrap());
+            }),
+        ),
+        (
+            "faer_std_values",
+            median_ms(|| {
+                black_box(faer_std(&a, false, &mut mem));
+            }),
+        ),
+        (
+            "faer_std_right",
+            median_ms(|| {
+                black_box(faer_std(&a, true, &mut mem));
+            }),
+        ),
+        (
+            "nalgebra_values",
+            median_ms(|| {
+                black_box(a_na.clone().complex_eigenvalues());
+            }),
+        ),
+        (
+            "  stage: standard form",
+            median_ms(|| {
+                black_box(modes::StandardForm::new(&m, &k).unwrap());
+            }),
+        ),
+        (
+            "  stage: Hessenberg + Q",
+            median_ms(|| {
+                black_box(nalgebra::Hessenberg::new(sf.a.clone()).unpack());
+            }),
+        ),
+        (
+            "  stage: Schur, values",
+            median_ms(|| {
+                black_box(real_schur(sf.a.clone(), false).unwrap());
+            }),
+        ),
+        (
+            "  stage: Schur with Z",
+            median_ms(|| {
+                black_box(real_schur(sf.a.clone(), true).unwrap());
+            }),
+        ),
+        (
+            "  stage: right vectors",
+            median_ms(|| {
+                black_box(right_vectors_packed(&schur));
+            }),
+        ),
+        (
+            "  stage: left vectors",
+            median_ms(|| {
+                black_box(left_vectors(&schur));
+            }),
+        ),
+        (
+            "  stage: residuals",
+            median_ms(|| {
+                black_box(modes::eigen::packed_residuals(&m, &k, &nu, &p));
+            }),
+        ),
+    ];
+    for (what, t) in rows {
+        println!("{what:28} median {t:.3} ms");
+    }
+}
+
 fn main() {
+    if std::env::var("SQUEAL_EIGEN_MEDIANS").is_ok() {
+        medians();
+        return;
+    }
     if let Ok(path) = std::env::var("SQUEAL_EXPORT_MATRICES") {
         let model = common::brake66();
         export(&path, &model.mass(), &model.stiffness());

@@ -10,7 +10,7 @@
 //! eigenvalues from a converged iteration.
 
 use super::classify::{by_frequency, s_from_nu};
-use super::schur::{left_vectors, real_schur, right_vectors};
+use super::schur::{left_vectors, packed_to_complex, real_schur, right_vectors_packed};
 use super::standard::StandardForm;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -278,14 +278,16 @@ pub fn solve(
     let s: Vec<Complex64> = order.iter().map(|&j| s_all[j]).collect();
     let mut residual_list = Vec::new();
     let right = if want.right {
-        let q = normalize(permute_columns(
-            &sf.metric.to_dofs(right_vectors(&schur)),
-            &order,
-        ));
-        let nu_sorted: Vec<Complex64> = order.iter().map(|&j| nu[j]).collect();
-        residual_list = residuals(mass, stiffness, &nu_sorted, &q);
+        // Residuals on the packed real vectors (one real product per matrix, a conjugate pair
+        // once), then complex, sorted and normalized.
+        let p = sf.metric.to_dofs_real(right_vectors_packed(&schur));
+        let by_solver = packed_residuals(mass, stiffness, &nu, &p);
+        residual_list = order.iter().map(|&j| by_solver[j]).collect();
         check_residuals(&s, &residual_list, &inputs)?;
-        Some(q)
+        Some(normalize(permute_columns(
+            &packed_to_complex(&p, &schur.wi),
+            &order,
+        )))
     } else {
         None
     };
@@ -322,22 +324,68 @@ pub fn eigenvalues(
 /// Each column to unit 2-norm with its largest entry real and positive (a reproducible phase).
 pub(crate) fn normalize(mut v: DMatrix<Complex64>) -> DMatrix<Complex64> {
     for mut col in v.column_iter_mut() {
-        let norm = col.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        let big = col.iter().copied().fold(Complex64::new(0.0, 0.0), |a, z| {
-            if z.norm() > a.norm() {
-                z
-            } else {
-                a
+        // Squared moduli only (no hypot per entry): this runs on every vector of every solve.
+        let (mut norm2, mut big, mut big2) = (0.0, Complex64::new(0.0, 0.0), 0.0);
+        for &z in col.iter() {
+            let z2 = z.norm_sqr();
+            norm2 += z2;
+            if z2 > big2 {
+                big2 = z2;
+                big = z;
             }
-        });
-        if norm > 0.0 && big.norm() > 0.0 {
+        }
+        if norm2 > 0.0 && big2 > 0.0 {
             let phase = big.conj() / big.norm();
+            let scale = phase / norm2.sqrt();
             for z in col.iter_mut() {
-                *z = *z * phase / norm;
+                *z *= scale;
             }
         }
     }
     v
+}
+
+/// [`residual`] of every vector of a packed real matrix `p` ([`right_vectors_packed`] in dof
+/// coordinates) with its eigenvalue `nu[j]`: `K P` and `M P` once, a conjugate pair's
+/// residual (the same for both members) computed once.
+pub fn packed_residuals(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    nu: &[Complex64],
+    p: &DMatrix<f64>,
+) -> Vec<f64> {
+    let (kp, mp) = (stiffness * p, mass * p);
+    let knorm = match stiffness.norm() {
+        x if x > 0.0 => x,
+        _ => 1.0,
+    };
+    let n = p.ncols();
+    let mut out = vec![0.0; n];
+    let mut j = 0;
+    while j < n {
+        if nu[j].im != 0.0 && j + 1 < n {
+            let (mut r2, mut q2) = (0.0, 0.0);
+            for i in 0..p.nrows() {
+                let q = Complex64::new(p[(i, j)], p[(i, j + 1)]);
+                let kq = Complex64::new(kp[(i, j)], kp[(i, j + 1)]);
+                let mq = Complex64::new(mp[(i, j)], mp[(i, j + 1)]);
+                r2 += (kq - mq * nu[j]).norm_sqr();
+                q2 += q.norm_sqr();
+            }
+            out[j] = r2.sqrt() / (knorm * q2.sqrt());
+            out[j + 1] = out[j];
+            j += 2;
+        } else {
+            let (mut r2, mut q2) = (0.0, 0.0);
+            for i in 0..p.nrows() {
+                r2 += (kp[(i, j)] - mp[(i, j)] * nu[j].re).powi(2);
+                q2 += p[(i, j)].powi(2);
+            }
+            out[j] = r2.sqrt() / (knorm * q2.sqrt());
+            j += 1;
+        }
+    }
+    out
 }
 
 /// [`residual`] of every column `q_j` of `vectors` with `nu[j]`, from two real products per
@@ -426,6 +474,9 @@ mod tests {
             assert!(*r < 1e-12, "mode {j}: residual {r:e}");
         }
         assert_eq!(sol.residuals.len(), batch.len());
+        for (j, (a, b)) in sol.residuals.iter().zip(&batch).enumerate() {
+            assert!((a - b).abs() <= 1e-13 + 1e-6 * b, "{j}: packed {a} vs {b}");
+        }
     }
 
     #[test]

@@ -287,48 +287,37 @@ fn lahqr(
                 if nr == 3 {
                     let v3 = v[2];
                     let t3 = t1 * v3;
-                    for j in k..=i2 {
-                        let c = j * n;
-                        let sum = h[k + c] + v2 * h[k + 1 + c] + v3 * h[k + 2 + c];
-                        h[k + c] -= sum * t1;
-                        h[k + 1 + c] -= sum * t2;
-                        h[k + 2 + c] -= sum * t3;
+                    for col in h[k * n..(i2 + 1) * n].chunks_exact_mut(n) {
+                        let sum = col[k] + v2 * col[k + 1] + v3 * col[k + 2];
+                        col[k] -= sum * t1;
+                        col[k + 1] -= sum * t2;
+                        col[k + 2] -= sum * t3;
                     }
                     let top = (k + 3).min(ii);
-                    let (c0, c1, c2) = (k * n, (k + 1) * n, (k + 2) * n);
-                    for j in i1..=top {
-                        let sum = h[j + c0] + v2 * h[j + c1] + v3 * h[j + c2];
-                        h[j + c0] -= sum * t1;
-                        h[j + c1] -= sum * t2;
-                        h[j + c2] -= sum * t3;
-                    }
+                    let (a, b, c) = three_columns(h, n, k);
+                    reflect3(
+                        &mut a[i1..=top],
+                        &mut b[i1..=top],
+                        &mut c[i1..=top],
+                        v2,
+                        v3,
+                        t1,
+                    );
                     if let Some(z) = z.as_deref_mut() {
-                        for j in 0..n {
-                            let sum = z[j + c0] + v2 * z[j + c1] + v3 * z[j + c2];
-                            z[j + c0] -= sum * t1;
-                            z[j + c1] -= sum * t2;
-                            z[j + c2] -= sum * t3;
-                        }
+                        let (a, b, c) = three_columns(z, n, k);
+                        reflect3(a, b, c, v2, v3, t1);
                     }
                 } else if nr == 2 {
-                    for j in k..=i2 {
-                        let c = j * n;
-                        let sum = h[k + c] + v2 * h[k + 1 + c];
-                        h[k + c] -= sum * t1;
-                        h[k + 1 + c] -= sum * t2;
+                    for col in h[k * n..(i2 + 1) * n].chunks_exact_mut(n) {
+                        let sum = col[k] + v2 * col[k + 1];
+                        col[k] -= sum * t1;
+                        col[k + 1] -= sum * t2;
                     }
-                    let (c0, c1) = (k * n, (k + 1) * n);
-                    for j in i1..=ii {
-                        let sum = h[j + c0] + v2 * h[j + c1];
-                        h[j + c0] -= sum * t1;
-                        h[j + c1] -= sum * t2;
-                    }
+                    let (a, b) = h[k * n..(k + 2) * n].split_at_mut(n);
+                    reflect2(&mut a[i1..=ii], &mut b[i1..=ii], v2, t1);
                     if let Some(z) = z.as_deref_mut() {
-                        for j in 0..n {
-                            let sum = z[j + c0] + v2 * z[j + c1];
-                            z[j + c0] -= sum * t1;
-                            z[j + c1] -= sum * t2;
-                        }
+                        let (a, b) = z[k * n..(k + 2) * n].split_at_mut(n);
+                        reflect2(a, b, v2, t1);
                     }
                 }
             }
@@ -382,6 +371,36 @@ fn lahqr(
         i = l;
     }
     Ok(total)
+}
+
+/// Columns `k`, `k + 1`, `k + 2` of the column-major `n x n` matrix `x`, as three slices (so the
+/// reflector loops below run without index checks).
+fn three_columns(x: &mut [f64], n: usize, k: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
+    let (a, rest) = x[k * n..(k + 3) * n].split_at_mut(n);
+    let (b, c) = rest.split_at_mut(n);
+    (a, b, c)
+}
+
+/// Applies the reflector `I - t1 (1, v2, v3) (1, v2, v3)^T` from the right to the rows held in
+/// `a`, `b`, `c` (three columns).
+fn reflect3(a: &mut [f64], b: &mut [f64], c: &mut [f64], v2: f64, v3: f64, t1: f64) {
+    let (t2, t3) = (t1 * v2, t1 * v3);
+    for ((x, y), z) in a.iter_mut().zip(b.iter_mut()).zip(c.iter_mut()) {
+        let sum = *x + v2 * *y + v3 * *z;
+        *x -= sum * t1;
+        *y -= sum * t2;
+        *z -= sum * t3;
+    }
+}
+
+/// [`reflect3`] for a reflector of length 2.
+fn reflect2(a: &mut [f64], b: &mut [f64], v2: f64, t1: f64) {
+    let t2 = t1 * v2;
+    for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+        let sum = *x + v2 * *y;
+        *x -= sum * t1;
+        *y -= sum * t2;
+    }
 }
 
 /// LAPACK `dlarfg` on `v[..nr]` (`alpha = v[0]`): the Householder reflector `I - tau u u^T`
@@ -642,9 +661,9 @@ fn keep_bounded(x: &mut [Complex64]) {
     }
 }
 
-/// Eigenvectors of `T` packed as LAPACK does (a real vector per real eigenvalue; for a pair,
-/// the real and imaginary parts of the `+wi` vector in its two columns), then times `Z`.
-fn packed_to_complex(v: &DMatrix<f64>, wi: &[f64]) -> DMatrix<Complex64> {
+/// Vectors packed as [`right_vectors_packed`] gives them, as complex columns (the pair's second
+/// column the conjugate of its first).
+pub fn packed_to_complex(v: &DMatrix<f64>, wi: &[f64]) -> DMatrix<Complex64> {
     let n = v.nrows();
     let mut out = DMatrix::zeros(n, v.ncols());
     let mut j = 0;
@@ -666,8 +685,15 @@ fn packed_to_complex(v: &DMatrix<f64>, wi: &[f64]) -> DMatrix<Complex64> {
 }
 
 /// Right eigenvectors `v_j` of `A = Z T Z^T` (`A v_j = lambda_j v_j`), columns in eigenvalue
-/// order, not normalized. `schur` must have been computed with vectors.
+/// order, not normalized (of `T` itself when `schur` was computed without vectors).
 pub fn right_vectors(schur: &RealSchur) -> DMatrix<Complex64> {
+    packed_to_complex(&right_vectors_packed(schur), &schur.wi)
+}
+
+/// [`right_vectors`] packed as LAPACK's `dgeev` returns them: a real column per real eigenvalue;
+/// for a complex pair (`+wi` first) the real and imaginary parts of the `+wi` vector in its two
+/// columns (the `-wi` vector is the conjugate). Unpack with [`packed_to_complex`].
+pub fn right_vectors_packed(schur: &RealSchur) -> DMatrix<f64> {
     let t = &schur.t;
     let n = t.nrows();
     let ts = t.as_slice();
@@ -741,12 +767,15 @@ pub fn right_vectors(schur: &RealSchur) -> DMatrix<Complex64> {
             }
         }
     }
-    let z = schur.z.as_ref().expect("a Schur form with vectors");
-    packed_to_complex(&(z * packed), &schur.wi)
+    // Without Z (a form computed without vectors) these are the vectors of T itself.
+    match &schur.z {
+        Some(z) => z * packed,
+        None => packed,
+    }
 }
 
 /// Left eigenvectors `w_j` of `A = Z T Z^T` (`w_j^H A = lambda_j w_j^H`), columns in
-/// eigenvalue order, not normalized. `schur` must have been computed with vectors.
+/// eigenvalue order, not normalized (of `T` itself when `schur` was computed without vectors).
 pub fn left_vectors(schur: &RealSchur) -> DMatrix<Complex64> {
     let t = &schur.t;
     let n = t.nrows();
@@ -814,8 +843,11 @@ pub fn left_vectors(schur: &RealSchur) -> DMatrix<Complex64> {
             }
         }
     }
-    let z = schur.z.as_ref().expect("a Schur form with vectors");
-    packed_to_complex(&(z * packed), &schur.wi)
+    let packed = match &schur.z {
+        Some(z) => z * packed,
+        None => packed,
+    };
+    packed_to_complex(&packed, &schur.wi)
 }
 
 #[cfg(test)]

@@ -109,6 +109,25 @@ impl MassMetric {
         }
     }
 
+    /// `L^-T v` for every column of a real `v` (packed standard-form vectors back to dofs).
+    pub fn to_dofs_real(&self, v: DMatrix<f64>) -> DMatrix<f64> {
+        match self {
+            MassMetric::Diagonal(d) => {
+                let mut v = v;
+                for mut col in v.column_iter_mut() {
+                    for (z, &di) in col.iter_mut().zip(d) {
+                        *z *= di;
+                    }
+                }
+                v
+            }
+            MassMetric::Cholesky { l, .. } => {
+                // L is invertible (its inverse exists), so the solve cannot fail.
+                l.transpose().solve_upper_triangular(&v).unwrap_or(v)
+            }
+        }
+    }
+
     /// `L^-T v` for every column of `v` (standard-form vectors back to dof coordinates).
     pub fn to_dofs(&self, v: DMatrix<Complex64>) -> DMatrix<Complex64> {
         match self {
