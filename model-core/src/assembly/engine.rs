@@ -2,7 +2,7 @@
 //!
 //! A [`Tables`] is plain data: every term of the plan as `factor * prod(values[slots]) * table`
 //! at a block offset, with the slots flattened into one list and the tables in two lists (dense
-//! row-major blocks, and test-function vectors at spring points whose outer product is the
+//! column-major blocks, and test-function vectors at spring points whose outer product is the
 //! block). The runtime assembler fills one from quadrature; `brake_model!` bakes one into
 //! `static`s. [`add_part`] is the only summing loop, [`rebuild_spec`] the only spec rebuild and
 //! [`crate::coefficient::find_checked`] the only coefficient lookup of both roads.
@@ -15,7 +15,7 @@ use std::collections::HashMap;
 /// How a term's block is stored.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Block {
-    /// Dense row-major table `dense[table]` with `cols` columns.
+    /// Dense column-major table `dense[table]` with `cols` columns.
     Dense {
         /// Index into [`Tables::dense`].
         table: usize,
@@ -85,7 +85,7 @@ pub struct Tables<'a, D> {
     pub terms: &'a [BakedTerm],
     /// The slots of every term, concatenated.
     pub slots: &'a [usize],
-    /// Dense row-major tables.
+    /// Dense column-major tables.
     pub dense: &'a [D],
     /// Test-function vectors at spring points.
     pub vectors: &'a [D],
@@ -97,6 +97,7 @@ pub struct Tables<'a, D> {
 
 impl<D: AsRef<[f64]>> Tables<'_, D> {
     /// The coefficient product `factor * prod(values[slots])` of a term.
+    #[inline]
     pub fn coefficient(&self, t: &BakedTerm, values: &[f64]) -> f64 {
         let slots = &self.slots[t.slot_start..t.slot_start + t.slot_len];
         t.factor * slots.iter().map(|&s| values[s]).product::<f64>()
@@ -188,6 +189,7 @@ impl<D: AsRef<[f64]>> Tables<'_, D> {
     /// Adds the terms of `part` with coefficient `values` into `out`, an `n x n` column-major
     /// matrix (the one summing loop of both roads). Terms whose block would not fit are skipped
     /// (a plan always fits its own layout).
+    #[inline]
     pub fn add_part(&self, part: Part, values: &[f64], out: &mut [f64], n: usize) {
         for t in self.terms.iter().filter(|t| t.part == part) {
             let coef = self.coefficient(t, values);
@@ -256,20 +258,22 @@ impl<D: AsRef<[f64]>> Tables<'_, D> {
     }
 
     /// Adds `coef` times the block of `t` into `out` (`n x n`, column-major).
+    #[inline]
     pub fn add_block(&self, t: &BakedTerm, coef: f64, out: &mut [f64], n: usize) {
         let (r0, c0) = (t.r0, t.c0);
         match t.block {
             Block::Dense { table, cols } => {
+                // Column-major (as `bake` stores it): each block column is one contiguous
+                // update of a matrix column.
                 let v = self.dense[table].as_ref();
                 let rows = v.len() / cols.max(1);
-                if r0 + rows > n || c0 + cols > n || out.len() < n * n {
+                if rows == 0 || r0 + rows > n || c0 + cols > n || out.len() < n * n {
                     return;
                 }
-                for (i, row) in v.chunks_exact(cols.max(1)).enumerate() {
-                    // Column j of the block starts at out[(c0 + j) * n + r0 + i].
-                    let base = &mut out[c0 * n + r0 + i..];
-                    for (j, x) in row.iter().enumerate() {
-                        base[j * n] += coef * x;
+                for (j, col) in v.chunks_exact(rows).enumerate() {
+                    let o = &mut out[(c0 + j) * n + r0..][..rows];
+                    for (o, x) in o.iter_mut().zip(col) {
+                        *o += coef * x;
                     }
                 }
             }
@@ -327,7 +331,7 @@ pub struct Baked {
     pub terms: Vec<BakedTerm>,
     /// The slots of every term, concatenated.
     pub slots: Vec<usize>,
-    /// Dense row-major tables.
+    /// Dense column-major tables.
     pub dense: Vec<Vec<f64>>,
     /// Test-function vectors at spring points.
     pub vectors: Vec<Vec<f64>>,

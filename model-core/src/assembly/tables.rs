@@ -84,7 +84,7 @@ fn max_rate(b: &Basis) -> f64 {
     (0..b.len()).map(|j| b.wavenumber(j)).fold(0.0, f64::max)
 }
 
-/// The engine data of a plan: dense tables evaluated with `method`, spring points as vectors of
+/// The engine data of a plan: dense tables evaluated with `method` (stored column-major), spring points as vectors of
 /// test-function values (deduplicated per body and position), terms with block offsets.
 pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
     let mut baked = Baked::default();
@@ -107,7 +107,15 @@ pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
                 let table = match dense_of[t.table] {
                     Some(i) => i,
                     None => {
-                        baked.dense.push(evaluate_one(c, key, method).values);
+                        // Column-major, so that the engine adds each block column contiguously.
+                        let tab = evaluate_one(c, key, method);
+                        let mut col_major = vec![0.0; tab.values.len()];
+                        for i in 0..tab.rows {
+                            for j in 0..tab.cols {
+                                col_major[j * tab.rows + i] = tab.values[i * tab.cols + j];
+                            }
+                        }
+                        baked.dense.push(col_major);
                         dense_of[t.table] = Some(baked.dense.len() - 1);
                         baked.dense.len() - 1
                     }
