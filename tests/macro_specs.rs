@@ -300,7 +300,7 @@ fn generated_paper_brake_squeals_at_6452_hz_with_6_nodal_diameters() {
 #[test]
 fn damped_brake_matches_runtime() {
     let m = specs::HeavyVehicleAirDiscDamped::default();
-    assert!(specs::HeavyVehicleAirDiscDamped::DAMPED);
+    const { assert!(specs::HeavyVehicleAirDiscDamped::DAMPED) };
     let d = Model::damping_parts(&m).expect("declared damping");
     // Every kind of damping is there: C is not diagonal (dashpots), K_imag is not zero.
     assert!(d.c.norm() > 0.0 && d.k_imag.norm() > 0.0);
@@ -321,7 +321,7 @@ fn damped_brake_matches_runtime() {
 
 #[test]
 fn undamped_brakes_have_no_damping_parts() {
-    assert!(!specs::HeavyVehicleAirDisc::DAMPED);
+    const { assert!(!specs::HeavyVehicleAirDisc::DAMPED) };
     assert!(Model::damping_parts(&specs::HeavyVehicleAirDisc::default()).is_none());
     let runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
     assert!(runtime.damping_parts().is_none());
