@@ -2,7 +2,7 @@
 //!
 //! Every value is docs/model.md section 6. Appendix B of the paper gives the disc, pad, lining and
 //! spring data; it never lists the mounting foundation `k_m`, the friction-surface offset `t`,
-//! the piston and caliper data, so those are the values MODEL.md chose (fitted to Table 1 and
+//! the piston and caliper data, so those are the values docs/model.md section 6 chose (fitted to Table 1 and
 //! eq. 15, or assumed for a heavy-vehicle brake). The `calibrated` set replaces Appendix B's
 //! `EI1`, which contradicts the paper's own Table 1, by the value that makes Table 1 exact.
 

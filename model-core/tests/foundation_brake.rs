@@ -139,7 +139,7 @@ fn quadrature_and_closed_forms_give_the_same_paper_brake() {
 
 #[test]
 fn appendix_b_bare_disc_sits_where_model_md_says() {
-    // MODEL.md 6: with Appendix B's EI1 the bare disc is at 7.36 and 12.98 kHz for 6 and 8 nd.
+    // docs/model.md section 6: with Appendix B's EI1 the bare disc is at 7.36 and 12.98 kHz for 6 and 8 nd.
     let mut spec = brakes::appendix_b();
     spec.bodies.truncate(1);
     spec.linings.clear();

@@ -20,7 +20,7 @@ fn removing_kff_keeps_the_unstable_set_removing_kld_leaves_none() {
         println!("  {a:.3} -> {b:.3} Hz: {:.2e} relative", (a - b).abs() / a);
     }
     assert_eq!(split.without_lining_deformation.unstable().count(), 0);
-    // Eq. 15 with the calibrated t (MODEL.md 7).
+    // Eq. 15 with the calibrated t (docs/model.md section 7).
     println!(
         "||K_FF|| / ||K_LD|| = {:.6e}; entries {:?}",
         split.norm_ratio, split.entries

@@ -1,9 +1,9 @@
-//! The paper's brake with the calibrated parameter set (MODEL.md section 6): the default model.
+//! The paper's brake with the calibrated parameter set (docs/model.md section 6): the default model.
 
 use model_macros::brake_model;
 
 brake_model! {
-    /// Heavy-vehicle air disc brake of Flint & Hulten (2002), calibrated set (MODEL.md 6).
+    /// Heavy-vehicle air disc brake of Flint & Hulten (2002), calibrated set (docs/model.md section 6).
     ///
     /// 66 degrees of freedom: a 20-function disc, two 20-function pads, two pistons, and the
     /// caliper's housing and finger halves, which translate and pitch. `EI1` is fitted to the

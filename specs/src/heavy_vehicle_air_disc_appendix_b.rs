@@ -1,4 +1,4 @@
-//! The paper's brake with Appendix B as printed (MODEL.md section 6, `appendix-b` set).
+//! The paper's brake with Appendix B as printed (docs/model.md section 6, `appendix-b` set).
 
 use model_macros::brake_model;
 
@@ -6,7 +6,7 @@ brake_model! {
     /// The paper's brake with Appendix B as printed: `EI1 = 8.994e4`, `k_p6 = 1e9`, pistons 0.75 kg.
     ///
     /// For comparing with the paper's own numbers: with this `EI1` the bare disc is too stiff for
-    /// Table 1 (MODEL.md 6), so the paper's squeal frequencies cannot appear. This is exactly
+    /// Table 1 (docs/model.md section 6), so the paper's squeal frequencies cannot appear. This is exactly
     /// `model_core::brakes::appendix_b()`; a test holds the two equal.
     pub struct HeavyVehicleAirDiscAppendixB;
 

@@ -7,7 +7,7 @@ brake_model! {
     ///
     /// A shorter pad changes which disc waves the lining couples (the pad length against the
     /// 6 and 8 nodal-diameter wavelengths). The abutment moves with the pad's end, to
-    /// `x = +0.10` (MODEL.md 6); the caliper and piston contacts, all within `|x| <= 0.0875`,
+    /// `x = +0.10` (docs/model.md section 6); the caliper and piston contacts, all within `|x| <= 0.0875`,
     /// stay on the pads.
     pub struct ShortPads;
 

@@ -1,6 +1,6 @@
 //! Test functions of a free-free pad: `1`, `2 xi / l`, then free-free beam modes by increasing `beta`.
 //!
-//! `xi = x - centre`, `a = l/2`. The modes are (MODEL.md 2)
+//! `xi = x - centre`, `a = l/2`. The modes are (docs/model.md section 2)
 //! symmetric `A [cos(beta xi) + cos(beta a) cosh(beta xi)/cosh(beta a)]`, `A = 1/cos(beta a)`, and
 //! antisymmetric `A [sin(beta xi) + sin(beta a) sinh(beta xi)/sinh(beta a)]`, `A = 1/sin(beta a)`.
 //! With these amplitudes `y(+a) = 2` and `integral y^2 = l` (the free-free identity

@@ -52,7 +52,7 @@ pub struct MechanismSplit {
 /// use model_core::{brakes, RuntimeModel};
 /// use model_core::studies::mechanism_split;
 /// let split = mechanism_split(&RuntimeModel::new(&brakes::calibrated()).unwrap()).unwrap();
-/// assert!((split.norm_ratio / 1.18625e-4 - 1.0).abs() < 1e-3); // MODEL.md 7, eq. 15
+/// assert!((split.norm_ratio / 1.18625e-4 - 1.0).abs() < 1e-3); // docs/model.md section 7, eq. 15
 /// assert_eq!(split.without_lining_deformation.unstable().count(), 0);
 /// ```
 pub fn mechanism_split<M: Model>(model: &M) -> Result<MechanismSplit, StudyError> {

@@ -296,7 +296,7 @@ proptest! {
 /// The paper's brake (examples/heavy_vehicle.toml) written with units everywhere.
 const WITH_UNITS: &str = r#"
 name = "HeavyVehicleAirDisc"
-doc = "Heavy-vehicle air disc brake of Flint & Hulten (2002), MODEL.md section 6."
+doc = "Heavy-vehicle air disc brake of Flint & Hulten (2002), docs/model.md section 6."
 
 [[params]]
 name = "mu"
