@@ -1,5 +1,5 @@
 // Two damping statements: an error on the second.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // Two bodies with one name.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A parameter named like a generated field: an error on the parameter, not a panic.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

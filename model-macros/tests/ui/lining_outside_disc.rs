@@ -1,5 +1,5 @@
 // A pad (and so its lining) that reaches past the disc's end at 0.6505.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

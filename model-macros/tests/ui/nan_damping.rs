@@ -1,5 +1,5 @@
 // A non-finite Rayleigh factor and spring dashpot: errors on the tokens.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A negative lining dashpot and a negative pad damping ratio: errors on both tokens.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A disc with an odd number of test functions (sines and cosines come in pairs).
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A pad with one test function (it needs translation and rotation).
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // Geometry sits inside the integrals, so it cannot be a runtime parameter.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // Three dashpots for two springs: an error naming both counts.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

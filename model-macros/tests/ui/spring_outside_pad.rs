@@ -1,5 +1,5 @@
 // A spring position beyond the pad's end (the pad spans [-0.125, 0.125]).
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

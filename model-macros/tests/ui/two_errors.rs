@@ -1,5 +1,5 @@
 // Two problems in one model: both are reported.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

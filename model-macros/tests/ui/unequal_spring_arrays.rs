@@ -1,5 +1,5 @@
 // Three positions but two stiffnesses.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

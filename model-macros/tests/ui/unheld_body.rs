@@ -1,5 +1,5 @@
 // A body nothing holds: its K0 block would be singular.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A spring to a body that does not exist: error on the name, with a suggestion.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

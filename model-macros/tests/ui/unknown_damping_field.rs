@@ -1,5 +1,5 @@
 // A misspelt damping field: error on it, with a did-you-mean.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A coefficient naming a parameter that does not exist.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

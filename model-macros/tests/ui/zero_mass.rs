@@ -1,5 +1,5 @@
 // A rigid body with zero mass.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A lining with zero stiffness.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A pad length given as a stiffness.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

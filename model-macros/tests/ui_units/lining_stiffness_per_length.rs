@@ -1,5 +1,5 @@
 // A spring stiffness (N/m) given for a lining's stiffness per length (N/m^2).
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

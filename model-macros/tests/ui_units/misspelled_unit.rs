@@ -1,5 +1,5 @@
 // A misspelled unit in a position list.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A negative length in millimetres: the message gives it in SI.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

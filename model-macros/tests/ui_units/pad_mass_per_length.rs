@@ -1,5 +1,5 @@
 // A mass (kg) given for a pad's mass per length (kg/m).
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A parameter whose own unit is not the dimension of its use.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

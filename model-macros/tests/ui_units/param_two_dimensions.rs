@@ -1,5 +1,5 @@
 // A parameter used as a lining stiffness and as a spring stiffness.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

@@ -1,5 +1,5 @@
 // A power on a number without a unit.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

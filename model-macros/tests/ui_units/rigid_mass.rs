@@ -1,5 +1,5 @@
 // A mass per length given for a rigid body's mass.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

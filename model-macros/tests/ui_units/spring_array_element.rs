@@ -1,5 +1,5 @@
 // One element of a spring array in newtons.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.

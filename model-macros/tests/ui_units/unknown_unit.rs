@@ -1,5 +1,5 @@
 // Two units run together: `Nm` for `N m`.
-use specs::brake_model;
+use model_macros::brake_model;
 
 brake_model! {
     /// A small rig.
