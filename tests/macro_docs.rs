@@ -1,6 +1,8 @@
-//! The grammar docs' complete example (model-macros/GRAMMAR.md, the macro crate's docs) is the
-//! paper's brake that `specs` compiles: the text is kept equal to
-//! `specs/src/heavy_vehicle_air_disc.rs`, so the documented example always compiles.
+//! The grammar docs' complete example (model-macros/GRAMMAR.md, the macro crate's docs) and the
+//! README's are the paper's brake written out in full: the text is kept equal to
+//! `tests/fixtures/heavy_vehicle_air_disc.rs`, which `tests/macro_variants.rs` compiles and holds
+//! equal, bit for bit, to `specs::HeavyVehicleAirDisc` (compiled from
+//! `examples/heavy_vehicle.toml`), so the documented example always compiles and is that brake.
 
 fn collapse(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
@@ -14,11 +16,15 @@ fn block<'a>(doc: &'a str, anchor: &str, fence: &str) -> &'a str {
     &doc[start..start + len]
 }
 
-/// The compiled paper brake without its file docs.
+/// The compiled full declaration of the paper brake, without the fixture's file comment, as the
+/// docs show it (with the macro's `use` line).
 fn paper_brake() -> String {
-    let file = include_str!("../specs/src/heavy_vehicle_air_disc.rs");
-    let code: Vec<&str> = file.lines().filter(|l| !l.starts_with("//!")).collect();
-    collapse(&code.join("\n"))
+    let file = include_str!("fixtures/heavy_vehicle_air_disc.rs");
+    let code: Vec<&str> = file.lines().filter(|l| !l.starts_with("//")).collect();
+    collapse(&format!(
+        "use model_macros::brake_model;\n{}",
+        code.join("\n")
+    ))
 }
 
 #[test]
@@ -36,13 +42,7 @@ fn readme_example_is_the_compiled_paper_brake() {
     let start = at + readme[at..].find("```rust\n").expect("the example block") + "```rust\n".len();
     let len = readme[start..].find("```").expect("end of the example");
     let example = &readme[start..start + len];
-    let file = include_str!("../specs/src/heavy_vehicle_air_disc.rs");
-    let code: String = file
-        .lines()
-        .filter(|l| !l.starts_with("//!"))
-        .collect::<Vec<_>>()
-        .join("\n");
-    assert_eq!(collapse(example), collapse(&code));
+    assert_eq!(collapse(example), paper_brake());
 }
 
 /// The README's usage snippet, as written there (with the brake from `specs`).

@@ -1,10 +1,24 @@
 //! `brake_model!` variants written as differences (`pub struct X: from "file.toml";` plus the
-//! statements that change) against the specs crate's full declarations of the same brakes:
-//! same spec, same matrices, bit for bit.
+//! statements that change) against full declarations of the same brakes: same spec, same
+//! matrices, bit for bit. The specs crate's brakes are all differences from
+//! `examples/heavy_vehicle.toml` now; their full declarations from before are kept as fixtures
+//! (`tests/fixtures/*.rs`) to show that nothing changed.
 
 use model_core::Model;
 use nalgebra::DMatrix;
 use specs::brake_model;
+
+/// The specs crate's brakes as full declarations (each statement written out).
+mod full {
+    use specs::brake_model;
+    include!("fixtures/heavy_vehicle_air_disc.rs");
+    include!("fixtures/heavy_vehicle_air_disc_appendix_b.rs");
+    include!("fixtures/short_pads.rs");
+    include!("fixtures/offset_pads.rs");
+    include!("fixtures/reduced.rs");
+    include!("fixtures/abutment_other_end.rs");
+    include!("fixtures/damped.rs");
+}
 
 brake_model! {
     /// The paper's brake with 200 mm pads; the pad-to-abutment springs move in with the pad ends.
@@ -14,25 +28,6 @@ brake_model! {
     pad inner { length: 200 mm }
     spring outer -- ground at 100 mm stiffness 400 MN/m;
     spring inner -- ground at 100 mm stiffness 400 MN/m;
-}
-
-brake_model! {
-    /// Pads moved 20 mm apart, their abutment springs with them.
-    pub struct OffsetPads: from "examples/heavy_vehicle.toml";
-
-    pad outer { centre: 20 mm }
-    pad inner { centre: -20 mm }
-    spring outer -- ground at 145 mm stiffness 4.0e8;
-    spring inner -- ground at 105 mm stiffness 4.0e8;
-}
-
-brake_model! {
-    /// Ten functions per flexible body.
-    pub struct Reduced: from "examples/heavy_vehicle.toml";
-
-    disc disc { functions: 10 }
-    pad outer { functions: 10 }
-    pad inner { functions: 10 }
 }
 
 brake_model! {
@@ -58,15 +53,66 @@ fn same(a: &dyn Model, b: &dyn Model) {
     assert_eq!(bits(&pa.k0), bits(&pb.k0));
     assert_eq!(bits(&pa.kff), bits(&pb.kff));
     assert_eq!(bits(&pa.kld), bits(&pb.kld));
+    match (a.damping_parts(), b.damping_parts()) {
+        (None, None) => {}
+        (Some(da), Some(db)) => {
+            assert_eq!(bits(&da.c), bits(&db.c));
+            assert_eq!(bits(&da.k_imag), bits(&db.k_imag));
+        }
+        (da, db) => panic!("one is damped, the other not: {da:?} / {db:?}"),
+    }
 }
 
 #[test]
-fn variants_equal_the_full_declarations() {
-    same(&ShortPads::default(), &specs::ShortPads::default());
-    same(&OffsetPads::default(), &specs::OffsetPads::default());
+fn specs_differences_equal_the_full_declarations() {
     same(
-        &Reduced::default(),
+        &specs::HeavyVehicleAirDisc::default(),
+        &full::HeavyVehicleAirDisc::default(),
+    );
+    same(
+        &specs::HeavyVehicleAirDiscAppendixB::default(),
+        &full::HeavyVehicleAirDiscAppendixB::default(),
+    );
+    same(&specs::ShortPads::default(), &full::ShortPads::default());
+    same(&specs::OffsetPads::default(), &full::OffsetPads::default());
+    same(
         &specs::HeavyVehicleAirDiscReduced::default(),
+        &full::HeavyVehicleAirDiscReduced::default(),
+    );
+    same(
+        &specs::AbutmentOtherEnd::default(),
+        &full::AbutmentOtherEnd::default(),
+    );
+    same(
+        &specs::HeavyVehicleAirDiscDamped::default(),
+        &full::HeavyVehicleAirDiscDamped::default(),
+    );
+    // The damped brake keeps its parameter as a field.
+    assert_eq!(specs::HeavyVehicleAirDiscDamped::default().zeta_pad, 0.002);
+}
+
+#[test]
+fn the_grammar_example_equals_the_full_declaration() {
+    // model-macros/GRAMMAR.md's variant example, written with units.
+    same(&ShortPads::default(), &full::ShortPads::default());
+}
+
+#[test]
+fn the_paper_brake_is_the_built_in_one() {
+    // Both roads read examples/heavy_vehicle.toml (and its Appendix B difference); the full
+    // declaration is the independent road.
+    let anon = |mut s: model_core::Spec| {
+        s.name.clear();
+        s.doc.clear();
+        s
+    };
+    assert_eq!(
+        anon(Model::spec(&full::HeavyVehicleAirDisc::default()).unwrap()),
+        anon(model_core::brakes::calibrated())
+    );
+    assert_eq!(
+        anon(Model::spec(&full::HeavyVehicleAirDiscAppendixB::default()).unwrap()),
+        anon(model_core::brakes::appendix_b())
     );
 }
 
@@ -83,5 +129,123 @@ fn a_variant_changes_only_what_it_says() {
     assert_eq!(
         Model::spec(&Slippery::default()).unwrap().doc,
         "Only parameters and a lining changed."
+    );
+}
+
+/// The calibrated spec with `edit` applied, named `name`: each variant's description (its doc
+/// comment) carried out on the spec in Rust, an independent road to the merge.
+fn calibrated_with(edit: impl FnOnce(&mut model_core::Spec)) -> model_core::Spec {
+    let mut s = model_core::brakes::calibrated();
+    edit(&mut s);
+    s
+}
+
+/// The pad named `name` of a spec.
+fn pad<'a>(s: &'a mut model_core::Spec, name: &str) -> &'a mut model_core::spec::Pad {
+    match s
+        .bodies
+        .iter_mut()
+        .find(|b| b.name == name)
+        .map(|b| &mut b.kind)
+    {
+        Some(model_core::spec::BodyKind::Pad(p)) => p,
+        _ => panic!("no pad {name}"),
+    }
+}
+
+/// The only spring between `a` and `b`.
+fn spring<'a>(s: &'a mut model_core::Spec, a: &str, b: &str) -> &'a mut model_core::spec::Spring {
+    let mut found = s.springs.iter_mut().filter(|sp| sp.a == a && sp.b == b);
+    let one = found.next().expect("the spring");
+    assert!(found.next().is_none(), "one spring {a} -- {b}");
+    one
+}
+
+#[test]
+fn specs_differences_change_only_what_their_docs_say() {
+    use model_core::spec::{BodyKind, Damping, Param, Value};
+    let anon = |mut s: model_core::Spec| {
+        s.name.clear();
+        s.doc.clear();
+        s
+    };
+    let got = |m: &dyn Model| anon(m.spec().unwrap());
+    let want = anon;
+
+    let short = calibrated_with(|s| {
+        for p in ["outer", "inner"] {
+            pad(s, p).length = 0.2;
+            spring(s, p, "ground").at = vec![0.1];
+        }
+    });
+    assert_eq!(got(&specs::ShortPads::default()), want(short));
+
+    let offset = calibrated_with(|s| {
+        pad(s, "outer").centre = 0.02;
+        pad(s, "inner").centre = -0.02;
+        spring(s, "outer", "ground").at = vec![0.145];
+        spring(s, "inner", "ground").at = vec![0.105];
+    });
+    assert_eq!(got(&specs::OffsetPads::default()), want(offset));
+
+    let abutment = calibrated_with(|s| {
+        spring(s, "outer", "ground").at = vec![-0.125];
+        spring(s, "inner", "ground").at = vec![-0.125];
+    });
+    assert_eq!(got(&specs::AbutmentOtherEnd::default()), want(abutment));
+
+    let reduced = calibrated_with(|s| {
+        for b in &mut s.bodies {
+            match &mut b.kind {
+                BodyKind::Disc(d) => d.functions = 10,
+                BodyKind::Pad(p) => p.functions = 10,
+                _ => {}
+            }
+        }
+    });
+    assert_eq!(
+        got(&specs::HeavyVehicleAirDiscReduced::default()),
+        want(reduced)
+    );
+
+    let damped = calibrated_with(|s| {
+        s.params.push(Param {
+            name: "zeta_pad".into(),
+            value: 0.002,
+        });
+        for b in &mut s.bodies {
+            match (&mut b.kind, b.name.as_str()) {
+                (BodyKind::Disc(d), _) => {
+                    d.damping_ratio = Some(Value::Num(0.0005));
+                    d.loss_factor = Some(Value::Num(0.0002));
+                }
+                (BodyKind::Pad(p), name) => {
+                    p.damping_ratio = Some("zeta_pad".into());
+                    if name == "outer" {
+                        p.loss_factor = Some(Value::Num(0.01));
+                    }
+                }
+                _ => {}
+            }
+        }
+        for l in &mut s.linings {
+            l.damping = Some(Value::Num(2.0e4));
+        }
+        for (a, b, c) in [
+            ("outer", "ground", vec![50.0]),
+            ("inner", "ground", vec![50.0]),
+            ("housing", "ground", vec![200.0, 300.0]),
+            ("housing", "finger", vec![100.0]),
+        ] {
+            spring(s, a, b).damping = Some(c.into_iter().map(Value::Num).collect());
+        }
+        s.damping = Some(Damping {
+            alpha: Value::Num(2.0),
+            beta: Value::Num(1.0e-7),
+        });
+    });
+    assert_eq!(
+        got(&specs::HeavyVehicleAirDiscDamped::default()),
+        want(damped)
     );
 }

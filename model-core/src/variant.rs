@@ -657,5 +657,57 @@ pub fn spec_from_str(text: &str) -> Result<Spec, String> {
     value.try_into().map_err(|e: toml::de::Error| e.to_string())
 }
 
+/// Reads a spec from in-memory TOML: `text`, whose `base` (if any) names one of `files`
+/// (`(name, text)` pairs, the name as `base` writes it), which may name another, up to
+/// [`MAX_BASE_DEPTH`] deep; merged as [`resolve`] does, units converted. For specs compiled into
+/// a binary (`include_str!`), which have no directory to resolve a base in.
+pub fn spec_from_texts(text: &str, files: &[(&str, &str)]) -> Result<Spec, String> {
+    let mut chain: Vec<toml::Table> = Vec::new();
+    let mut names: Vec<&str> = vec!["<text>"];
+    let mut next = Some(text);
+    while let Some(t) = next.take() {
+        if chain.len() > MAX_BASE_DEPTH {
+            return Err(format!(
+                "more than {MAX_BASE_DEPTH} bases: {}",
+                names.join(" -> ")
+            ));
+        }
+        let mut table: toml::Table = toml::from_str(t).map_err(|e| {
+            format!(
+                "{} is not valid TOML: {e}",
+                names.last().unwrap_or(&"<text>")
+            )
+        })?;
+        match table.remove("base") {
+            None => {}
+            Some(toml::Value::String(b)) => {
+                let Some((name, body)) = files.iter().find(|(n, _)| *n == b) else {
+                    let known: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+                    return Err(format!(
+                        "base {b:?} is not one of the given texts{}",
+                        did_you_mean(&b, &known)
+                    ));
+                };
+                names.push(name);
+                next = Some(body);
+            }
+            Some(_) => return Err("`base` must be the name of a TOML text (a string)".into()),
+        }
+        chain.push(table);
+    }
+    let mut acc = chain.pop().unwrap_or_default();
+    while let Some(over) = chain.pop() {
+        merge(&mut acc, over).map_err(|p| p.join("\n"))?;
+    }
+    let mut value = toml::Value::Table(acc);
+    units::normalize_units(&mut value).map_err(|p| {
+        p.iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("\n")
+    })?;
+    value.try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
 #[cfg(test)]
 mod tests;
