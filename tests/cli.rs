@@ -543,3 +543,30 @@ fn json_holds_no_null_where_a_number_is_documented() {
         walk(&json(args), "", "");
     }
 }
+
+#[test]
+fn analyze_lists_each_parameter_with_its_si_unit() {
+    // The units a lining stiffness per length, a spring stiffness, a preload per length, a
+    // length and a friction coefficient have (docs/model.md section 6), not the code's table.
+    let doc = json(&["analyze", "--json"]);
+    let units = &doc["model"]["params_units"];
+    assert_eq!(units["k_l"], "N/m^2");
+    assert_eq!(units["k_p6"], "N/m");
+    assert_eq!(units["n0"], "N/m");
+    assert_eq!(units["t"], "m");
+    assert_eq!(units["mu"], "-");
+    let names = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(names(units), names(&doc["model"]["params"]));
+    let o = squeal(&["analyze"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let header = text.lines().nth(1).unwrap();
+    assert!(header.starts_with("parameters (SI): "), "{text}");
+    assert!(header.contains("k_l = 1.215e10 N/m^2"), "{header}");
+    assert!(header.contains("t = 0.0214711 m"), "{header}");
+    assert!(header.contains("mu = 0.35,"), "{header}");
+}

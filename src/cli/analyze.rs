@@ -1,6 +1,8 @@
 //! `squeal analyze`: the complex modes of a brake, unstable (squealing) ones first.
 
-use super::brake::{form_text, mu_text, mu_value, params, BrakeArgs, Solved};
+use super::brake::{
+    form_text, mu_text, mu_value, params, params_text, params_units, BrakeArgs, Solved,
+};
 use super::error::CliError;
 use super::format;
 use super::json::{modes_json, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
@@ -102,6 +104,7 @@ pub fn report(a: &Solved) -> Report {
             mu: mu_value(&a.brake, &a.model),
             form: form_text(&a.brake).to_string(),
             params: params(&a.brake, &a.model),
+            params_units: params_units(&a.brake, &a.model),
             unstable_count: a.modes.unstable().count(),
             max_residual: a.modes.max_residual(),
             unstable_threshold: Thresholds::default(),
@@ -124,6 +127,10 @@ pub fn render(a: &Solved, unstable_only: bool) -> String {
         out.push_str(&format!(", {} moment form", form_text(&a.brake)));
     }
     out.push('\n');
+    let coefficients = params_text(&a.brake, &a.model);
+    if !coefficients.is_empty() {
+        out.push_str(&format!("parameters (SI): {coefficients}\n"));
+    }
     out.push_str(&format!(
         "{} modes, {} unstable; largest residual {}\n\n",
         a.modes.modes.len(),

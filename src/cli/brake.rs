@@ -240,6 +240,31 @@ pub fn params(brake: &Brake, model: &dyn Model) -> BTreeMap<String, f64> {
     }
 }
 
+/// The SI unit of each named parameter (as [`params`] lists them), by [`unit_of`].
+pub fn params_units(brake: &Brake, model: &dyn Model) -> BTreeMap<String, Option<&'static str>> {
+    params(brake, model)
+        .into_keys()
+        .map(|name| {
+            let unit = unit_of(brake, model, &name);
+            (name, unit)
+        })
+        .collect()
+}
+
+/// The named parameters with their values and SI units, for a text header:
+/// `k_l = 1.215e10 N/m^2, mu = 0.35, ...` (no unit written for a dimensionless one).
+pub fn params_text(brake: &Brake, model: &dyn Model) -> String {
+    let units = params_units(brake, model);
+    params(brake, model)
+        .into_iter()
+        .map(|(name, v)| match units.get(&name).copied().flatten() {
+            Some("-") | None => format!("{name} = {}", format::value(v)),
+            Some(u) => format!("{name} = {} {u}", format::value(v)),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The model a command runs on. Every study takes it: it is a [`Model`] by delegation.
 #[derive(Clone, Debug)]
 pub enum BrakeModel {

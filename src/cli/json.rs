@@ -35,6 +35,9 @@ pub struct ModelSummary {
     pub form: String,
     /// Every named parameter with its value.
     pub params: BTreeMap<String, f64>,
+    /// The SI unit of each entry of `params` (`-` for a dimensionless one), `null` when the
+    /// fields a parameter sets disagree or are unknown (a matrix model's parts).
+    pub params_units: BTreeMap<String, Option<&'static str>>,
     /// Number of unstable modes.
     pub unstable_count: usize,
     /// Largest relative residual of any mode.
