@@ -1,23 +1,19 @@
 //! `brake_model!` variants written as differences (`pub struct X: from "file.toml";` plus the
 //! statements that change) against full declarations of the same brakes: same spec, same
 //! matrices, bit for bit. The specs crate's brakes are all differences from
-//! `examples/heavy_vehicle.toml` now; their full declarations from before are kept as fixtures
-//! (`tests/fixtures/*.rs`) to show that nothing changed.
+//! `examples/heavy_vehicle.toml`; their earlier full declarations were shown equal to them bit
+//! for bit (commit "The paper's brake exists once") and then removed. What stays: the paper's
+//! brake written in full (`tests/fixtures/heavy_vehicle_air_disc.rs`, the docs' example), and
+//! each variant's spec checked against its description carried out in Rust.
 
 use model_core::Model;
 use nalgebra::DMatrix;
 use specs::brake_model;
 
-/// The specs crate's brakes as full declarations (each statement written out).
+/// The paper's brake as a full declaration (each statement written out), the docs' example.
 mod full {
     use specs::brake_model;
     include!("fixtures/heavy_vehicle_air_disc.rs");
-    include!("fixtures/heavy_vehicle_air_disc_appendix_b.rs");
-    include!("fixtures/short_pads.rs");
-    include!("fixtures/offset_pads.rs");
-    include!("fixtures/reduced.rs");
-    include!("fixtures/abutment_other_end.rs");
-    include!("fixtures/damped.rs");
 }
 
 brake_model! {
@@ -64,42 +60,22 @@ fn same(a: &dyn Model, b: &dyn Model) {
 }
 
 #[test]
-fn specs_differences_equal_the_full_declarations() {
+fn the_paper_brake_equals_its_full_declaration() {
     same(
         &specs::HeavyVehicleAirDisc::default(),
         &full::HeavyVehicleAirDisc::default(),
     );
-    same(
-        &specs::HeavyVehicleAirDiscAppendixB::default(),
-        &full::HeavyVehicleAirDiscAppendixB::default(),
-    );
-    same(&specs::ShortPads::default(), &full::ShortPads::default());
-    same(&specs::OffsetPads::default(), &full::OffsetPads::default());
-    same(
-        &specs::HeavyVehicleAirDiscReduced::default(),
-        &full::HeavyVehicleAirDiscReduced::default(),
-    );
-    same(
-        &specs::AbutmentOtherEnd::default(),
-        &full::AbutmentOtherEnd::default(),
-    );
-    same(
-        &specs::HeavyVehicleAirDiscDamped::default(),
-        &full::HeavyVehicleAirDiscDamped::default(),
-    );
-    // The damped brake keeps its parameter as a field.
-    assert_eq!(specs::HeavyVehicleAirDiscDamped::default().zeta_pad, 0.002);
 }
 
 #[test]
-fn the_grammar_example_equals_the_full_declaration() {
+fn the_grammar_example_equals_the_specs_variant() {
     // model-macros/GRAMMAR.md's variant example, written with units.
-    same(&ShortPads::default(), &full::ShortPads::default());
+    same(&ShortPads::default(), &specs::ShortPads::default());
 }
 
 #[test]
 fn the_paper_brake_is_the_built_in_one() {
-    // Both roads read examples/heavy_vehicle.toml (and its Appendix B difference); the full
+    // specs and brakes::calibrated() both read examples/heavy_vehicle.toml; the full
     // declaration is the independent road.
     let anon = |mut s: model_core::Spec| {
         s.name.clear();
@@ -109,10 +85,6 @@ fn the_paper_brake_is_the_built_in_one() {
     assert_eq!(
         anon(Model::spec(&full::HeavyVehicleAirDisc::default()).unwrap()),
         anon(model_core::brakes::calibrated())
-    );
-    assert_eq!(
-        anon(Model::spec(&full::HeavyVehicleAirDiscAppendixB::default()).unwrap()),
-        anon(model_core::brakes::appendix_b())
     );
 }
 
