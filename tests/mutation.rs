@@ -5,8 +5,8 @@
 //!
 //! Every run must end within the watchdog with exit 0, 1 (the solve failed or cannot be
 //! trusted) or 2 (bad input), never a panic (101) or a signal; a failing run must say why on
-//! stderr; a run that exits 0 must print JSON with no `null` anywhere (a documented number that
-//! was NaN or infinite). 300 cases by default (each is up to two processes; the in-process test
+//! stderr; a run that exits 0 must print JSON with no `null` (a documented number that was NaN
+//! or infinite) except at the keys the README documents as nullable. 300 cases by default (each is up to two processes; the in-process test
 //! in model-core runs 12,000); `MUTATION_CLI_CASES=N` changes the count. Cases slower than 5 s
 //! are listed on stderr, not failed.
 
@@ -85,17 +85,32 @@ fn squeal(args: &[&str]) -> Result<(i32, String, String), String> {
     }
 }
 
-/// The path of the first `null` in a JSON value, if any.
-fn first_null(v: &serde_json::Value, path: &str) -> Option<String> {
+/// Keys the README documents as "null when ...": a pad mode has no disc wave, a model with
+/// differing linings no single `mu`, a norm ratio without `K_LD` no value (same list as
+/// `tests/cli.rs`). Everywhere else a `null` would be a documented number gone missing.
+const NULLABLE: [&str; 8] = [
+    "mu",
+    "nodal_diameters",
+    "direction",
+    "wave",
+    "disc_share",
+    "norm_ratio",
+    "relative",
+    "to_stabilize",
+];
+
+/// The path of the first `null` in a JSON value at a key not documented as nullable, if any.
+fn first_null(v: &serde_json::Value, key: &str, path: &str) -> Option<String> {
     match v {
+        serde_json::Value::Null if NULLABLE.contains(&key) => None,
         serde_json::Value::Null => Some(path.to_string()),
         serde_json::Value::Array(a) => a
             .iter()
             .enumerate()
-            .find_map(|(i, x)| first_null(x, &format!("{path}[{i}]"))),
+            .find_map(|(i, x)| first_null(x, key, &format!("{path}[{i}]"))),
         serde_json::Value::Object(o) => o
             .iter()
-            .find_map(|(k, x)| first_null(x, &format!("{path}.{k}"))),
+            .find_map(|(k, x)| first_null(x, k, &format!("{path}.{k}"))),
         _ => None,
     }
 }
@@ -108,7 +123,7 @@ fn checked(args: &[&str]) -> Result<i32, String> {
         0 => {
             let json: serde_json::Value = serde_json::from_str(&out)
                 .map_err(|e| format!("`{cmd}` exited 0 with output that is not JSON: {e}"))?;
-            if let Some(path) = first_null(&json, "") {
+            if let Some(path) = first_null(&json, "", "") {
                 return Err(format!("`{cmd}` exited 0 with null at {path}"));
             }
             Ok(0)
