@@ -506,16 +506,7 @@ fn analyze_csv_has_the_struct_header_and_one_row_per_mode() {
 #[test]
 fn json_holds_no_null_where_a_number_is_documented() {
     // Keys documented as "null when ...": everything else must be a number, string or bool.
-    const NULLABLE: [&str; 8] = [
-        "mu",
-        "nodal_diameters",
-        "direction",
-        "wave",
-        "disc_share",
-        "norm_ratio",
-        "relative",
-        "to_stabilize",
-    ];
+    use support::nullable::NULLABLE;
     fn walk(v: &serde_json::Value, key: &str, path: &str) {
         match v {
             serde_json::Value::Null => {
@@ -569,4 +560,9 @@ fn analyze_lists_each_parameter_with_its_si_unit() {
     assert!(header.contains("k_l = 1.215e10 N/m^2"), "{header}");
     assert!(header.contains("t = 0.0214711 m"), "{header}");
     assert!(header.contains("mu = 0.35,"), "{header}");
+}
+
+mod support {
+    #[path = "nullable.rs"]
+    pub mod nullable;
 }

@@ -85,19 +85,9 @@ fn squeal(args: &[&str]) -> Result<(i32, String, String), String> {
     }
 }
 
-/// Keys the README documents as "null when ...": a pad mode has no disc wave, a model with
-/// differing linings no single `mu`, a norm ratio without `K_LD` no value (same list as
-/// `tests/cli.rs`). Everywhere else a `null` would be a documented number gone missing.
-const NULLABLE: [&str; 8] = [
-    "mu",
-    "nodal_diameters",
-    "direction",
-    "wave",
-    "disc_share",
-    "norm_ratio",
-    "relative",
-    "to_stabilize",
-];
+#[path = "support/nullable.rs"]
+mod nullable;
+use nullable::NULLABLE;
 
 /// The path of the first `null` in a JSON value at a key not documented as nullable, if any.
 fn first_null(v: &serde_json::Value, key: &str, path: &str) -> Option<String> {
