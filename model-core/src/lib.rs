@@ -45,7 +45,10 @@ pub mod __private {
     pub use crate::assembly::engine::{
         coefficient_list, rebuild_spec, Baked, BakedModal, BakedTerm, Block, Tables,
     };
+    pub use crate::assembly::groups::{GroupedTables, Groups, Run};
     pub use crate::assembly::plan::{Integrand, Part, Plan, TableKey, Term};
+    #[cfg(feature = "linalg")]
+    pub use crate::assembly::reassembly::Reassembly;
     pub use crate::assembly::tables::{bake, evaluate_one, Method, Table};
     pub use crate::check::rules::{did_you_mean, edit_distance};
     pub use crate::coefficient::{

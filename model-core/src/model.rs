@@ -1,5 +1,6 @@
 //! The one trait every model implements, generated (`brake_model!`) or assembled at run time.
 
+use crate::assembly::{Groups, Reassembly};
 use crate::coefficient::{Coefficient, CoefficientError};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
@@ -139,6 +140,27 @@ pub trait Model: Send + Sync {
     /// Sets a runtime coefficient by name once the value obeys the coefficient's rule (the rule
     /// table of spec validation: finite; friction >= 0; stiffness, mass, length, EI > 0; ...).
     fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError>;
+    /// The model as `sum_g c_g(p) T_g` (every matrix part but the modal damping ratios) and the
+    /// current coefficient values (slot `i` is coefficient `i` of [`Model::coefficients`]);
+    /// `None` when the model has no groups (e.g. one given as matrices). The groups must
+    /// describe this model's own matrices.
+    fn groups(&self) -> Option<(Groups<'_>, Vec<f64>)> {
+        None
+    }
+    /// Whether a body declares a modal damping ratio: that part of `C` is not in
+    /// [`Model::groups`] (its derivative then comes from [`Model::derivatives`]).
+    fn has_modal_damping(&self) -> bool {
+        false
+    }
+    /// `K0`, `K_FF`, `K_LD` into the buffers of `r`, rewriting only the parts whose
+    /// coefficients changed since `r` last saw this model (with [`Model::groups`]; otherwise
+    /// every part, from [`Model::stiffness_parts`]). Equal to `stiffness_parts()` bit for bit.
+    fn reassemble<'r>(&self, r: &'r mut Reassembly) -> &'r StiffnessParts {
+        match self.groups() {
+            Some((groups, values)) => r.update(groups, &values),
+            None => r.replace(self.stiffness_parts()),
+        }
+    }
 }
 
 /// The error for a coefficient name that `known` does not contain (with a did-you-mean).

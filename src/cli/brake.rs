@@ -318,6 +318,18 @@ impl Model for BrakeModel {
     fn derivatives(&self, index: usize) -> Option<model_core::model::Derivatives> {
         self.inner().derivatives(index)
     }
+    fn groups(&self) -> Option<(model_core::assembly::Groups<'_>, Vec<f64>)> {
+        self.inner().groups()
+    }
+    fn has_modal_damping(&self) -> bool {
+        self.inner().has_modal_damping()
+    }
+    fn reassemble<'r>(
+        &self,
+        r: &'r mut model_core::assembly::Reassembly,
+    ) -> &'r model_core::StiffnessParts {
+        self.inner().reassemble(r)
+    }
     fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
         match self {
             BrakeModel::Spec(m) => m.set_coefficient(name, value),

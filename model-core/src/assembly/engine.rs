@@ -353,6 +353,76 @@ impl Baked {
             modal_terms: &self.modal_terms,
         }
     }
+
+    /// Only what the modal damping ratios need (the body terms they sum their diagonals from,
+    /// with their tables), re-indexed: the groups cover every other sum, so this is all of the
+    /// term tables a model keeps.
+    pub fn modal_only(&self) -> Baked {
+        let mut out = Baked::default();
+        let mut term_of: HashMap<usize, usize> = HashMap::new();
+        let mut dense_of: HashMap<usize, usize> = HashMap::new();
+        let mut vector_of: HashMap<usize, usize> = HashMap::new();
+        let mut keep = |k: usize, out: &mut Baked| -> Option<usize> {
+            if let Some(&t) = term_of.get(&k) {
+                return Some(t);
+            }
+            let t = *self.terms.get(k)?;
+            let mut vector = |v: usize, out: &mut Baked| -> usize {
+                *vector_of.entry(v).or_insert_with(|| {
+                    out.vectors
+                        .push(self.vectors.get(v).cloned().unwrap_or_default());
+                    out.vectors.len() - 1
+                })
+            };
+            let block = match t.block {
+                Block::Dense { table, cols } => {
+                    let table = *dense_of.entry(table).or_insert_with(|| {
+                        out.dense
+                            .push(self.dense.get(table).cloned().unwrap_or_default());
+                        out.dense.len() - 1
+                    });
+                    Block::Dense { table, cols }
+                }
+                Block::Outer { row, col } => Block::Outer {
+                    row: vector(row, out),
+                    col: vector(col, out),
+                },
+                entry @ Block::Entry { .. } => entry,
+            };
+            let slot_start = out.slots.len();
+            out.slots
+                .extend_from_slice(&self.slots[t.slot_start..t.slot_start + t.slot_len]);
+            out.terms.push(BakedTerm {
+                slot_start,
+                block,
+                ..t
+            });
+            term_of.insert(k, out.terms.len() - 1);
+            Some(out.terms.len() - 1)
+        };
+        for m in &self.modal {
+            let mut list = |start: usize, len: usize, out: &mut Baked| -> (usize, usize) {
+                let first = out.modal_terms.len();
+                for &k in self.modal_terms.get(start..start + len).unwrap_or(&[]) {
+                    if let Some(t) = keep(k, out) {
+                        out.modal_terms.push(t);
+                    }
+                }
+                (first, out.modal_terms.len() - first)
+            };
+            let (mass_start, mass_len) = list(m.mass_start, m.mass_len, &mut out);
+            let (stiffness_start, stiffness_len) =
+                list(m.stiffness_start, m.stiffness_len, &mut out);
+            out.modal.push(BakedModal {
+                mass_start,
+                mass_len,
+                stiffness_start,
+                stiffness_len,
+                ..*m
+            });
+        }
+        out
+    }
 }
 
 /// The coefficient list of a generated model from its baked names, ids and rules.

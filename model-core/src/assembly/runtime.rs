@@ -2,7 +2,9 @@
 //! summed by the shared engine ([`super::engine`]) that generated models call too.
 
 use super::engine::{rebuild_spec, Baked};
+use super::groups::{GroupedTables, Groups};
 use super::plan::{Part, Plan};
+use super::reassembly::Reassembly;
 use super::tables::{self, Method};
 use crate::check::{self, CheckOptions, CheckedSpec, Problems};
 use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId};
@@ -10,12 +12,15 @@ use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
 
-/// A model assembled at run time: the checked spec, its baked tables and the coefficient values.
+/// A model assembled at run time: the checked spec, its grouped tables (and the term tables of
+/// its modal damping ratios) and the coefficient values.
 #[derive(Clone, Debug)]
 pub struct RuntimeModel {
     checked: CheckedSpec,
     plan: Plan,
-    baked: Baked,
+    grouped: GroupedTables,
+    /// The term tables the modal ratios sum their diagonals from (empty without modal ratios).
+    modal: Baked,
     values: Vec<f64>,
     damped: bool,
 }
@@ -30,16 +35,26 @@ impl RuntimeModel {
     pub fn with(spec: &Spec, options: CheckOptions, method: Method) -> Result<Self, Problems> {
         let checked = check::check_with(spec, options)?;
         let plan = Plan::new(&checked);
-        let baked = tables::bake(&checked, &plan, method);
         let values = checked.coefficients().iter().map(|c| c.value).collect();
         let damped = spec.declares_damping();
-        Ok(RuntimeModel {
+        let mut model = RuntimeModel {
             checked,
             plan,
-            baked,
+            grouped: GroupedTables::default(),
+            modal: Baked::default(),
             values,
             damped,
-        })
+        };
+        model.bake(method);
+        Ok(model)
+    }
+
+    /// Evaluates the tables with `method` and groups them (what `brake_model!` does at compile
+    /// time with exact integrals).
+    fn bake(&mut self, method: Method) {
+        let baked = tables::bake(&self.checked, &self.plan, method);
+        self.grouped = GroupedTables::new(&baked, self.checked.ndof());
+        self.modal = baked.modal_only();
     }
 
     /// The checked spec behind the model.
@@ -47,19 +62,28 @@ impl RuntimeModel {
         &self.checked
     }
 
-    /// Re-evaluates every table by quadrature (what a from-scratch assembly costs).
+    /// Re-evaluates every table by quadrature and groups them again (what a from-scratch
+    /// assembly costs, without the check and plan).
     pub fn recompute_tables(&mut self) {
-        self.baked = tables::bake(&self.checked, &self.plan, Method::Quadrature);
+        self.bake(Method::Quadrature);
     }
 
-    /// Sums the terms of one part into a dense matrix (for `C`, the modal ratios too).
+    /// The grouped tables, borrowed.
+    pub fn grouped(&self) -> Groups<'_> {
+        self.grouped.groups()
+    }
+
+    /// Writes one part into a dense matrix (for `C`, the modal ratios too).
     pub fn assemble(&self, part: Part) -> DMatrix<f64> {
         let n = self.checked.ndof();
         let mut m = DMatrix::zeros(n, n);
-        let t = self.baked.tables();
-        t.add_part(part, &self.values, m.as_mut_slice(), n);
+        self.grouped
+            .groups()
+            .write_part(part, &self.values, m.as_mut_slice(), n);
         if part == Part::Damping {
-            t.add_modal(&self.values, m.as_mut_slice(), n);
+            self.modal
+                .tables()
+                .add_modal(&self.values, m.as_mut_slice(), n);
         }
         m
     }
@@ -70,45 +94,15 @@ impl RuntimeModel {
     fn derivative(&self, part: Part, slot: usize) -> DMatrix<f64> {
         let n = self.checked.ndof();
         let mut m = DMatrix::zeros(n, n);
-        let t = self.baked.tables();
-        t.add_part_derivative(part, &self.values, slot, m.as_mut_slice(), n);
+        self.grouped
+            .groups()
+            .add_part_derivative(part, &self.values, slot, m.as_mut_slice(), n);
         if part == Part::Damping {
-            t.add_modal_derivative(&self.values, slot, m.as_mut_slice(), n);
+            self.modal
+                .tables()
+                .add_modal_derivative(&self.values, slot, m.as_mut_slice(), n);
         }
         m
-    }
-}
-
-/// Reused buffers of [`RuntimeModel::reassemble`]: the stiffness parts and the coefficient
-/// values each part was last summed with.
-#[derive(Clone, Debug)]
-pub struct Reassembly {
-    parts: StiffnessParts,
-    /// Coefficient values `K0`, `K_FF`, `K_LD` were summed with (`None`: never).
-    summed: [Option<Vec<f64>>; 3],
-}
-
-impl Reassembly {
-    /// Empty buffers for an `n`-dof model: the first [`RuntimeModel::reassemble`] sums every part.
-    pub fn new(n: usize) -> Self {
-        Reassembly {
-            parts: StiffnessParts {
-                k0: DMatrix::zeros(n, n),
-                kff: DMatrix::zeros(n, n),
-                kld: DMatrix::zeros(n, n),
-            },
-            summed: [None, None, None],
-        }
-    }
-
-    /// The parts as last re-assembled.
-    pub fn parts(&self) -> &StiffnessParts {
-        &self.parts
-    }
-
-    /// The parts, taking them out of the buffers.
-    pub fn into_parts(self) -> StiffnessParts {
-        self.parts
     }
 }
 
@@ -118,44 +112,12 @@ impl RuntimeModel {
         Reassembly::new(self.ndof())
     }
 
-    /// Re-assembles into `r` only the stiffness parts with a term whose coefficients changed
-    /// since `r` last saw this model (a new `mu` touches `K_FF` and `K_LD`, never `K0`), into
-    /// the buffers `r` already holds. Each rebuilt part is summed in the order of
-    /// [`RuntimeModel::assemble`], so the result equals [`Model::stiffness_parts`] bit for bit.
-    /// `r` must come from this model (or one with the same plan), as [`Self::reassembly`] gives.
+    /// Re-assembles into `r` only the stiffness parts with a group whose coefficients changed
+    /// since `r` last saw this model (a new `mu` touches `K_FF` and `K_LD`, never `K0`), each
+    /// written over its own pattern in the buffers `r` already holds: the road of
+    /// [`Model::stiffness_parts`], so the result equals it bit for bit.
     pub fn reassemble<'r>(&self, r: &'r mut Reassembly) -> &'r StiffnessParts {
-        let n = self.ndof();
-        let parts = [Part::K0, Part::Kff, Part::Kld];
-        for (k, part) in parts.into_iter().enumerate() {
-            let stale = match &r.summed[k] {
-                None => true,
-                Some(old) => {
-                    old.len() != self.values.len()
-                        || self.baked.tables().part_changed(part, old, &self.values)
-                }
-            };
-            if !stale {
-                continue;
-            }
-            let m = match part {
-                Part::K0 => &mut r.parts.k0,
-                Part::Kff => &mut r.parts.kff,
-                _ => &mut r.parts.kld,
-            };
-            if m.nrows() != n || m.ncols() != n {
-                *m = DMatrix::zeros(n, n);
-            } else {
-                m.fill(0.0);
-            }
-            self.baked
-                .tables()
-                .add_part(part, &self.values, m.as_mut_slice(), n);
-            match &mut r.summed[k] {
-                Some(old) if old.len() == self.values.len() => old.copy_from_slice(&self.values),
-                slot => *slot = Some(self.values.clone()),
-            }
-        }
-        &r.parts
+        r.update(self.grouped.groups(), &self.values)
     }
 }
 
@@ -228,6 +190,18 @@ impl Model for RuntimeModel {
                 ..c.clone()
             })
             .collect()
+    }
+
+    fn groups(&self) -> Option<(Groups<'_>, Vec<f64>)> {
+        Some((self.grouped.groups(), self.values.clone()))
+    }
+
+    fn has_modal_damping(&self) -> bool {
+        !self.modal.modal.is_empty()
+    }
+
+    fn reassemble<'r>(&self, r: &'r mut Reassembly) -> &'r StiffnessParts {
+        RuntimeModel::reassemble(self, r)
     }
 
     fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {

@@ -1,5 +1,6 @@
 //! The generated inherent API and `model_core::Model` impl: thin calls into
-//! `model_core::__private` over the baked `static`s (no loop of their own).
+//! `model_core::__private` over the baked `static`s (no loop of their own): the groups for
+//! every sum, derivative and re-assembly, the term tables for the modal damping ratios.
 
 use super::tables::private;
 use crate::fields::Fields;
@@ -43,11 +44,18 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
     });
     let declared_spec = super::spec::tokens(c.spec());
     let damped = c.spec().declares_damping();
+    let modal = c.spec().bodies.iter().enumerate().any(|(i, _)| {
+        c.slot(
+            model_core::coefficient::Owner::Body(i),
+            model_core::coefficient::Field::DampingRatio,
+        )
+        .is_some()
+    });
     quote! {
-        /// Sums one part through model-core's engine (the runtime assembler's loop).
+        /// Writes one part through model-core's grouped engine (the runtime assembler's road).
         fn __bm_sum(values: &[f64], part: #bm::Part) -> #mat {
             let mut m = <#mat>::zeros();
-            __BM_TABLES.add_part(part, values, m.as_mut_slice(), #n);
+            __BM_GROUPS.write_part(part, values, m.as_mut_slice(), #n);
             if part == #bm::Part::Damping {
                 __BM_TABLES.add_modal(values, m.as_mut_slice(), #n);
             }
@@ -57,7 +65,7 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
         /// The exact derivative of one part with respect to coefficient `slot` (engine's).
         fn __bm_derivative(values: &[f64], part: #bm::Part, slot: usize) -> #na::DMatrix<f64> {
             let mut m = #na::DMatrix::zeros(#n, #n);
-            __BM_TABLES.add_part_derivative(part, values, slot, m.as_mut_slice(), #n);
+            __BM_GROUPS.add_part_derivative(part, values, slot, m.as_mut_slice(), #n);
             if part == #bm::Part::Damping {
                 __BM_TABLES.add_modal_derivative(values, slot, m.as_mut_slice(), #n);
             }
@@ -122,6 +130,21 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
                 (__bm_sum(&c, #bm::Part::Damping), __bm_sum(&c, #bm::Part::KImag))
             }
 
+            /// Whether a body declares a modal damping ratio (that part of `C` is not in the groups).
+            pub const MODAL_DAMPING: bool = #modal;
+
+            /// Fresh re-assembly buffers for this model (writes nothing yet).
+            pub fn reassembly(&self) -> ::model_core::assembly::Reassembly {
+                ::model_core::assembly::Reassembly::new(#n)
+            }
+
+            /// `K0`, `K_FF`, `K_LD` into the buffers of `r`, rewriting only the parts whose
+            /// groups use a field changed since `r` last saw this model, each over its own
+            /// pattern; equal to `stiffness_parts()` bit for bit.
+            pub fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
+                r.update(__BM_GROUPS, &self.coefficient_values())
+            }
+
             /// The model as a runtime spec, with the current field values.
             pub fn spec(&self) -> ::model_core::spec::Spec {
                 #bm::rebuild_spec(#declared_spec, &__BM_IDS, &self.coefficient_values())
@@ -173,6 +196,15 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             }
             fn coefficients(&self) -> ::std::vec::Vec<::model_core::Coefficient> {
                 #bm::coefficient_list(&Self::COEFFICIENT_NAMES, &__BM_IDS, &__BM_RULES, &self.coefficient_values())
+            }
+            fn groups(&self) -> ::core::option::Option<(#bm::Groups<'_>, ::std::vec::Vec<f64>)> {
+                ::core::option::Option::Some((__BM_GROUPS, self.coefficient_values().to_vec()))
+            }
+            fn has_modal_damping(&self) -> bool {
+                Self::MODAL_DAMPING
+            }
+            fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
+                #name::reassemble(self, r)
             }
             fn set_coefficient(
                 &mut self,

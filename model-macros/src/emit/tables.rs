@@ -1,8 +1,10 @@
 //! The engine's data as `static`s: what `model_core::__private::bake` computed at compile time
-//! with exact integrals, in model-core's own types.
+//! with exact integrals, grouped by `GroupedTables::new` (the runtime road's own grouping), in
+//! model-core's own types: the groups, and the term tables of the modal damping ratios only.
 
 use super::lit;
 use model_core::__private::{Baked, Block, Field, Owner, Part, Rule};
+use model_core::assembly::GroupedTables;
 use model_core::check::CheckedSpec;
 use model_core::CoefficientId;
 use proc_macro2::TokenStream;
@@ -66,9 +68,58 @@ fn floats(id: &syn::Ident, xs: &[f64]) -> TokenStream {
     quote!(static #id: [f64; #len] = [#(#xs),*];)
 }
 
-/// Every `static` of the engine: `__BM_TABLES` (a `Tables<'static, &'static [f64]>`),
-/// `__BM_IDS` and `__BM_RULES` (one per coefficient).
+/// Every `static` of the engine: `__BM_GROUPS` (a `Groups<'static>` of the whole model),
+/// `__BM_TABLES` (a `Tables<'static, &'static [f64]>` of the modal ratios' terms, empty without
+/// them), `__BM_IDS` and `__BM_RULES` (one per coefficient).
 pub fn emit(c: &CheckedSpec, baked: &Baked) -> TokenStream {
+    let groups = emit_groups(&GroupedTables::new(baked, c.ndof()));
+    let terms = emit_terms(c, &baked.modal_only());
+    quote! {
+        #groups
+        #terms
+    }
+}
+
+/// `__BM_GROUPS` and its slices.
+fn emit_groups(g: &GroupedTables) -> TokenStream {
+    let bm = private();
+    let n = g.n;
+    let parts = g.parts.iter().map(|&p| part(p));
+    let runs = g.runs.iter().map(|r| {
+        let (col, row, len, offset, assign) = (r.col, r.row, r.len, r.offset, r.assign);
+        quote!(#bm::Run { col: #col, row: #row, len: #len, offset: #offset, assign: #assign },)
+    });
+    let values = g.values.iter().map(|&x| lit(x));
+    let (ng, nss, ns, nrs, nr, nv) = (
+        g.parts.len(),
+        g.slot_starts.len(),
+        g.slots.len(),
+        g.run_starts.len(),
+        g.runs.len(),
+        g.values.len(),
+    );
+    let (slot_starts, slots, run_starts) = (&g.slot_starts, &g.slots, &g.run_starts);
+    quote! {
+        static __BM_G_PARTS: [#bm::Part; #ng] = [#(#parts),*];
+        static __BM_G_SLOT_STARTS: [usize; #nss] = [#(#slot_starts),*];
+        static __BM_G_SLOTS: [usize; #ns] = [#(#slots),*];
+        static __BM_G_RUN_STARTS: [usize; #nrs] = [#(#run_starts),*];
+        static __BM_G_RUNS: [#bm::Run; #nr] = [#(#runs)*];
+        static __BM_G_VALUES: [f64; #nv] = [#(#values),*];
+        static __BM_GROUPS: #bm::Groups<'static> = #bm::Groups {
+            n: #n,
+            parts: &__BM_G_PARTS,
+            slot_starts: &__BM_G_SLOT_STARTS,
+            slots: &__BM_G_SLOTS,
+            run_starts: &__BM_G_RUN_STARTS,
+            runs: &__BM_G_RUNS,
+            values: &__BM_G_VALUES,
+        };
+    }
+}
+
+/// `__BM_TABLES` (the term tables of `baked`), `__BM_IDS` and `__BM_RULES`.
+fn emit_terms(c: &CheckedSpec, baked: &Baked) -> TokenStream {
     let bm = private();
     let dense_ids: Vec<_> = (0..baked.dense.len())
         .map(|i| format_ident!("__BM_D{}", i))
