@@ -429,3 +429,98 @@ fn exact_derivatives_match_central_differences_on_both_roads() {
     }
     assert!(generated.derivatives(coefs.len()).is_none());
 }
+
+/// The generated groups are the runtime road's on exact integrals, bit for bit (the same grouping
+/// function on the same baked tables), and so are the matrices and a re-assembly after a change.
+fn same_groups_as_runtime_exact(generated: &mut dyn Model) {
+    use model_core::assembly::Method;
+    let bits = |m: &DMatrix<f64>| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let spec = generated.spec().expect("a beam brake");
+    let name = spec.name.clone();
+    let runtime = RuntimeModel::with(
+        &spec,
+        model_core::check::CheckOptions::default(),
+        Method::Exact,
+    )
+    .expect("valid");
+    let ((g, gv), (r, rv)) = (
+        generated.groups().expect("groups"),
+        runtime.groups().unwrap(),
+    );
+    assert_eq!(gv, rv, "{name}: coefficient values");
+    assert_eq!(
+        (g.n, g.parts, g.slot_starts, g.slots),
+        (r.n, r.parts, r.slot_starts, r.slots)
+    );
+    assert_eq!(
+        (g.run_starts, g.runs),
+        (r.run_starts, r.runs),
+        "{name}: patterns"
+    );
+    for k in 0..g.len() {
+        let differ = g
+            .entries(k)
+            .zip(r.entries(k))
+            .filter(|(a, b)| a.2.to_bits() != b.2.to_bits())
+            .map(|(a, b)| (a.0, a.1, a.2, b.2))
+            .collect::<Vec<_>>();
+        assert!(
+            differ.is_empty(),
+            "{name}: group {k} ({:?} {:?}) differs at {} entries, first {:?}",
+            g.part(k),
+            g.slots(k),
+            differ.len(),
+            differ.first()
+        );
+    }
+    assert_eq!(generated.has_modal_damping(), runtime.has_modal_damping());
+    let (pg, pr) = (generated.stiffness_parts(), runtime.stiffness_parts());
+    assert_eq!(bits(&pg.k0), bits(&pr.k0), "{name}: K0");
+    assert_eq!(bits(&pg.kld), bits(&pr.kld), "{name}: K_LD");
+    assert_eq!(bits(&generated.mass()), bits(&runtime.mass()), "{name}: M");
+    if let (Some(a), Some(b)) = (generated.damping_parts(), runtime.damping_parts()) {
+        assert_eq!(bits(&a.c), bits(&b.c), "{name}: C");
+        assert_eq!(bits(&a.k_imag), bits(&b.k_imag), "{name}: K_imag");
+    }
+    // Re-assembly into buffers equals stiffness_parts bit for bit after each change.
+    let mut buffers = model_core::assembly::Reassembly::new(generated.ndof());
+    let names: Vec<String> = generated
+        .coefficients()
+        .into_iter()
+        .map(|c| c.name)
+        .collect();
+    for (i, c) in names.iter().enumerate().take(6) {
+        let value = generated.coefficients()[i].value * 1.25;
+        generated.set_coefficient(c, value).expect("a valid value");
+        let expected = generated.stiffness_parts();
+        let got = generated.reassemble(&mut buffers);
+        assert_eq!(
+            bits(&got.kff),
+            bits(&expected.kff),
+            "{name}: K_FF after {c}"
+        );
+        assert_eq!(got, &expected, "{name}: after {c}");
+    }
+}
+
+#[test]
+fn generated_groups_are_the_runtime_exact_groups_bit_for_bit() {
+    same_groups_as_runtime_exact(&mut specs::HeavyVehicleAirDisc::default());
+    same_groups_as_runtime_exact(&mut specs::HeavyVehicleAirDiscAppendixB::default());
+    same_groups_as_runtime_exact(&mut specs::HeavyVehicleAirDiscDamped::default());
+    same_groups_as_runtime_exact(&mut specs::OffsetPads::default());
+    same_groups_as_runtime_exact(&mut specs::SinglePadRig::default());
+    same_groups_as_runtime_exact(&mut specs::SimpleBeam::default());
+    same_groups_as_runtime_exact(&mut specs::HeavyVehicleAirDiscReduced::default());
+    // The inherent re-assembly of the generated model, into the same buffers type.
+    let mut brake = specs::HeavyVehicleAirDisc::default();
+    let mut buffers = brake.reassembly();
+    for mu in [0.3, 0.5, 0.5] {
+        brake.mu = mu;
+        let (k0, kff, kld) = brake.stiffness_parts();
+        let got = brake.reassemble(&mut buffers);
+        assert_eq!(got.k0.as_slice(), k0.as_slice());
+        assert_eq!(got.kff.as_slice(), kff.as_slice());
+        assert_eq!(got.kld.as_slice(), kld.as_slice());
+    }
+}

@@ -62,9 +62,19 @@ fn id(c: CoefficientId) -> TokenStream {
     }
 }
 
+/// An `f64` as tokens, bit for bit: [`lit`], and `-0.0` kept negative (a `-1` factor on a zero
+/// table entry), so that the generated groups equal the runtime road's in every bit.
+fn exact(x: f64) -> TokenStream {
+    if x == 0.0 && x.is_sign_negative() {
+        quote!(-0.0)
+    } else {
+        lit(x)
+    }
+}
+
 fn floats(id: &syn::Ident, xs: &[f64]) -> TokenStream {
     let len = xs.len();
-    let xs = xs.iter().map(|&x| lit(x));
+    let xs = xs.iter().map(|&x| exact(x));
     quote!(static #id: [f64; #len] = [#(#xs),*];)
 }
 
@@ -89,7 +99,7 @@ fn emit_groups(g: &GroupedTables) -> TokenStream {
         let (col, row, len, offset, assign) = (r.col, r.row, r.len, r.offset, r.assign);
         quote!(#bm::Run { col: #col, row: #row, len: #len, offset: #offset, assign: #assign },)
     });
-    let values = g.values.iter().map(|&x| lit(x));
+    let values = g.values.iter().map(|&x| exact(x));
     let (ng, nss, ns, nrs, nr, nv) = (
         g.parts.len(),
         g.slot_starts.len(),
