@@ -1,13 +1,22 @@
 //! Assembly of the 66-dof brake: what it costs to get `K0`, `K_FF`, `K_LD` for a new `mu`.
 //!
+//! Both roads sum `K(p) = sum_g c_g(p) T_g` (groups of terms by coefficient product, pre-summed,
+//! sparse: `model_core::assembly::Groups`).
+//!
+//! - `generated_reassemble`: `brake.mu = x; brake.reassemble(&mut buffers)` (rewrites only the
+//!   groups' patterns of `K_FF` and `K_LD`, into caller-owned buffers);
+//! - `runtime_reassemble`: `set_coefficient("mu", x); reassemble(&mut buffers)` on the runtime
+//!   road (same engine, tables by quadrature);
+//! - `copy_floor_changed`: copying exactly the entries of the groups a new `mu` changes into the
+//!   buffers, the least a re-assembly can cost;
+//! - `terms_cached`: the term-by-term sum the engine ran before the groups (156 terms, 23,408
+//!   table entries, every part zeroed and summed), for comparison;
 //! - `generated`: `specs::HeavyVehicleAirDisc` (brake_model!, integrals baked at compile time),
 //!   `brake.mu = x; brake.stiffness_parts()` into `SMatrix<f64, 66, 66>`;
 //! - `generated_dyn`: the same through the `Model` trait (into `DMatrix`);
 //! - `runtime_from_scratch`: `RuntimeModel::new(&spec)` (check, plan, quadrature) and assembly;
 //! - `runtime_quadrature`: `recompute_tables()` (every integral by quadrature) and assembly;
 //! - `runtime_cached`: `set_coefficient("mu", x); stiffness_parts()` on cached tables;
-//! - `runtime_cached_parts`: `reassemble` (rebuilds only the parts that depend on
-//!   the coefficients that changed since the last call, into reused buffers);
 //! - `copy_floor_*`: copying the three output matrices, the least any road can cost.
 //!
 //! Before timing, every road is asserted to give the same matrices.
@@ -16,7 +25,11 @@ mod common;
 
 use common::MUS;
 use criterion::{criterion_group, criterion_main, Criterion};
+use model_core::__private::{bake, Method, Part, Plan};
+use model_core::assembly::{GroupedTables, Reassembly};
+use model_core::check::{self, CheckOptions};
 use model_core::{brakes, Model, RuntimeModel, StiffnessParts};
+use nalgebra::DMatrix;
 use std::hint::black_box;
 
 fn assembly(c: &mut Criterion) {
@@ -49,6 +62,78 @@ fn assembly(c: &mut Criterion) {
     runtime.set_coefficient("mu", mu).unwrap();
     let again = runtime.reassemble(&mut parts).clone();
     assert_eq!(again, runtime.stiffness_parts(), "reassemble");
+    let mut gen_parts = generated.reassembly();
+    generated.mu = 0.2;
+    generated.reassemble(&mut gen_parts);
+    generated.mu = mu;
+    assert_eq!(
+        generated.reassemble(&mut gen_parts),
+        &Model::stiffness_parts(&generated)
+    );
+
+    // The old road: every term summed into zeroed parts, on the same quadrature tables.
+    let checked = check::check_with(&spec, CheckOptions::default()).unwrap();
+    let baked = bake(&checked, &Plan::new(&checked), Method::Quadrature);
+    let n = checked.ndof();
+    let mut values: Vec<f64> = runtime.coefficients().iter().map(|c| c.value).collect();
+    let mu_slot = runtime
+        .coefficients()
+        .iter()
+        .position(|c| c.name == "mu")
+        .unwrap();
+    let terms_cached = |values: &[f64]| {
+        let t = baked.tables();
+        let sum = |part| {
+            let mut m = DMatrix::zeros(n, n);
+            t.add_part(part, values, m.as_mut_slice(), n);
+            m
+        };
+        StiffnessParts {
+            k0: sum(Part::K0),
+            kff: sum(Part::Kff),
+            kld: sum(Part::Kld),
+        }
+    };
+    let (old, new) = (terms_cached(&values), runtime.stiffness_parts());
+    for (x, y) in [
+        (&old.k0, &new.k0),
+        (&old.kff, &new.kff),
+        (&old.kld, &new.kld),
+    ] {
+        assert!(common::rel_diff(x, y) <= 1e-14, "terms vs groups");
+    }
+
+    // The entries a new mu changes: every group of the generated model that uses mu.
+    let (view, gvalues) = Model::groups(&generated).unwrap();
+    // An owned copy, so that the timed loops may change `generated`.
+    let owned = GroupedTables {
+        n: view.n,
+        parts: view.parts.to_vec(),
+        slot_starts: view.slot_starts.to_vec(),
+        slots: view.slots.to_vec(),
+        run_starts: view.run_starts.to_vec(),
+        runs: view.runs.to_vec(),
+        values: view.values.to_vec(),
+    };
+    let groups = owned.groups();
+    let mu_gen = generated
+        .coefficients()
+        .iter()
+        .position(|c| c.name == "mu")
+        .unwrap();
+    let changed: Vec<usize> = (0..groups.len())
+        .filter(|&g| groups.slots(g).contains(&mu_gen))
+        .collect();
+    let changed_entries: usize = changed.iter().map(|&g| groups.nnz(g)).sum();
+    let all_entries: usize = (0..groups.len()).map(|g| groups.nnz(g)).sum();
+    assert_eq!(gvalues.len(), generated.coefficients().len());
+    eprintln!(
+        "assembly66: {} groups, {all_entries} entries ({} term-table entries), {} groups and {changed_entries} entries depend on mu",
+        groups.len(),
+        baked.dense.iter().map(Vec::len).sum::<usize>(),
+        changed.len()
+    );
+    let mut floor = Reassembly::new(n).into_parts();
 
     let mut g = c.benchmark_group("assembly66");
     let mut i = 0usize;
@@ -90,10 +175,38 @@ fn assembly(c: &mut Criterion) {
             black_box(black_box(&runtime).stiffness_parts())
         })
     });
-    g.bench_function("runtime_cached_parts", |b| {
+    g.bench_function("runtime_reassemble", |b| {
         b.iter(|| {
             runtime.set_coefficient("mu", next_mu()).unwrap();
             black_box(runtime.reassemble(&mut parts));
+        })
+    });
+    g.bench_function("generated_reassemble", |b| {
+        b.iter(|| {
+            generated.mu = next_mu();
+            black_box(black_box(&generated).reassemble(&mut gen_parts));
+        })
+    });
+    g.bench_function("terms_cached", |b| {
+        b.iter(|| {
+            values[mu_slot] = next_mu();
+            black_box(terms_cached(black_box(&values)))
+        })
+    });
+    g.bench_function("copy_floor_changed", |b| {
+        b.iter(|| {
+            for &k in &changed {
+                let m = match groups.part(k) {
+                    Part::Kff => &mut floor.kff,
+                    _ => &mut floor.kld,
+                };
+                let out = m.as_mut_slice();
+                for r in groups.runs(k) {
+                    out[r.col * n + r.row..][..r.len]
+                        .copy_from_slice(&groups.values[r.offset..][..r.len]);
+                }
+            }
+            black_box(&mut floor);
         })
     });
     let out = generated.stiffness_parts();

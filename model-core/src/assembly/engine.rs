@@ -1,11 +1,15 @@
-//! The one assembly engine both roads run: baked terms over tables, summed into a matrix.
+//! The engine's term data both roads start from: baked terms over tables.
 //!
 //! A [`Tables`] is plain data: every term of the plan as `factor * prod(values[slots]) * table`
 //! at a block offset, with the slots flattened into one list and the tables in two lists (dense
 //! column-major blocks, and test-function vectors at spring points whose outer product is the
-//! block). The runtime assembler fills one from quadrature; `brake_model!` bakes one into
-//! `static`s. [`add_part`] is the only summing loop, [`rebuild_spec`] the only spec rebuild and
-//! [`crate::coefficient::find_checked`] the only coefficient lookup of both roads.
+//! block). The runtime assembler fills one from quadrature, `brake_model!` exactly at compile
+//! time; both group it ([`super::groups::GroupedTables::new`]) and sum the groups. The term
+//! tables stay for the modal damping ratios ([`Tables::add_modal`], not linear in its tables;
+//! [`Baked::modal_only`] keeps just those terms) and as the independent term-by-term road the
+//! tests and benches compare the groups with ([`Tables::add_part`]). [`rebuild_spec`] is the
+//! only spec rebuild and [`crate::coefficient::find_checked`] the only coefficient lookup of
+//! both roads.
 
 use super::plan::Part;
 use crate::coefficient::{for_each_value_mut, Coefficient, CoefficientId, Field, Owner, Rule};
@@ -123,8 +127,9 @@ impl<D: AsRef<[f64]>> Tables<'_, D> {
     }
 
     /// Adds the exact derivative of `part` with respect to `values[slot]` into `out` (`n x n`,
-    /// column-major): the same terms and tables as [`Self::add_part`], each with the derivative
-    /// of its coefficient product. For `Part::Damping` add [`Self::add_modal_derivative`] too.
+    /// column-major), term by term: the same terms and tables as [`Self::add_part`], each with
+    /// the derivative of its coefficient product (both roads use
+    /// [`super::groups::Groups::add_part_derivative`]; this is the independent road).
     pub fn add_part_derivative(
         &self,
         part: Part,
@@ -176,19 +181,9 @@ impl<D: AsRef<[f64]>> Tables<'_, D> {
         }
     }
 
-    /// Whether a term of `part` uses a coefficient whose value differs between `old` and `new`.
-    pub fn part_changed(&self, part: Part, old: &[f64], new: &[f64]) -> bool {
-        self.terms.iter().any(|t| {
-            t.part == part
-                && self.slots[t.slot_start..t.slot_start + t.slot_len]
-                    .iter()
-                    .any(|&s| old[s] != new[s])
-        })
-    }
-
     /// Adds the terms of `part` with coefficient `values` into `out`, an `n x n` column-major
-    /// matrix (the one summing loop of both roads). Terms whose block would not fit are skipped
-    /// (a plan always fits its own layout).
+    /// matrix, term by term (the road before the groups, kept as the tests' independent road).
+    /// Terms whose block would not fit are skipped (a plan always fits its own layout).
     #[inline]
     pub fn add_part(&self, part: Part, values: &[f64], out: &mut [f64], n: usize) {
         for t in self.terms.iter().filter(|t| t.part == part) {
