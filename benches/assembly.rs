@@ -107,6 +107,7 @@ fn assembly(c: &mut Criterion) {
     let (view, gvalues) = Model::groups(&generated).unwrap();
     // An owned copy, so that the timed loops may change `generated`.
     let owned = GroupedTables {
+        build: view.build,
         n: view.n,
         parts: view.parts.to_vec(),
         slot_starts: view.slot_starts.to_vec(),

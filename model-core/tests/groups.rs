@@ -282,6 +282,7 @@ fn derivatives_equal_central_differences_for_every_coefficient() {
 fn coefficient_derivative_counts_a_repeated_slot_per_occurrence() {
     let parts = [Part::K0];
     let groups = Groups {
+        build: 0,
         n: 1,
         parts: &parts,
         slot_starts: &[0, 3],
@@ -333,5 +334,19 @@ fn reassembly_equals_stiffness_parts_bit_for_bit_after_each_change() {
         let mut shared = other.reassembly();
         other.reassemble(&mut shared);
         assert_eq!(model.reassemble(&mut shared), &model.stiffness_parts());
+        // New tables with the same coefficient values (another geometry) are rewritten too.
+        let mut longer = spec.clone();
+        for b in &mut longer.bodies {
+            if let model_core::spec::BodyKind::Pad(p) = &mut b.kind {
+                p.length *= 1.1;
+            }
+        }
+        let mut moved = RuntimeModel::new(&longer).unwrap();
+        for c in model.coefficients() {
+            moved.set_coefficient(&c.name, c.value).unwrap();
+        }
+        let got = moved.reassemble(&mut shared).clone();
+        assert_eq!(got, moved.stiffness_parts());
+        assert_ne!(got.k0, model.stiffness_parts().k0);
     }
 }

@@ -85,6 +85,42 @@ proptest! {
         prop_assert!(rel(&pq.kff, &pe.kff) < 1e-11, "K_FF {:e}", rel(&pq.kff, &pe.kff));
         prop_assert!(rel(&pq.kld, &pe.kld) < 1e-11, "K_LD {:e}", rel(&pq.kld, &pe.kld));
     }
+
+    /// The groups (`sum_g c_g T_g`, pre-summed) give the term-by-term sum to 1e-14 on both roads'
+    /// tables, and a model's matrices are exactly the groups' (tests/groups.rs has the details).
+    #[test]
+    fn groups_equal_the_term_by_term_sum(
+        counts in (1usize..31, 2usize..61, 2usize..25),
+        geometry in (0.12f64..0.32, -0.15f64..0.15, -0.05f64..0.05),
+        switches in (any::<bool>(), any::<bool>(), any::<bool>()),
+    ) {
+        use model_core::__private::{bake, Part, Plan};
+        use model_core::assembly::GroupedTables;
+        let spec = variant(counts, geometry, switches);
+        let c = model_core::check::check_with(&spec, CheckOptions::default()).unwrap();
+        let n = c.ndof();
+        let values: Vec<f64> = c.coefficients().iter().map(|k| k.value).collect();
+        for method in [Method::Exact, Method::Quadrature] {
+            let baked = bake(&c, &Plan::new(&c), method);
+            let grouped = GroupedTables::new(&baked, n);
+            let model = RuntimeModel::with(&spec, CheckOptions::default(), method).unwrap();
+            let parts = model.stiffness_parts();
+            for (part, from_model) in [
+                (Part::Mass, model.mass()),
+                (Part::K0, parts.k0),
+                (Part::Kff, parts.kff),
+                (Part::Kld, parts.kld),
+            ] {
+                let mut terms = nalgebra::DMatrix::zeros(n, n);
+                baked.tables().add_part(part, &values, terms.as_mut_slice(), n);
+                let mut groups = nalgebra::DMatrix::zeros(n, n);
+                grouped.groups().write_part(part, &values, groups.as_mut_slice(), n);
+                let e = (&groups - &terms).amax() / terms.amax().max(1e-300);
+                prop_assert!(e <= 1e-14, "{:?} {:?}: {:e}", method, part, e);
+                prop_assert_eq!(&groups, &from_model);
+            }
+        }
+    }
 }
 
 /// Damping terms are the declared multiples of the model's own blocks (docs/model.md, damping),

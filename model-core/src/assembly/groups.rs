@@ -20,6 +20,10 @@
 use super::engine::{Baked, Block};
 use super::plan::Part;
 use std::collections::{HashMap, HashSet};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Counter behind [`Groups::build`]: every [`GroupedTables::new`] gets its own number.
+static BUILDS: AtomicU64 = AtomicU64::new(1);
 
 /// `len` contiguous entries of one column of a group's table, rows `row..row + len`, values at
 /// `offset` in the groups' value list.
@@ -39,9 +43,14 @@ pub struct Run {
 }
 
 /// The groups of a model, borrowed: slices, so that generated code can bake them into `static`s.
-/// Group `g` is `c_g = prod(values[slots(g)])` times the sparse table of its runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Group `g` is `c_g = prod(values[slots(g)])` times the sparse table of its runs. Equality
+/// compares the groups themselves, not [`Groups::build`].
+#[derive(Clone, Copy, Debug)]
 pub struct Groups<'a> {
+    /// Which grouping built these tables (0 for `static`s, which their address identifies): a
+    /// [`super::reassembly::Reassembly`] rebuilds what other groups wrote, even at a reused
+    /// address.
+    pub build: u64,
     /// Size of the matrices the groups fit (every run lies within `n x n`).
     pub n: usize,
     /// The part of every group.
@@ -59,8 +68,11 @@ pub struct Groups<'a> {
 }
 
 /// The groups of a model, owned (what [`GroupedTables::new`] builds from a [`Baked`]).
-#[derive(Clone, Debug, PartialEq, Default)]
+/// Equality compares the groups themselves, not [`Groups::build`].
+#[derive(Clone, Debug, Default)]
 pub struct GroupedTables {
+    /// See [`Groups::build`].
+    pub build: u64,
     /// See [`Groups::n`].
     pub n: usize,
     /// See [`Groups::parts`].
@@ -98,6 +110,7 @@ impl GroupedTables {
             members[g].push(k);
         }
         let mut out = GroupedTables {
+            build: BUILDS.fetch_add(1, Ordering::Relaxed),
             n,
             slot_starts: vec![0],
             run_starts: vec![0],
@@ -154,6 +167,7 @@ impl GroupedTables {
     /// The borrowed view the engine runs on.
     pub fn groups(&self) -> Groups<'_> {
         Groups {
+            build: self.build,
             n: self.n,
             parts: &self.parts,
             slot_starts: &self.slot_starts,
@@ -162,6 +176,21 @@ impl GroupedTables {
             runs: &self.runs,
             values: &self.values,
         }
+    }
+}
+
+impl PartialEq for Groups<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        (self.n, self.parts, self.slot_starts, self.slots)
+            == (other.n, other.parts, other.slot_starts, other.slots)
+            && (self.run_starts, self.runs, self.values)
+                == (other.run_starts, other.runs, other.values)
+    }
+}
+
+impl PartialEq for GroupedTables {
+    fn eq(&self, other: &Self) -> bool {
+        self.groups() == other.groups()
     }
 }
 

@@ -14,9 +14,10 @@ pub struct Reassembly {
     /// Coefficient values `K0`, `K_FF`, `K_LD` were written with (`None`: never, or by a road
     /// without groups).
     summed: [Option<Vec<f64>>; 3],
-    /// Which groups wrote the buffers (address and length of their values): buffers written by
-    /// other groups are zeroed before reuse, so a pattern never meets another model's entries.
-    source: Option<(usize, usize)>,
+    /// Which groups wrote the buffers (their build, and the address and length of their
+    /// values): buffers written by other groups are zeroed and rewritten, so a pattern never
+    /// meets another model's entries, nor a part another model's tables.
+    source: Option<(u64, usize, usize)>,
 }
 
 /// The stiffness parts in [`Reassembly`] order.
@@ -60,7 +61,11 @@ impl Reassembly {
     /// result equals it bit for bit).
     pub fn update(&mut self, groups: Groups<'_>, values: &[f64]) -> &StiffnessParts {
         let n = groups.n;
-        let source = Some((groups.values.as_ptr() as usize, groups.values.len()));
+        let source = Some((
+            groups.build,
+            groups.values.as_ptr() as usize,
+            groups.values.len(),
+        ));
         let same_source = self.source == source;
         self.source = source;
         for (k, part) in PARTS.into_iter().enumerate() {

@@ -117,6 +117,7 @@ fn emit_groups(g: &GroupedTables) -> TokenStream {
         static __BM_G_RUNS: [#bm::Run; #nr] = [#(#runs)*];
         static __BM_G_VALUES: [f64; #nv] = [#(#values),*];
         static __BM_GROUPS: #bm::Groups<'static> = #bm::Groups {
+            build: 0,
             n: #n,
             parts: &__BM_G_PARTS,
             slot_starts: &__BM_G_SLOT_STARTS,
