@@ -566,3 +566,48 @@ mod support {
     #[path = "nullable.rs"]
     pub mod nullable;
 }
+
+#[test]
+fn three_type_errors_in_two_bodies_are_all_named_in_one_run() {
+    // The disc's `mass`, the outer pad's `functions` (the second `functions = 20`) and its
+    // `length` (the first `length = 0.25`): serde stops at the first bad field of a body, the
+    // reader must not.
+    let text = spec_with(1, "functions = 20", "functions = 20.5")
+        .replacen("length = 0.25", "length = \"abc\"", 1)
+        .replacen("mass = 30.32", "mass = true", 1);
+    let path = temp_file("three.toml", &text);
+    let o = squeal(&["analyze", "--spec", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    for expected in [
+        "bodies.outer.functions: expected an integer >= 0, got 20.5",
+        "bodies.outer.length: expected a number, got the string \"abc\"",
+        "bodies.disc.mass: expected a number or the name of a [[params]] entry",
+    ] {
+        assert!(err.contains(expected), "`{expected}` not in\n{err}");
+    }
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("  bodies.")).count(),
+        3,
+        "{err}"
+    );
+}
+
+#[test]
+fn streamed_json_and_csv_end_quietly_when_the_reader_stops() {
+    use std::io::Read;
+    for format in ["--json", "--csv"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_squeal"))
+            .args(["sweep", "--steps", "400", format])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("run squeal");
+        let mut head = [0u8; 64];
+        child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+        // The pipe is closed here (the reader is dropped), long before the document ends.
+        let o = child.wait_with_output().unwrap();
+        assert!(o.status.success(), "{format}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("error"), "{format}: {}", stderr(&o));
+    }
+}

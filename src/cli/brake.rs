@@ -13,9 +13,10 @@ use model_core::brakes;
 use model_core::check::resolve;
 use model_core::matrix_model::MatrixModel;
 use model_core::modes::{complex_modes, Modes};
-use model_core::spec::{Disc, Lining, MomentForm, Pad, Param, Rigid, Spec, Spring, Value};
+use model_core::spec::{MomentForm, Spec, Value};
 use model_core::{Coefficient, CoefficientError, Model, RuntimeModel};
 use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -171,52 +172,58 @@ fn matrix_mu(model: &dyn Model) -> Option<f64> {
         .map(|c| c.value)
 }
 
-/// The unit of a runtime coefficient, for axis labels: that of the fields it sets (`-` for a
-/// dimensionless one); `None` when unknown (a matrix model's part other than `mu`) or when the
+/// The SI unit of a runtime coefficient, for axis labels and headers: that of the fields it
+/// sets, from model-core's dimension table ([`model_core::units::fields`]), `-` for a
+/// dimensionless one; `None` when unknown (a matrix model's part other than `mu`) or when the
 /// fields a parameter sets differ.
-pub fn unit_of(brake: &Brake, model: &dyn Model, name: &str) -> Option<&'static str> {
-    use model_core::coefficient::{value_fields, Field, Owner};
+pub fn unit_of(brake: &Brake, model: &dyn Model, name: &str) -> Option<String> {
+    use model_core::coefficient::value_fields;
     let Some(spec) = &brake.spec else {
-        return (name == "mu").then_some("-");
-    };
-    let unit = |owner: Owner, field: Field| -> Option<&'static str> {
-        let rigid = |i: usize| {
-            spec.bodies
-                .get(i)
-                .is_some_and(|b| matches!(b.kind, model_core::spec::BodyKind::Rigid(_)))
-        };
-        Some(match (field, owner) {
-            (Field::Ei, _) => "N m^2",
-            (Field::Mass, Owner::Body(i)) if rigid(i) => "kg",
-            (Field::Mass, _) => "kg/m",
-            (Field::Thickness | Field::Offset, _) => "m",
-            (Field::Foundation, _) => "N/m^2",
-            (Field::PitchInertia, _) => "kg m^2",
-            (Field::Stiffness, Owner::Spring { .. }) => "N/m",
-            (Field::Stiffness, _) => "N/m^2",
-            (Field::Friction | Field::DampingRatio | Field::LossFactor, _) => "-",
-            (Field::Preload, _) => "N/m",
-            (Field::Damping, Owner::Spring { .. }) => "N s/m",
-            (Field::Damping, _) => "N s/m^2",
-            (Field::Alpha, _) => "1/s",
-            (Field::Beta, _) => "s",
-            #[allow(unreachable_patterns)]
-            _ => return None,
-        })
+        return (name == "mu").then(|| "-".to_string());
     };
     let coef = model.coefficients().into_iter().find(|c| c.name == name)?;
     match coef.id {
-        model_core::CoefficientId::Field { owner, field } => unit(owner, field),
+        model_core::CoefficientId::Field { owner, field } => field_unit(spec, owner, field),
         model_core::CoefficientId::Param(i) => {
             let param = &spec.params.get(i)?.name;
             let mut units = value_fields(spec)
                 .into_iter()
                 .filter(|(_, _, v)| matches!(v, Value::Param(p) if p == param))
-                .map(|(o, f, _)| unit(o, f));
+                .map(|(o, f, _)| field_unit(spec, o, f));
             let first = units.next()??;
-            units.all(|u| u == Some(first)).then_some(first)
+            units.all(|u| u.as_ref() == Some(&first)).then_some(first)
         }
     }
+}
+
+/// The SI unit of field `field` of `owner`, by the section of the spec it stands in.
+fn field_unit(
+    spec: &Spec,
+    owner: model_core::coefficient::Owner,
+    field: model_core::coefficient::Field,
+) -> Option<String> {
+    use model_core::coefficient::{Field, Owner};
+    use model_core::spec::BodyKind;
+    use model_core::units::{field_kind, Dimension, Section};
+    let section = match owner {
+        Owner::Global => Section::Damping,
+        Owner::Lining(_) => Section::Lining,
+        Owner::Spring { .. } => Section::Spring,
+        Owner::Body(_) if field == Field::PitchInertia => Section::Pitch,
+        Owner::Body(i) => match spec.bodies.get(i)?.kind {
+            BodyKind::Disc(_) => Section::Disc,
+            BodyKind::Pad(_) => Section::Pad,
+            BodyKind::Rigid(_) => Section::Rigid,
+        },
+    };
+    // The path name of a field is `pitch.inertia`; the pitch table's own is its last part.
+    let key = field.as_str().rsplit('.').next()?;
+    let dimension = field_kind(section, key)?.dimension();
+    Some(if dimension == Dimension::NONE {
+        "-".into()
+    } else {
+        dimension.unit()
+    })
 }
 
 /// The moment form of a brake (`none` for matrices).
@@ -241,7 +248,7 @@ pub fn params(brake: &Brake, model: &dyn Model) -> BTreeMap<String, f64> {
 }
 
 /// The SI unit of each named parameter (as [`params`] lists them), by [`unit_of`].
-pub fn params_units(brake: &Brake, model: &dyn Model) -> BTreeMap<String, Option<&'static str>> {
+pub fn params_units(brake: &Brake, model: &dyn Model) -> BTreeMap<String, Option<String>> {
     params(brake, model)
         .into_keys()
         .map(|name| {
@@ -257,10 +264,12 @@ pub fn params_text(brake: &Brake, model: &dyn Model) -> String {
     let units = params_units(brake, model);
     params(brake, model)
         .into_iter()
-        .map(|(name, v)| match units.get(&name).copied().flatten() {
-            Some("-") | None => format!("{name} = {}", format::value(v)),
-            Some(u) => format!("{name} = {} {u}", format::value(v)),
-        })
+        .map(
+            |(name, v)| match units.get(&name).and_then(Option::as_deref) {
+                Some("-") | None => format!("{name} = {}", format::value(v)),
+                Some(u) => format!("{name} = {} {u}", format::value(v)),
+            },
+        )
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -573,13 +582,21 @@ pub fn read_spec(path: &Path) -> Result<Spec, CliError> {
     let text = model_core::variant::prepare_text(path, &text)
         .map_err(|e| CliError::usage(e.to_string()))?;
     parse_spec(&text).map_err(|problems| {
+        // A machine-made file can hold thousands of problems: the first ones show the pattern.
+        let shown = problems.len().min(MAX_PROBLEMS);
+        let mut text = problems[..shown].join("\n  ");
+        if problems.len() > shown {
+            text.push_str(&format!("\n  ... and {} more", problems.len() - shown));
+        }
         CliError::usage(format!(
-            "{} is not a valid brake spec:\n  {}",
-            path.display(),
-            problems.join("\n  ")
+            "{} is not a valid brake spec:\n  {text}",
+            path.display()
         ))
     })
 }
+
+/// Most problems of a spec file listed in one message.
+pub const MAX_PROBLEMS: usize = 100;
 
 /// Parses a spec: the TOML syntax first, then each body, lining, spring and parameter on its
 /// own, so that every one with a problem is reported, each under its path.
@@ -611,18 +628,23 @@ pub fn parse_spec(text: &str) -> Result<Spec, Vec<String>> {
             };
             let result = match key {
                 "bodies" => check_body(item),
-                "linings" => problems_of(typed::<Lining>(item)),
-                "springs" => problems_of(typed::<Spring>(item)),
-                _ => problems_of(typed::<Param>(item)),
+                "linings" => every_problem(item, &templates::lining()),
+                "springs" => every_problem(item, &templates::spring()),
+                _ => every_problem(item, &templates::param()),
             };
             problems.extend(result.iter().map(|p| join(&at, p)));
         }
         *value = toml::Value::Array(vec![]);
     }
-    // The top level without its lists: unknown keys, `name`, `doc`.
-    if let Err(p) = typed::<Spec>(&toml::Value::Table(top)) {
-        problems.extend(p);
+    // The `[damping]` table field by field, then the top level without its lists and that
+    // table: unknown keys, `name`, `doc`.
+    if let Some(damping) = top.get_mut("damping") {
+        let found = every_problem(damping, &templates::damping());
+        problems.extend(found.iter().map(|p| join("damping", p)));
+        *damping = toml::Value::try_from(templates::damping())
+            .map_err(|e| vec![format!("damping: {e}")])?;
     }
+    problems.extend(every_problem(&toml::Value::Table(top), &templates::spec()));
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -667,9 +689,9 @@ fn check_body(item: &toml::Value) -> Vec<String> {
         }
     };
     let fields = match found.as_str() {
-        "disc" => problems_of(typed::<Disc>(&rest)),
-        "pad" => problems_of(typed::<Pad>(&rest)),
-        "rigid" => problems_of(typed::<Rigid>(&rest)),
+        "disc" => every_problem(&rest, &templates::disc()),
+        "pad" => every_problem(&rest, &templates::pad()),
+        "rigid" => every_problem(&rest, &templates::rigid()),
         other => vec![format!(
             "kind: unknown kind `{other}`{}; expected disc, pad or rigid",
             did_you_mean(other, &kinds)
@@ -682,6 +704,151 @@ fn check_body(item: &toml::Value) -> Vec<String> {
 /// The problems of a read, none when it succeeded.
 fn problems_of<T>(r: Result<T, Vec<String>>) -> Vec<String> {
     r.err().unwrap_or_default()
+}
+
+/// Every problem of reading a `T` from `item`, each with its path inside it.
+///
+/// serde stops at a struct's first bad field, so when the whole does not read, each of the
+/// user's fields is read again on its own: put into `template` (a valid `T` whose other fields
+/// stand in for the user's), so that only that field can fail. A field the template has and the
+/// user left out is missing when the template without it does not read. A valid item costs one
+/// read; a bad one a read per field (a fixed, small number).
+fn every_problem<T: Serialize + DeserializeOwned>(item: &toml::Value, template: &T) -> Vec<String> {
+    let Err(first) = typed::<T>(item) else {
+        return Vec::new();
+    };
+    let (Some(user), Ok(toml::Value::Table(base))) =
+        (item.as_table(), toml::Value::try_from(template))
+    else {
+        return first;
+    };
+    let probe = |table: toml::Table| problems_of(typed::<T>(&toml::Value::Table(table)));
+    let mut problems = Vec::new();
+    for (key, value) in user {
+        let mut one = base.clone();
+        one.insert(key.clone(), value.clone());
+        problems.extend(probe(one));
+    }
+    for key in base.keys().filter(|k| !user.contains_key(*k)) {
+        let mut without = base.clone();
+        without.remove(key);
+        problems.extend(probe(without));
+    }
+    // A problem only the whole shows (none is known) is still reported.
+    if problems.is_empty() {
+        first
+    } else {
+        problems
+    }
+}
+
+/// Valid parts of a spec, into which [`every_problem`] puts one field of the user's at a time.
+/// Struct literals, so that a field added to the spec types must be added here too.
+mod templates {
+    use model_core::spec::{
+        Damping, Disc, Lining, MomentForm, Pad, Param, Rigid, Rotation, Side, Spec, Spring, Value,
+    };
+
+    /// A number field's stand-in.
+    fn one() -> Value {
+        Value::Num(1.0)
+    }
+
+    /// The top level, without lists.
+    pub fn spec() -> Spec {
+        Spec {
+            name: "template".into(),
+            doc: String::new(),
+            params: vec![],
+            bodies: vec![],
+            linings: vec![],
+            springs: vec![],
+            damping: None,
+        }
+    }
+
+    /// A `[damping]` table.
+    pub fn damping() -> Damping {
+        Damping {
+            alpha: one(),
+            beta: one(),
+        }
+    }
+
+    /// A `[[params]]` entry.
+    pub fn param() -> Param {
+        Param {
+            name: "p".into(),
+            value: 1.0,
+        }
+    }
+
+    /// A disc's fields besides `name` and `kind`.
+    pub fn disc() -> Disc {
+        Disc {
+            length: 1.0,
+            ei: one(),
+            mass: one(),
+            thickness: one(),
+            foundation: one(),
+            functions: 2,
+            damping_ratio: None,
+            loss_factor: None,
+        }
+    }
+
+    /// A pad's fields besides `name` and `kind`.
+    pub fn pad() -> Pad {
+        Pad {
+            side: Side::Plus,
+            length: 1.0,
+            centre: 0.0,
+            ei: one(),
+            mass: one(),
+            offset: one(),
+            functions: 2,
+            damping_ratio: None,
+            loss_factor: None,
+        }
+    }
+
+    /// A rigid body's fields besides `name` and `kind`.
+    pub fn rigid() -> Rigid {
+        Rigid {
+            mass: one(),
+            pitch: None,
+            centre: 0.0,
+        }
+    }
+
+    /// A `[[linings]]` entry.
+    pub fn lining() -> Lining {
+        Lining {
+            disc: "disc".into(),
+            pad: "pad".into(),
+            stiffness: one(),
+            friction: one(),
+            preload: one(),
+            span: None,
+            form: MomentForm::Paper,
+            rotation: Rotation::Forward,
+            lining_deformation: true,
+            follower_force: true,
+            damping: None,
+        }
+    }
+
+    /// A `[[springs]]` entry.
+    pub fn spring() -> Spring {
+        Spring {
+            a: "a".into(),
+            b: "b".into(),
+            at: vec![0.0],
+            at_b: None,
+            stiffness: vec![one()],
+            damping: None,
+        }
+    }
 }
 
 /// Reads `T` from a TOML value; on failure the problem with its path inside the value.
@@ -886,6 +1053,39 @@ mod tests {
     }
 
     #[test]
+    fn every_field_of_every_item_is_checked_in_one_read() {
+        // Three type errors in two bodies, an unknown and a missing field in a lining, a bad
+        // Rayleigh factor and a bad parameter: each one named, none hiding another.
+        let text = example()
+            .replacen("functions = 20", "functions = 20.5", 2)
+            .replacen("length = 0.25", "length = \"abc\"", 1)
+            .replacen("mass = 30.32", "mass = true", 1)
+            .replacen("preload = \"n0\"", "preloda = \"n0\"", 1)
+            .replacen("value = 1e5", "value = \"x\"", 1)
+            .replacen(
+                "[[params]]\nname = \"mu\"",
+                "[damping]\nalpha = \"q\"\nbeta = [1]\n\n[[params]]\nname = \"mu\"",
+                1,
+            );
+        let problems = parse_spec(&text).unwrap_err();
+        let all = problems.join("\n");
+        for expected in [
+            "bodies.disc.functions: expected an integer >= 0, got 20.5",
+            "bodies.disc.mass: expected a number or the name of a [[params]] entry",
+            "bodies.outer.functions: expected an integer >= 0, got 20.5",
+            "bodies.outer.length: expected a number, got the string \"abc\"",
+            "linings[0].preloda: unknown field `preloda` (did you mean `preload`?)",
+            "linings[0]: missing field `preload`",
+            "params.n0.value: expected a number, got the string \"x\"",
+            "damping.beta: expected a number or the name",
+        ] {
+            assert!(all.contains(expected), "`{expected}` not in\n{all}");
+        }
+        // `alpha = "q"` is a parameter name: valid TOML, left for the checking stage.
+        assert_eq!(problems.len(), 8, "{all}");
+    }
+
+    #[test]
     fn bad_kinds_and_values_are_named() {
         let text = example().replacen("kind = \"pad\"", "kind = \"pda\"", 1);
         let all = parse_spec(&text).unwrap_err().join("\n");
@@ -978,10 +1178,16 @@ mod tests {
     #[test]
     fn units_come_from_the_fields_a_coefficient_sets() {
         let Loaded { brake, model } = calibrated().model().unwrap();
-        assert_eq!(unit_of(&brake, &model, "mu"), Some("-"));
-        assert_eq!(unit_of(&brake, &model, "k_p6"), Some("N/m"));
-        assert_eq!(unit_of(&brake, &model, "bodies.disc.ei"), Some("N m^2"));
-        assert_eq!(unit_of(&brake, &model, "nope"), None);
+        let unit = |name: &str| unit_of(&brake, &model, name);
+        assert_eq!(unit("mu").as_deref(), Some("-"));
+        assert_eq!(unit("k_p6").as_deref(), Some("N/m"));
+        assert_eq!(unit("k_l").as_deref(), Some("N/m^2"));
+        assert_eq!(unit("t").as_deref(), Some("m"));
+        assert_eq!(unit("bodies.disc.ei").as_deref(), Some("N m^2"));
+        assert_eq!(unit("bodies.disc.mass").as_deref(), Some("kg/m"));
+        assert_eq!(unit("bodies.housing.mass").as_deref(), Some("kg"));
+        assert_eq!(unit("bodies.disc.foundation").as_deref(), Some("N/m^2"));
+        assert_eq!(unit("nope"), None);
     }
 
     #[test]

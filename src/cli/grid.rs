@@ -1,10 +1,51 @@
-//! Coefficient grids shared by the commands that vary a coefficient (`sweep`, `map`): the values
-//! from FROM to TO, the `NAME:FROM:TO:N` axis syntax, and the check of every value against the
-//! model's own coefficient rules before anything is solved.
+//! Coefficient grids shared by the commands that vary a coefficient (`sweep`, `onset`, `map`):
+//! the range flags `--param/--from/--to/--steps` ([`RangeArgs`]), the values from FROM to TO,
+//! the `NAME:FROM:TO:N` axis syntax, and the check of every value against the model's own
+//! coefficient rules before anything is solved.
 
+use super::brake::finite;
 use super::error::CliError;
 use super::format;
+use clap::Args;
 use model_core::Model;
+
+/// The range of one coefficient, flattened into `sweep` and `onset` (each adds to the help of
+/// `--steps` what the steps do there).
+#[derive(Args, Clone, Debug)]
+pub struct RangeArgs {
+    /// Runtime coefficient to vary: a parameter name (mu, n0, k_l, t, k_p6 built in) or a field path.
+    #[arg(long, default_value = "mu")]
+    pub param: String,
+
+    /// First value.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
+    pub from: f64,
+
+    /// Last value.
+    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = finite)]
+    pub to: f64,
+
+    /// Number of values from FROM to TO, both included.
+    #[arg(long, default_value_t = 71, value_parser = clap::value_parser!(u32).range(2..=MAX_STEPS as i64))]
+    pub steps: u32,
+}
+
+/// Largest `--steps`.
+pub const MAX_STEPS: u32 = 100_000;
+
+impl RangeArgs {
+    /// The `--steps` values from FROM to TO; a usage error when FROM = TO (`nothing` says what
+    /// that leaves undone: `nothing to sweep`).
+    pub fn values(&self, nothing: &str) -> Result<Vec<f64>, CliError> {
+        if self.from == self.to {
+            return Err(CliError::usage(format!(
+                "--from and --to are both {}: {nothing}",
+                format::value(self.from)
+            )));
+        }
+        Ok(grid(self.from, self.to, self.steps as usize))
+    }
+}
 
 /// `n` evenly spaced values from `from` to `to`, both included (`n = 1`: just `from`).
 pub fn grid(from: f64, to: f64, n: usize) -> Vec<f64> {
@@ -78,6 +119,24 @@ pub fn check_values<M: Model + Clone>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_range_needs_two_ends() {
+        let range = |from, to| RangeArgs {
+            param: "mu".into(),
+            from,
+            to,
+            steps: 3,
+        };
+        assert_eq!(range(0.0, 1.0).values("x").unwrap(), vec![0.0, 0.5, 1.0]);
+        let e = range(0.3, 0.3).values("nothing to sweep").unwrap_err();
+        assert_eq!(e.code, 2);
+        assert!(
+            e.message.contains("both 0.3: nothing to sweep"),
+            "{}",
+            e.message
+        );
+    }
 
     #[test]
     fn grids_hold_both_ends() {

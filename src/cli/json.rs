@@ -3,7 +3,7 @@
 
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::modes::{wave_name, ComplexMode, Modes};
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
 
 /// Version of the document layout; bumped when a field changes meaning or goes away.
@@ -37,7 +37,7 @@ pub struct ModelSummary {
     pub params: BTreeMap<String, f64>,
     /// The SI unit of each entry of `params` (`-` for a dimensionless one), `null` when the
     /// fields a parameter sets disagree or are unknown (a matrix model's parts).
-    pub params_units: BTreeMap<String, Option<&'static str>>,
+    pub params_units: BTreeMap<String, Option<String>>,
     /// Number of unstable modes.
     pub unstable_count: usize,
     /// Largest relative residual of any mode.
@@ -130,4 +130,19 @@ pub fn modes_json(modes: &Modes) -> Vec<ModeJson> {
         .enumerate()
         .map(|(i, m)| ModeJson::new(i + 1, m))
         .collect()
+}
+
+/// A JSON array serialised from an iterator made when it is written: a long array of a view
+/// (a sweep's tracks) is never held in memory, and writes the same bytes as a `Vec` of its items.
+pub struct Lazy<F>(pub F);
+
+impl<F, I> Serialize for Lazy<F>
+where
+    F: Fn() -> I,
+    I: IntoIterator,
+    I::Item: Serialize,
+{
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq((self.0)())
+    }
 }

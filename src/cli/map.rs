@@ -86,8 +86,9 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     }
     let title = loaded.brake.title();
     if let Some((path, _)) = &out.plot {
-        let x_label = plot::axis_label(&map.a, unit_of(&loaded.brake, &loaded.model, &map.a));
-        let y_label = plot::axis_label(&map.b, unit_of(&loaded.brake, &loaded.model, &map.b));
+        let unit = |name: &str| unit_of(&loaded.brake, &loaded.model, name);
+        let x_label = plot::axis_label(&map.a, unit(&map.a).as_deref());
+        let y_label = plot::axis_label(&map.b, unit(&map.b).as_deref());
         plot::render(
             path,
             (1000, 720),

@@ -7,10 +7,10 @@
 //! `Re (s_a - s_b)^2`, a damped mode where its `Re s` crosses 0). `--steps` only has to separate
 //! the onsets; it does not limit their precision.
 
-use super::brake::{finite, non_negative, unit_of, BrakeArgs};
+use super::brake::{non_negative, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::grid::{check_values, grid, parse_axis, Axis};
+use super::grid::{check_values, parse_axis, Axis, RangeArgs};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, axis_label, colour, err, legend, padded, Key};
 use super::progress::{bar, callback};
@@ -28,6 +28,9 @@ use std::fmt::Write as _;
 
 /// Options of `squeal onset`.
 #[derive(Args, Clone, Debug)]
+#[command(mut_arg("steps", |a| a.help(
+    "Number of values from FROM to TO, both included: they separate the onsets (each is then refined to 1e-9)"
+)))]
 pub struct OnsetArgs {
     #[command(flatten)]
     /// Which brake, and overrides.
@@ -37,21 +40,9 @@ pub struct OnsetArgs {
     /// JSON, plot.
     pub output: OutputArgs,
 
-    /// Runtime coefficient along which onsets are searched (mu by default).
-    #[arg(long, default_value = "mu")]
-    pub param: String,
-
-    /// First value.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
-    pub from: f64,
-
-    /// Last value.
-    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = finite)]
-    pub to: f64,
-
-    /// Number of values from FROM to TO that separate the onsets (each is then refined to 1e-9).
-    #[arg(long, default_value_t = 71, value_parser = clap::value_parser!(u32).range(2..=100_000))]
-    pub steps: u32,
+    #[command(flatten)]
+    /// The coefficient along which onsets are searched, and its range.
+    pub range: RangeArgs,
 
     /// Repeat for N values of a second coefficient, NAME:FROM:TO:N: the stability boundary.
     #[arg(long, value_name = "NAME:FROM:TO:N", value_parser = parse_axis, allow_hyphen_values = true)]
@@ -70,12 +61,7 @@ pub struct OnsetArgs {
 
 /// Runs `squeal onset` and returns what goes to stdout.
 pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
-    if args.from == args.to {
-        return Err(CliError::usage(format!(
-            "--from and --to are both {}: no range to search",
-            format::value(args.from)
-        )));
-    }
+    let values = args.range.values("no range to search")?;
     if args.output.plot.is_some() && args.vs.is_none() && !args.paradox {
         return Err(CliError::usage(
             "--plot draws the stability boundary: it needs --vs NAME:FROM:TO:N or --paradox",
@@ -93,7 +79,7 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
         return run_paradox(args, &out);
     }
     if let Some(vs) = &args.vs {
-        if vs.name == args.param {
+        if vs.name == args.range.param {
             return Err(CliError::usage(format!(
                 "--vs varies `{}`, the coefficient searched with --param",
                 vs.name
@@ -101,42 +87,47 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
         }
     }
     let loaded = args.brake.model()?;
-    let values = grid(args.from, args.to, args.steps as usize);
     // Every value of both coefficients is checked by the model's own rules before any solve.
-    check_values(&loaded.model, &args.param, &values, "--param")?;
+    check_values(&loaded.model, &args.range.param, &values, "--param")?;
     if let Some(vs) = &args.vs {
         check_values(&loaded.model, &vs.name, &vs.values, "--vs")?;
     }
     let searches = args.vs.as_ref().map_or(1, |vs| vs.values.len());
     let progress = bar(
         (values.len() * searches) as u64,
-        &format!("onsets of {}", args.param),
+        &format!("onsets of {}", args.range.param),
     );
     let options = OnsetOptions {
-        steps: args.steps as usize,
+        steps: args.range.steps as usize,
         sweep: SweepOptions {
             progress: Some(callback(&progress)),
             ..SweepOptions::default()
         },
     };
     let title = loaded.brake.title();
-    let what = format!("onsets of {}", args.param);
+    let what = format!("onsets of {}", args.range.param);
     match &args.vs {
         None => {
-            let result = onsets(&loaded.model, &args.param, args.from, args.to, &options);
+            let result = onsets(
+                &loaded.model,
+                &args.range.param,
+                args.range.from,
+                args.range.to,
+                &options,
+            );
             progress.finish_and_clear();
             let found = result.map_err(|e| CliError::from(e).within(&what))?;
             match out.mode {
-                Mode::Json => output::json(&OnsetsJson::new(&found, &title, args.steps)),
-                _ => Ok(text(&found, &title, args.steps)),
+                Mode::Json => output::json(&OnsetsJson::new(&found, &title, args.range.steps)),
+                _ => Ok(text(&found, &title, args.range.steps)),
             }
         }
         Some(vs) => {
             let result = stability_boundary(
                 &loaded.model,
-                &args.param,
-                args.from,
-                args.to,
+                &args.range.param,
+                args.range.from,
+                args.range.to,
                 &vs.name,
                 &vs.values,
                 &options,
@@ -151,12 +142,12 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
                 plot::render(
                     path,
                     (1100, 640),
-                    |root| draw(root, &b, &title, units),
-                    |root| draw(root, &b, &title, units),
+                    |root| draw(root, &b, &title, (units.0.as_deref(), units.1.as_deref())),
+                    |root| draw(root, &b, &title, (units.0.as_deref(), units.1.as_deref())),
                 )?;
             }
             match out.mode {
-                Mode::Json => output::json(&BoundaryJson::new(&b, &title, args.steps)),
+                Mode::Json => output::json(&BoundaryJson::new(&b, &title, args.range.steps)),
                 _ => {
                     let mut text = boundary_text(&b, &title);
                     if let Some((path, _)) = &out.plot {
@@ -174,21 +165,21 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
 fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliError> {
     let brake = args.brake.load()?;
     let spec = brake.beam("onset --paradox")?.clone();
-    let values = grid(args.from, args.to, args.steps as usize);
+    let values = args.range.values("no range to search")?;
     let probe = model_core::RuntimeModel::new(&spec)
         .map_err(|p| CliError::from(p).within(&brake.source))?;
-    check_values(&probe, &args.param, &values, "--param")?;
+    check_values(&probe, &args.range.param, &values, "--param")?;
     let progress = bar(
         (3 * values.len() * args.ratios.len()) as u64,
         "onsets along three damping paths",
     );
     let options = ParadoxOptions {
-        coefficient: args.param.clone(),
-        from: args.from,
-        to: args.to,
+        coefficient: args.range.param.clone(),
+        from: args.range.from,
+        to: args.range.to,
         ratios: args.ratios.clone(),
         onset: OnsetOptions {
-            steps: args.steps as usize,
+            steps: args.range.steps as usize,
             sweep: SweepOptions {
                 progress: Some(callback(&progress)),
                 ..SweepOptions::default()
@@ -208,7 +199,7 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
         )?;
     }
     match out.mode {
-        Mode::Json => output::json(&ParadoxJson::new(&study, &title, args.steps)),
+        Mode::Json => output::json(&ParadoxJson::new(&study, &title, args.range.steps)),
         _ => {
             let mut text = paradox_text(&study, &title);
             if let Some((path, _)) = &out.plot {

@@ -9,6 +9,7 @@ use super::error::CliError;
 use super::plot;
 use clap::Args;
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Output options, flattened into every command that computes something.
@@ -143,56 +144,142 @@ pub fn check_new_file(
     }
 }
 
-/// One JSON document, pretty-printed, with a final newline.
-pub fn json<T: Serialize>(value: &T) -> Result<String, CliError> {
-    let mut text = serde_json::to_string_pretty(value)
-        .map_err(|e| CliError::failure(format!("writing JSON: {e}")))?;
-    text.push('\n');
-    Ok(text)
+/// Capacity of the buffer between a writer and stdout: large enough that a long document goes
+/// out in few system calls, small beside any result.
+const BUFFER: usize = 64 * 1024;
+
+/// A buffered stdout for the writers below (`Stdout` alone flushes at every newline).
+fn stdout() -> std::io::BufWriter<std::io::Stdout> {
+    std::io::BufWriter::with_capacity(BUFFER, std::io::stdout())
 }
 
-/// CSV text: the header from `R`'s field names (with `rename` applied: the columns named after a
-/// coefficient), then one row per record, quoted where a cell needs it.
-///
-/// `R::default()` gives the header, so that an empty result still has one.
-pub fn csv<R: Serialize + Default>(
-    rows: impl IntoIterator<Item = R>,
+/// The text a command leaves for `main` to print after a writer has streamed its document:
+/// nothing, also when the reader closed the pipe (`squeal sweep --json | head`: its choice).
+fn streamed(result: std::io::Result<()>, what: &str) -> Result<String, CliError> {
+    match result {
+        Ok(()) => Ok(String::new()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(String::new()),
+        Err(e) => Err(CliError::failure(format!("writing {what}: {e}"))),
+    }
+}
+
+/// Writes `value` to `w` as one pretty-printed JSON document with a final newline, each part as
+/// it is serialised: nothing is built in memory first, so a view that serialises its arrays from
+/// iterators ([`super::json::Lazy`]) is written in bounded memory.
+pub fn write_json<W: Write, T: Serialize + ?Sized>(mut w: W, value: &T) -> std::io::Result<()> {
+    serde_json::to_writer_pretty(&mut w, value).map_err(std::io::Error::from)?;
+    w.write_all(b"\n")?;
+    w.flush()
+}
+
+/// The one JSON writer: `value` streamed to stdout as one pretty-printed document with a final
+/// newline ([`write_json`]). Returns the text left for `main` to print: none.
+pub fn json<T: Serialize + ?Sized>(value: &T) -> Result<String, CliError> {
+    streamed(write_json(stdout(), value), "JSON")
+}
+
+/// A CSV writer that writes each row as it comes: the header once, then rows, cells quoted
+/// where they need it.
+pub struct CsvRows<W: Write> {
+    /// The writer (header written by [`CsvRows::new`]; rows by serde or as text records).
+    inner: csv::Writer<W>,
+}
+
+impl<W: Write> CsvRows<W> {
+    /// A writer onto `w` that has written `header`.
+    pub fn new<S: AsRef<[u8]>>(w: W, header: &[S]) -> Result<CsvRows<W>, csv::Error> {
+        let mut inner = csv::WriterBuilder::new().has_headers(false).from_writer(w);
+        inner.write_record(header)?;
+        Ok(CsvRows { inner })
+    }
+
+    /// Writes one row from a `Serialize` struct (its fields in header order).
+    pub fn row<R: Serialize>(&mut self, row: R) -> Result<(), csv::Error> {
+        self.inner.serialize(row)
+    }
+
+    /// Writes one row of cells given as text.
+    pub fn record<S: AsRef<[u8]>>(&mut self, cells: &[S]) -> Result<(), csv::Error> {
+        self.inner.write_record(cells)
+    }
+
+    /// Writes out what is buffered.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl CsvRows<std::io::BufWriter<std::io::Stdout>> {
+    /// A writer onto the buffered stdout that has written `header`.
+    pub fn stdout<S: AsRef<[u8]>>(header: &[S]) -> Result<Self, CliError> {
+        CsvRows::new(stdout(), header).map_err(|e| csv_failure(&e))
+    }
+}
+
+/// The header of `R` from its field names, with `rename` applied (the columns named after a
+/// coefficient): `R::default()` is serialised once with headers and its first line kept, so the
+/// header exists even when there are no rows.
+pub fn csv_header<R: Serialize + Default>(
     rename: &[(&str, &str)],
-) -> Result<String, CliError> {
-    let fail = |e: csv::Error| CliError::failure(format!("writing CSV: {e}"));
+) -> Result<Vec<String>, csv::Error> {
     let mut probe = csv::Writer::from_writer(Vec::new());
-    probe.serialize(R::default()).map_err(fail)?;
+    probe.serialize(R::default())?;
     let probe = probe
         .into_inner()
-        .map_err(|e| CliError::failure(format!("writing CSV: {e}")))?;
+        .map_err(|e| csv::Error::from(e.into_error()))?;
     let header = csv::ReaderBuilder::new()
         .has_headers(false)
         .from_reader(probe.as_slice())
         .records()
         .next()
-        .transpose()
-        .map_err(fail)?
+        .transpose()?
         .unwrap_or_default();
-    let header: Vec<&str> = header
+    Ok(header
         .iter()
         .map(|h| {
             rename
                 .iter()
                 .find(|(from, _)| *from == h)
                 .map_or(h, |(_, to)| *to)
+                .to_string()
         })
-        .collect();
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(Vec::new());
-    w.write_record(&header).map_err(fail)?;
+        .collect())
+}
+
+/// Writes CSV to `w`: the header of `R` ([`csv_header`]), then one row per record as it comes.
+pub fn write_csv<W: Write, R: Serialize + Default>(
+    w: W,
+    rows: impl IntoIterator<Item = R>,
+    rename: &[(&str, &str)],
+) -> Result<(), csv::Error> {
+    let mut out = CsvRows::new(w, &csv_header::<R>(rename)?)?;
     for row in rows {
-        w.serialize(row).map_err(fail)?;
+        out.row(row)?;
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| CliError::failure(format!("writing CSV: {e}")))?;
-    String::from_utf8(bytes).map_err(|e| CliError::failure(format!("writing CSV: {e}")))
+    Ok(out.flush()?)
+}
+
+/// A CSV error as a failure.
+fn csv_failure(e: &csv::Error) -> CliError {
+    CliError::failure(format!("writing CSV: {e}"))
+}
+
+/// A CSV error, except a closed pipe: the reader's choice, not a failure ([`streamed`]).
+pub fn closed_pipe(e: &csv::Error) -> Result<(), CliError> {
+    match e.kind() {
+        csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        _ => Err(csv_failure(e)),
+    }
+}
+
+/// The one CSV writer for rows of a `Serialize` struct: [`write_csv`] streamed to stdout.
+/// Returns the text left for `main` to print: none.
+pub fn csv<R: Serialize + Default>(
+    rows: impl IntoIterator<Item = R>,
+    rename: &[(&str, &str)],
+) -> Result<String, CliError> {
+    write_csv(stdout(), rows, rename).or_else(|e| closed_pipe(&e))?;
+    Ok(String::new())
 }
 
 #[cfg(test)]
@@ -220,13 +307,72 @@ mod tests {
                 count: None,
             },
         ];
-        let text = csv(rows, &[("value", "mu")]).unwrap();
+        let text = csv_text(rows, &[("value", "mu")]);
         let mut r = csv::Reader::from_reader(text.as_bytes());
         assert_eq!(r.headers().unwrap(), vec!["mu", "name", "count"]);
         let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
         assert_eq!(&recs[0][1], "a, \"b\"");
         assert_eq!(&recs[1][2], "");
-        assert_eq!(csv(Vec::<Row>::new(), &[]).unwrap(), "value,name,count\n");
+        assert_eq!(csv_text(Vec::<Row>::new(), &[]), "value,name,count\n");
+    }
+
+    /// What [`write_csv`] writes, as text.
+    fn csv_text(rows: Vec<Row>, rename: &[(&str, &str)]) -> String {
+        let mut out = Vec::new();
+        write_csv(&mut out, rows, rename).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn csv_rows_stream_the_same_bytes_as_one_document() {
+        // Independent road: the csv crate's own writer with headers, on the whole list at once.
+        let rows = |n: usize| {
+            (0..n).map(|i| Row {
+                value: i as f64 / 7.0,
+                name: format!("r,{i}"),
+                count: (i % 2 == 0).then_some(i),
+            })
+        };
+        let mut whole = csv::Writer::from_writer(Vec::new());
+        for r in rows(50) {
+            whole.serialize(r).unwrap();
+        }
+        let whole = String::from_utf8(whole.into_inner().unwrap()).unwrap();
+        assert_eq!(csv_text(rows(50).collect(), &[]), whole);
+    }
+
+    #[test]
+    fn json_streams_the_same_bytes_as_serde_json_builds() {
+        #[derive(Serialize)]
+        struct Doc {
+            name: &'static str,
+            rows: Vec<Row>,
+            empty: Vec<f64>,
+            lazy: crate::cli::json::Lazy<Box<dyn Fn() -> std::ops::Range<u32>>>,
+        }
+        let doc = Doc {
+            name: "x",
+            rows: vec![
+                Row::default(),
+                Row {
+                    value: -1.5e300,
+                    name: "\"q\"".into(),
+                    count: Some(2),
+                },
+            ],
+            empty: vec![],
+            lazy: crate::cli::json::Lazy(Box::new(|| 3..7)),
+        };
+        let mut out = Vec::new();
+        write_json(&mut out, &doc).unwrap();
+        let mut whole = serde_json::to_string_pretty(&doc).unwrap();
+        whole.push('\n');
+        assert_eq!(String::from_utf8(out).unwrap(), whole);
+        // The lazy array is an ordinary JSON array.
+        assert!(
+            whole.contains("\"lazy\": [\n    3,\n    4,\n    5,\n    6\n  ]"),
+            "{whole}"
+        );
     }
 
     #[test]

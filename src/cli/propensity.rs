@@ -226,7 +226,6 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
     let total = options.range[1] - options.range[0];
     let bar = progress_bar(total);
     let mut csv = if args.output.csv {
-        let mut w = csv::WriterBuilder::new().from_writer(std::io::stdout());
         let mut head = vec!["index".to_string()];
         head.extend(scatter.iter().map(|s| s.coefficient.clone()));
         head.extend(
@@ -240,9 +239,7 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
             ]
             .map(String::from),
         );
-        w.write_record(&head)
-            .map_err(|e| CliError::failure(format!("writing CSV: {e}")))?;
-        Some(w)
+        Some(super::output::CsvRows::stdout(&head)?)
     } else {
         None
     };
@@ -256,7 +253,7 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
             row.push(r.frequency_hz.to_string());
             row.push(r.nodal_diameters.map(|k| k.to_string()).unwrap_or_default());
             row.push(r.wave.unwrap_or_default().to_string());
-            w.write_record(&row).map_err(|e| {
+            w.record(&row).map_err(|e| {
                 STOP.store(true, Ordering::Relaxed);
                 format!("writing CSV: {e}")
             })?;

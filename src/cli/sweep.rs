@@ -1,10 +1,10 @@
 //! `squeal sweep`: one runtime coefficient swept with mode tracking (root locus, paper Fig. 6).
 
-use super::brake::{finite, suspects, unit_of, BrakeArgs};
+use super::brake::{suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::grid::{check_values, grid};
-use super::json::Complex;
+use super::grid::{check_values, RangeArgs};
+use super::json::{Complex, Lazy};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded, STABLE};
 use super::progress::{bar, callback};
@@ -12,7 +12,7 @@ use super::table::{Align, Table};
 use clap::Args;
 use model_core::modes::classify::frequency_hz;
 use model_core::modes::wave_name;
-use model_core::studies::{sweep, Sweep, SweepOptions};
+use model_core::studies::{sweep, Sweep, SweepOptions, Track};
 use model_core::Model;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -21,6 +21,9 @@ use std::fmt::Write as _;
 
 /// Options of `squeal sweep`.
 #[derive(Args, Clone, Debug)]
+#[command(mut_arg("steps", |a| a.help(
+    "Number of values from FROM to TO, both included (ambiguous steps add refinement points)"
+)))]
 pub struct SweepArgs {
     #[command(flatten)]
     /// Which brake, and overrides.
@@ -30,21 +33,9 @@ pub struct SweepArgs {
     /// JSON, CSV, plot.
     pub output: OutputArgs,
 
-    /// Runtime coefficient to sweep: a parameter name (mu, n0, k_l, t, k_p6 built in) or a field path.
-    #[arg(long, default_value = "mu")]
-    pub param: String,
-
-    /// First value.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
-    pub from: f64,
-
-    /// Last value.
-    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = finite)]
-    pub to: f64,
-
-    /// Number of values from FROM to TO, both included (ambiguous steps add refinement points).
-    #[arg(long, default_value_t = 71, value_parser = clap::value_parser!(u32).range(2..=100_000))]
-    pub steps: u32,
+    #[command(flatten)]
+    /// The swept coefficient and its range.
+    pub range: RangeArgs,
 
     /// Frequency band of the plot, Hz, as LO:HI [default: up to 15 % above the highest unstable mode].
     #[arg(long, value_name = "LO:HI", value_parser = parse_band)]
@@ -71,12 +62,7 @@ fn parse_band(s: &str) -> Result<(f64, f64), String> {
 
 /// Runs `squeal sweep` and returns what goes to stdout.
 pub fn run(args: &SweepArgs) -> Result<String, CliError> {
-    if args.from == args.to {
-        return Err(CliError::usage(format!(
-            "--from and --to are both {}: nothing to sweep",
-            format::value(args.from)
-        )));
-    }
+    let values = args.range.values("nothing to sweep")?;
     if args.band.is_some() && args.output.plot.is_none() {
         return Err(CliError::usage("--band only applies to --plot FILE"));
     }
@@ -89,10 +75,12 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
         &args.brake.inputs(),
     )?;
     let loaded = args.brake.model()?;
-    let values = grid(args.from, args.to, args.steps as usize);
     // Every value is checked by the model's own rules before the first solve.
-    check_values(&loaded.model, &args.param, &values, "--param")?;
-    let progress = bar(values.len() as u64, &format!("sweeping {}", args.param));
+    check_values(&loaded.model, &args.range.param, &values, "--param")?;
+    let progress = bar(
+        values.len() as u64,
+        &format!("sweeping {}", args.range.param),
+    );
     // Tables report waves only at onsets and peaks: vectors only where tracking is ambiguous
     // and where a wave is reported. CSV and JSON rows carry the wave at every value, so they
     // take vectors everywhere. Memory stays bounded whatever --steps is on both roads (the
@@ -102,19 +90,20 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
         progress: Some(callback(&progress)),
         ..SweepOptions::default()
     };
-    let result = sweep(&loaded.model, &args.param, &values, &options);
+    let result = sweep(&loaded.model, &args.range.param, &values, &options);
     progress.finish_and_clear();
     let title = loaded.brake.title();
-    let locus = result.map_err(|e| CliError::from(e).within(format!("sweep of {}", args.param)))?;
+    let locus =
+        result.map_err(|e| CliError::from(e).within(format!("sweep of {}", args.range.param)))?;
     finite_tracks(&locus, &loaded.model)?;
     if let Some((path, _)) = &out.plot {
         let band = args.band.unwrap_or_else(|| default_band(&locus));
-        let unit = unit_of(&loaded.brake, &loaded.model, &args.param);
+        let unit = unit_of(&loaded.brake, &loaded.model, &args.range.param);
         plot::render(
             path,
             (1500, 600),
-            |root| draw_locus(root, &locus, band, &title, unit),
-            |root| draw_locus(root, &locus, band, &title, unit),
+            |root| draw_locus(root, &locus, band, &title, unit.as_deref()),
+            |root| draw_locus(root, &locus, band, &title, unit.as_deref()),
         )?;
     }
     match out.mode {
@@ -302,44 +291,84 @@ fn csv(s: &Sweep) -> Result<String, CliError> {
     output::csv(rows, &[("value", &s.coefficient)])
 }
 
-/// The JSON document of `squeal sweep --json`.
+/// The JSON document of `squeal sweep --json`: a view of the sweep that serialises its arrays
+/// as they are written, so the document costs no memory beside the sweep itself.
 #[derive(Serialize)]
-pub struct SweepJson {
+pub struct SweepJson<'a> {
     /// The brake, as `name (source)`.
-    pub model: String,
+    pub model: &'a str,
     /// Swept coefficient.
-    pub coefficient: String,
+    pub coefficient: &'a str,
     /// Every value solved, in sweep order.
-    pub values: Vec<f64>,
+    pub values: &'a [f64],
     /// Whether each value is on the requested grid (false: refinement point).
-    pub on_grid: Vec<bool>,
-    /// Every track.
-    pub tracks: Vec<TrackJson>,
+    pub on_grid: &'a [bool],
+    /// Every track, each written as a [`TrackJson`].
+    pub tracks: Tracks<'a>,
     /// Merges and splits.
     pub coalescences: Vec<CoalescenceJson>,
     /// Start values of steps whose tracking stayed ambiguous.
-    pub unresolved: Vec<f64>,
+    pub unresolved: &'a [f64],
 }
 
-/// One tracked mode.
-#[derive(Serialize)]
-pub struct TrackJson {
-    /// 1-based track number (frequency order at the first value).
-    pub track: usize,
-    /// `s` at each value, 1/s.
-    pub s: Vec<Complex>,
-    /// Frequency at each value, Hz.
-    pub frequency_hz: Vec<f64>,
-    /// Growth rate at each value, 1/s.
-    pub growth_rate: Vec<f64>,
-    /// Whether unstable at each value.
-    pub unstable: Vec<bool>,
-    /// Dominant nodal diameters at each value (null: the mode does not move the disc).
-    pub nodal_diameters: Vec<Option<usize>>,
-    /// Values where the mode turns unstable.
-    pub onsets: Vec<f64>,
-    /// Values where it turns stable again.
-    pub restabilizations: Vec<f64>,
+/// The tracks of a sweep, serialised one [`TrackJson`] at a time.
+pub struct Tracks<'a>(&'a [Track]);
+
+impl Serialize for Tracks<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(
+            self.0
+                .iter()
+                .enumerate()
+                .map(|(k, t)| TrackJson { track: k + 1, t }),
+        )
+    }
+}
+
+/// One tracked mode, with these fields (each array has one entry per value):
+/// - `track`: 1-based track number (frequency order at the first value);
+/// - `s`: `s` at each value, 1/s, as `{re, im}`;
+/// - `frequency_hz`: frequency at each value, Hz;
+/// - `growth_rate`: growth rate at each value, 1/s;
+/// - `unstable`: whether unstable at each value;
+/// - `nodal_diameters`: dominant nodal diameters at each value (null: the mode does not move
+///   the disc);
+/// - `onsets`: values where the mode turns unstable;
+/// - `restabilizations`: values where it turns stable again.
+pub struct TrackJson<'a> {
+    /// 1-based track number.
+    track: usize,
+    /// The track.
+    t: &'a Track,
+}
+
+impl Serialize for TrackJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let t = self.t;
+        let mut out = serializer.serialize_struct("TrackJson", 8)?;
+        out.serialize_field("track", &self.track)?;
+        out.serialize_field(
+            "s",
+            &Lazy(|| t.s.iter().map(|z| Complex { re: z.re, im: z.im })),
+        )?;
+        out.serialize_field(
+            "frequency_hz",
+            &Lazy(|| t.s.iter().map(|&z| frequency_hz(z))),
+        )?;
+        out.serialize_field("growth_rate", &Lazy(|| t.s.iter().map(|z| z.re)))?;
+        out.serialize_field(
+            "unstable",
+            &Lazy(|| (0..t.s.len()).map(|i| t.unstable_at(i))),
+        )?;
+        out.serialize_field(
+            "nodal_diameters",
+            &Lazy(|| (0..t.s.len()).map(|i| t.wave_at(i).map(|w| w.nodal_diameters))),
+        )?;
+        out.serialize_field("onsets", &t.onsets)?;
+        out.serialize_field("restabilizations", &t.restabilizations)?;
+        out.end()
+    }
 }
 
 /// A coalescence.
@@ -355,31 +384,15 @@ pub struct CoalescenceJson {
     pub tracks: [usize; 2],
 }
 
-impl SweepJson {
+impl<'a> SweepJson<'a> {
     /// The JSON view of a sweep.
-    pub fn new(s: &Sweep, model: &str) -> SweepJson {
+    pub fn new(s: &'a Sweep, model: &'a str) -> SweepJson<'a> {
         SweepJson {
-            model: model.to_string(),
-            coefficient: s.coefficient.clone(),
-            values: s.values.clone(),
-            on_grid: s.on_grid.clone(),
-            tracks: s
-                .tracks
-                .iter()
-                .enumerate()
-                .map(|(k, t)| TrackJson {
-                    track: k + 1,
-                    s: t.s.iter().map(|z| Complex { re: z.re, im: z.im }).collect(),
-                    frequency_hz: t.frequencies_hz(),
-                    growth_rate: t.growth_rates(),
-                    unstable: (0..t.s.len()).map(|i| t.unstable_at(i)).collect(),
-                    nodal_diameters: (0..t.s.len())
-                        .map(|i| t.wave_at(i).map(|w| w.nodal_diameters))
-                        .collect(),
-                    onsets: t.onsets.clone(),
-                    restabilizations: t.restabilizations.clone(),
-                })
-                .collect(),
+            model,
+            coefficient: &s.coefficient,
+            values: &s.values,
+            on_grid: &s.on_grid,
+            tracks: Tracks(&s.tracks),
             coalescences: s
                 .coalescences
                 .iter()
@@ -390,7 +403,7 @@ impl SweepJson {
                     tracks: [c.tracks[0] + 1, c.tracks[1] + 1],
                 })
                 .collect(),
-            unresolved: s.unresolved.clone(),
+            unresolved: &s.unresolved,
         }
     }
 }
