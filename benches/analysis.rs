@@ -5,12 +5,27 @@
 //! - `runtime_cached`: `RuntimeModel` with cached tables, `set_coefficient("mu", x)`, the same;
 //! - `runtime_from_scratch`: `RuntimeModel::new(&spec)` (quadrature) and the same;
 //! - `classify_only`: `modes::modes_of` on matrices assembled beforehand (solve + classify).
+//!
+//! Sensitivities of every mode to every coefficient (`studies::sensitivity`), with the solves
+//! they are measured against:
+//! - `eigen66/right_vectors`, `eigen66/left_right_vectors`: `modes::solve` on `M`, `K`
+//!   assembled beforehand, with right (and left) vectors: "one vector solve";
+//! - `sensitivity66/all/{generated,runtime}`: the whole `studies::sensitivities(&brake)`
+//!   (assembly, solve with both vectors, every `ds/dp`);
+//! - `sensitivity66/derivatives_only/{generated,runtime}`: `sensitivities_of` given that solve
+//!   (the groups road), and on the runtime brake the dense `derivatives()` road and the old
+//!   differences road for comparison; `damped_generated`: the damped brake of `specs` (Rayleigh,
+//!   modal ratios, loss factors, dashpots) on the groups road.
+//!
+//! `cargo bench --bench analysis -- 'sensitivity66|eigen66'` prints the ratios of the target
+//! (sensitivities <= 2x one right-vector solve) after the run.
 
 mod common;
 
 use common::MUS;
 use criterion::{criterion_group, criterion_main, Criterion};
-use model_core::modes;
+use model_core::modes::{self, Want};
+use model_core::studies::sensitivity::{sensitivities, sensitivities_of, Road};
 use model_core::{brakes, Model, RuntimeModel};
 use std::hint::black_box;
 
@@ -65,9 +80,97 @@ fn analysis(c: &mut Criterion) {
     g.finish();
 }
 
+fn sensitivity(c: &mut Criterion) {
+    let runtime = common::brake66();
+    let generated = specs::HeavyVehicleAirDisc::default();
+    let damped = specs::HeavyVehicleAirDiscDamped::default();
+    let sol_runtime = modes::solve_model(&runtime, Want::BOTH).unwrap();
+    let sol_generated = modes::solve_model(&generated, Want::BOTH).unwrap();
+    let sol_damped = modes::solve_model(&damped, Want::BOTH).unwrap();
+    // The roads agree (outside the timed loops).
+    let a = sensitivities_of(&runtime, &sol_runtime, Road::Groups).unwrap();
+    let b = sensitivities_of(&runtime, &sol_runtime, Road::Derivatives).unwrap();
+    let scale = b.ds.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    assert!((&a.ds - &b.ds).iter().all(|z| z.norm() <= 1e-10 * scale));
+    let (m, k) = (runtime.mass(), runtime.stiffness());
+
+    let mut g = c.benchmark_group("eigen66");
+    g.bench_function("right_vectors", |b| {
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), Want::RIGHT).unwrap())
+    });
+    g.bench_function("left_right_vectors", |b| {
+        b.iter(|| modes::solve(black_box(&m), black_box(&k), Want::BOTH).unwrap())
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("sensitivity66");
+    g.bench_function("all/generated", |b| {
+        b.iter(|| sensitivities(black_box(&generated)).unwrap())
+    });
+    g.bench_function("all/runtime", |b| {
+        b.iter(|| sensitivities(black_box(&runtime)).unwrap())
+    });
+    g.bench_function("derivatives_only/generated", |b| {
+        b.iter(|| sensitivities_of(black_box(&generated), &sol_generated, Road::Auto).unwrap())
+    });
+    g.bench_function("derivatives_only/runtime", |b| {
+        b.iter(|| sensitivities_of(black_box(&runtime), &sol_runtime, Road::Auto).unwrap())
+    });
+    g.bench_function("derivatives_only/runtime_dense_road", |b| {
+        b.iter(|| sensitivities_of(black_box(&runtime), &sol_runtime, Road::Derivatives).unwrap())
+    });
+    g.bench_function("derivatives_only/runtime_differences_road", |b| {
+        b.iter(|| sensitivities_of(black_box(&runtime), &sol_runtime, Road::Differences).unwrap())
+    });
+    g.bench_function("derivatives_only/damped_generated", |b| {
+        b.iter(|| sensitivities_of(black_box(&damped), &sol_damped, Road::Auto).unwrap())
+    });
+    g.finish();
+    report_ratios();
+}
+
+/// The target's ratios from this run's medians (whichever of them ran).
+fn report_ratios() {
+    let right = common::median_ns("eigen66", "right_vectors");
+    let both = common::median_ns("eigen66", "left_right_vectors");
+    let Some(right) = right else {
+        return;
+    };
+    for id in ["all/generated", "all/runtime"] {
+        // Criterion writes `a/b` ids as `a_b` directories.
+        let Some(all) = common::median_ns("sensitivity66", &id.replace('/', "_")) else {
+            continue;
+        };
+        print!(
+            "sensitivity66/{id}: {:.3} ms = {:.2}x one right-vector solve ({:.3} ms)",
+            all * 1e-6,
+            all / right,
+            right * 1e-6
+        );
+        if let Some(both) = both {
+            print!(
+                "; beyond the left+right solve ({:.3} ms): {:.3} ms = {:.2}x",
+                both * 1e-6,
+                (all - both) * 1e-6,
+                (all - both) / right
+            );
+        }
+        println!();
+    }
+    for id in ["derivatives_only/generated", "derivatives_only/runtime"] {
+        if let Some(d) = common::median_ns("sensitivity66", &id.replace('/', "_")) {
+            println!(
+                "sensitivity66/{id}: {:.3} ms = {:.2}x one right-vector solve",
+                d * 1e-6,
+                d / right
+            );
+        }
+    }
+}
+
 criterion_group! {
     name = benches;
     config = common::criterion();
-    targets = analysis
+    targets = analysis, sensitivity
 }
 criterion_main!(benches);

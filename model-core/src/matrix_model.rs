@@ -37,7 +37,7 @@
 
 use crate::check::MAX_DOFS;
 use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId, Rule};
-use crate::model::{DampingParts, Layout, Model, StiffnessParts};
+use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
 use nalgebra_sparse::io::load_coo_from_matrix_market_str;
@@ -890,6 +890,29 @@ impl Model for MatrixModel {
 
     fn spec(&self) -> Option<Spec> {
         None
+    }
+
+    /// Exact: `K` and `C` are affine in every coefficient, so `d/dp_i` is part `i`'s own
+    /// `K_i` (reported in `K_LD`, as [`Model::stiffness_parts`] does) and `C_i`.
+    fn derivatives(&self, index: usize) -> Option<Derivatives> {
+        let part = self.parts.get(index)?;
+        let n = self.ndof();
+        let of = |m: &Option<Sparse>| {
+            m.as_ref()
+                .map_or_else(|| DMatrix::zeros(n, n), |m| m.dense(n))
+        };
+        Some(Derivatives {
+            mass: DMatrix::zeros(n, n),
+            stiffness: StiffnessParts {
+                k0: DMatrix::zeros(n, n),
+                kff: DMatrix::zeros(n, n),
+                kld: of(&part.stiffness),
+            },
+            damping: self.is_damped().then(|| DampingParts {
+                c: of(&part.damping),
+                k_imag: DMatrix::zeros(n, n),
+            }),
+        })
     }
 
     fn coefficients(&self) -> Vec<Coefficient> {

@@ -1,27 +1,60 @@
 //! Eigenvalue sensitivity `ds/dp` of every mode to every runtime coefficient, from left and
-//! right eigenvectors.
+//! right eigenvectors and the exact derivatives of the model's matrices.
 //!
-//! With `P(s) = s^2 M + s C + K` (`K` complex with loss factors; `C = 0` without damping),
+//! With `P(s) = s^2 M + s C + K` (`K = K0 + K_FF + K_LD + i K_imag`; `C = 0` without damping),
 //! `P(s) x = 0` and `y^H P(s) = 0`, first-order perturbation gives
-//! `ds/dp = -y^H (s^2 dM/dp + s dC/dp + dK/dp) x / y^H (2 s M + C) x`. Undamped, this is the
-//! familiar `dnu/dp = y^H (dK - nu dM) x / y^H M x` with `s^2 = -nu`, `ds = -dnu / 2 s`.
-//! The derivatives come from the model itself: every matrix entry is a sum of terms each a
-//! product of coefficients, so as a function of one coefficient it is a polynomial of degree at
-//! most 2 in practice (degree 1 unless a coefficient is used twice in one product). For such a
-//! polynomial the central difference `(K(p + D) - K(p - D)) / 2D` is exact, whatever `D`; the
-//! study takes `D = p` (or `D = 1` for `p = 0`) so that the difference keeps the coefficient's
-//! own contribution at full size and round-off stays at `eps |K| / |p dK/dp|`. A coefficient
-//! that must stay positive (a damping value of 0, a stiffness) is differenced one-sided
-//! instead when `p - D` is refused: `(K(p + D) - K(p)) / D`, exact for degree 1.
-//! The expansion is singular at a coalescence (`y^H (2 s M + C) x -> 0`): there the
-//! sensitivities grow without bound, as they should.
+//!
+//! ```text
+//! ds/dp = -y^H (s^2 dM/dp + s dC/dp + dK/dp) x / y^H (2 s M + C) x
+//! ```
+//!
+//! (docs/model.md, damping). Undamped, this is the familiar `dnu/dp = y^H (dK - nu dM) x /
+//! y^H M x` with `s^2 = -nu`, `ds = -dnu / 2 s`. The expansion is singular at a coalescence
+//! (`y^H (2 s M + C) x -> 0`): there the sensitivities grow without bound, as they should, and
+//! a denominator of exactly zero gives an infinite `ds/dp`.
+//!
+//! **Roads** ([`Road`]). Nothing is differenced and nothing re-assembled on the first two:
+//! - [`Road::Groups`], for a model with [`Model::groups`] (runtime and generated brakes): the
+//!   model is `sum_g c_g(p) T_g`, so with one bilinear form `b_gj = y_j^H T_g x_j` per group and
+//!   mode, `ds_j/dp = -sum_g (dc_g/dp) w_g(s_j) b_gj / den_j` with `w = s^2` (mass), `s`
+//!   (damping), `1` (the stiffness parts), `i` (`K_imag`), and the denominator from the same
+//!   forms: `den_j = 2 s_j sum_{g in M} c_g b_gj + sum_{g in C} c_g b_gj`. The forms of all
+//!   modes are one pass over each group's entries (below). The modal damping ratios
+//!   (`2 zeta sqrt(k_jj m_jj)` on a body's diagonal, not linear in any table) are not in the
+//!   groups: with [`Model::has_modal_damping`] their diagonal comes from `C` and their
+//!   derivative from [`Model::derivatives`] (only the diagonal: `y^H D x = sum_d conj(y_d)
+//!   D_dd x_d`), less the groups' share.
+//! - [`Road::Derivatives`], for a model with [`Model::derivatives`] but no groups (a brake given
+//!   as matrices): the dense exact derivatives of each coefficient, their non-zero entries
+//!   through the same kernel.
+//! - [`Road::Differences`], only for a model that gives neither (the trait allows it): the
+//!   central difference `(P(p + D) - P(p - D)) / 2D` of the assembled matrices with `D = p`
+//!   (`D = 1` for `p = 0`), exact whatever `D` for matrices of degree at most 2 in each
+//!   coefficient (every model of this crate), one-sided `(P(p + D) - P(p)) / D` when the rule of
+//!   the coefficient refuses `p - D` (exact for degree 1).
+//!
+//! **The kernel.** The vectors are laid out dof-major with the modes innermost, real and
+//! imaginary parts apart (`x_re[d * stride + j]`), so that one table entry updates a block of
+//! [`BLOCK`] modes with contiguous loads that the compiler vectorizes. A column `c` of a table
+//! is one accumulation `t_j = sum_r T_rc conj(y_rj)` (two real multiply-adds per entry and mode)
+//! followed by `b_j += t_j x_cj`. A group that is one outer product `u w^T` to round-off (a
+//! point spring or dashpot `k g g^T`: most of `K0`'s entries on the paper's brake) is found by
+//! its pattern and a per-entry check and costs `(|u| + |w|)` instead of `|u| |w|` per mode:
+//! `b_j = (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`. No sum is reordered across modes, so the
+//! result does not depend on the vector width the compiler chose.
+//!
+//! The public API kept its names; what is new: [`sensitivities_of`] (from a solution with both
+//! vectors, on a chosen [`Road`]) and [`Road`]; [`matrix_derivatives`] now takes the model's
+//! exact derivatives when it has them and differences only otherwise.
 
 use super::StudyError;
+use crate::assembly::{Groups, Part, Run};
 use crate::check::Coefficient;
-use crate::model::{DampingParts, Model};
+use crate::model::{DampingParts, Derivatives, Model};
 use crate::modes::{solve_model, EigenSolution, Want};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use pulp::{Arch, Simd, WithSimd};
 
 /// `ds/dp` of every mode (rows, sorted by frequency) to every coefficient (columns).
 #[derive(Clone, Debug, PartialEq)]
@@ -77,25 +110,63 @@ pub struct MatrixDerivatives {
     pub damping: Option<DampingParts>,
 }
 
+impl From<Derivatives> for MatrixDerivatives {
+    fn from(d: Derivatives) -> Self {
+        MatrixDerivatives {
+            mass: d.mass,
+            stiffness: d.stiffness.total(),
+            damping: d.damping,
+        }
+    }
+}
+
+/// How [`sensitivities_of`] gets the derivatives of the matrices (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Road {
+    /// [`Road::Groups`] when the model has groups, else [`Road::Derivatives`] when it gives
+    /// derivatives, else [`Road::Differences`].
+    #[default]
+    Auto,
+    /// The coefficient groups of [`Model::groups`]: one bilinear form per group, every mode at
+    /// once (an error for a model without groups).
+    Groups,
+    /// The dense exact matrices of [`Model::derivatives`], one coefficient at a time (an error
+    /// for a model that does not give them).
+    Derivatives,
+    /// Differences of the assembled matrices (exact for degree <= 2 in each coefficient).
+    Differences,
+}
+
+/// Modes per block of the kernels: the accumulators of one block stay in registers.
+pub const BLOCK: usize = 8;
+
 /// The matrices of `model` at its current coefficients.
-fn matrices<M: Model>(model: &M) -> (DMatrix<f64>, DMatrix<f64>, Option<DampingParts>) {
+fn matrices<M: Model + ?Sized>(model: &M) -> (DMatrix<f64>, DMatrix<f64>, Option<DampingParts>) {
     (model.mass(), model.stiffness(), model.damping_parts())
 }
 
-/// Exact `dM/dp`, `dK/dp` and (with damping) `dC/dp`, `dK_imag/dp` of one coefficient (see the
-/// module docs).
+/// `dM/dp`, `dK/dp` and (with damping) `dC/dp`, `dK_imag/dp` of one coefficient: the model's
+/// exact [`Model::derivatives`] when it gives them, else differences (module docs).
 pub fn matrix_derivatives<M: Model + Clone>(
     model: &M,
     name: &str,
 ) -> Result<MatrixDerivatives, StudyError> {
-    let p = model
-        .coefficients()
-        .iter()
-        .find(|c| c.name == name)
-        .map(|c| c.value);
-    let Some(p) = p else {
-        return Err(crate::model::unknown_coefficient(name, &model.coefficients()).into());
+    let known = model.coefficients();
+    let Some(index) = known.iter().position(|c| c.name == name) else {
+        return Err(crate::model::unknown_coefficient(name, &known).into());
     };
+    match model.derivatives(index) {
+        Some(d) => Ok(d.into()),
+        None => differenced(model, name, known[index].value),
+    }
+}
+
+/// The difference road of [`matrix_derivatives`] for coefficient `name` at value `p`.
+fn differenced<M: Model + Clone>(
+    model: &M,
+    name: &str,
+    p: f64,
+) -> Result<MatrixDerivatives, StudyError> {
     let d = if p == 0.0 { 1.0 } else { p.abs() };
     let mut m = model.clone();
     m.set_coefficient(name, p + d)?;
@@ -123,7 +194,7 @@ pub fn matrix_derivatives<M: Model + Clone>(
 }
 
 /// `ds/dp` of every mode to every runtime coefficient of `model` (damped when the model
-/// declares damping).
+/// declares damping): one solve with right and left vectors, then [`sensitivities_of`].
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
@@ -135,21 +206,64 @@ pub fn matrix_derivatives<M: Model + Clone>(
 /// assert!(sens.ds_dp(top, "mu").unwrap().re > 0.0);
 /// ```
 pub fn sensitivities<M: Model + Clone>(model: &M) -> Result<Sensitivity, StudyError> {
-    let (mass, _, damping) = matrices(model);
     let sol = solve_model(model, Want::BOTH)?;
-    let n = sol.s.len();
+    sensitivities_of(model, &sol, Road::Auto)
+}
+
+/// `ds/dp` of every mode of `sol` (a solution of `model` at its current coefficients with right
+/// and left vectors, as `solve_model(model, Want::BOTH)` gives) to every coefficient, on `road`.
+pub fn sensitivities_of<M: Model + Clone>(
+    model: &M,
+    sol: &EigenSolution,
+    road: Road,
+) -> Result<Sensitivity, StudyError> {
+    let basis = Basis::of(sol, model.ndof())?;
     let coefficients = model.coefficients();
-    let mut ds = DMatrix::zeros(n, coefficients.len());
-    for (ci, coef) in coefficients.iter().enumerate() {
-        let dp = matrix_derivatives(model, &coef.name)?;
-        let col = eigenvalue_derivatives(&sol, &mass, damping.as_ref(), &dp)?;
-        ds.set_column(ci, &nalgebra::DVector::from_vec(col));
+    let mut sums = Sums::new(coefficients.len(), basis.stride);
+    let road = match road {
+        Road::Auto if model.groups().is_some() => Road::Groups,
+        Road::Auto if coefficients.is_empty() || model.derivatives(0).is_some() => {
+            Road::Derivatives
+        }
+        Road::Auto => Road::Differences,
+        other => other,
+    };
+    match road {
+        Road::Groups => {
+            let Some((groups, values)) = model.groups() else {
+                return Err(StudyError::Invalid(
+                    "the model has no coefficient groups (Road::Groups)".into(),
+                ));
+            };
+            grouped(model, &groups, &values, &basis, &sol.s, &mut sums)?;
+        }
+        _ => {
+            let (mass, _, damping) = matrices(model);
+            let by_difference = road != Road::Derivatives;
+            sums.denominator_of(&basis, &sol.s, &mass, damping.as_ref().map(|d| &d.c))?;
+            for (p, coef) in coefficients.iter().enumerate() {
+                let dp = if by_difference {
+                    differenced(model, &coef.name, coef.value)?
+                } else {
+                    match model.derivatives(p) {
+                        Some(d) => d.into(),
+                        None => {
+                            return Err(StudyError::Invalid(format!(
+                                "the model gives no exact derivative for coefficient '{}' \
+                                 (Road::Derivatives)",
+                                coef.name
+                            )))
+                        }
+                    }
+                };
+                sums.numerator_of(&basis, &sol.s, p, &dp)?;
+            }
+        }
     }
-    let s = sol.s;
     Ok(Sensitivity {
         coefficients,
-        s,
-        ds,
+        s: sol.s.clone(),
+        ds: sums.finish(&sol.s),
     })
 }
 
@@ -163,37 +277,714 @@ pub fn eigenvalue_derivatives(
     damping: Option<&DampingParts>,
     dp: &MatrixDerivatives,
 ) -> Result<Vec<Complex64>, StudyError> {
-    let (Some(x), Some(y)) = (&sol.right, &sol.left) else {
-        return Err(StudyError::Invalid(
-            "eigenvalue derivatives need right and left vectors".into(),
-        ));
-    };
-    let s = &sol.s;
-    let c = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
-    let mx = c(mass) * x;
-    let cx = damping.map(|d| c(&d.c) * x);
-    let dkx = match &dp.damping {
-        Some(d) => dp.stiffness.zip_map(&d.k_imag, Complex64::new) * x,
-        None => c(&dp.stiffness) * x,
-    };
-    let dmx = c(&dp.mass) * x;
-    let dcx = dp.damping.as_ref().map(|d| c(&d.c) * x);
-    Ok((0..s.len())
-        .map(|j| {
-            let yj = y.column(j);
-            let mut den = yj.dotc(&mx.column(j)) * (2.0 * s[j]);
-            if let Some(cx) = &cx {
-                den += yj.dotc(&cx.column(j));
+    let basis = Basis::of(sol, mass.nrows())?;
+    let mut sums = Sums::new(1, basis.stride);
+    sums.denominator_of(&basis, &sol.s, mass, damping.map(|d| &d.c))?;
+    sums.numerator_of(&basis, &sol.s, 0, dp)?;
+    let ds = sums.finish(&sol.s);
+    Ok(ds.column(0).iter().copied().collect())
+}
+
+/// The weight of a part's bilinear form in the numerator: `s^2` (mass), `s` (damping), `1`
+/// (stiffness), `i` (`K_imag`).
+fn weight(part: Part, s: Complex64) -> Complex64 {
+    match part {
+        Part::Mass => s * s,
+        Part::Damping => s,
+        Part::K0 | Part::Kff | Part::Kld => Complex64::new(1.0, 0.0),
+        Part::KImag => Complex64::new(0.0, 1.0),
+    }
+}
+
+/// Bilinear forms `y_j^H T x_j` of one table for every mode, real and imaginary parts apart,
+/// padded like the [`Basis`].
+#[derive(Clone, Debug)]
+struct Forms {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Forms {
+    /// Zero forms for `stride` (padded) modes.
+    fn new(stride: usize) -> Self {
+        Forms {
+            re: vec![0.0; stride],
+            im: vec![0.0; stride],
+        }
+    }
+
+    /// Back to zero.
+    fn clear(&mut self) {
+        self.re.fill(0.0);
+        self.im.fill(0.0);
+    }
+
+    /// Form of mode `j`.
+    fn at(&self, j: usize) -> Complex64 {
+        Complex64::new(self.re[j], self.im[j])
+    }
+}
+
+/// One table as column runs over a value list: strictly column-major (so every entry is
+/// distinct), every row and column below the model's `n`, every run inside `values`.
+#[derive(Clone, Copy, Debug)]
+struct Table<'a> {
+    runs: &'a [Run],
+    values: &'a [f64],
+}
+
+impl<'a> Table<'a> {
+    /// The values of `run` (empty when it lies outside the list, which [`Table::check`]
+    /// refuses beforehand).
+    #[inline(always)]
+    fn values_of(&self, run: &Run) -> &'a [f64] {
+        self.values
+            .get(run.offset..run.offset + run.len)
+            .unwrap_or(&[])
+    }
+
+    /// Whether the runs keep the promises of [`Table`] for `n x n`; the error names the run.
+    fn check(&self, n: usize, what: &dyn Fn() -> String) -> Result<usize, StudyError> {
+        let mut nnz = 0;
+        let mut end: Option<(usize, usize)> = None;
+        for (i, r) in self.runs.iter().enumerate() {
+            let fits = r.col < n
+                && r.row.checked_add(r.len).is_some_and(|e| e <= n)
+                && r.offset
+                    .checked_add(r.len)
+                    .is_some_and(|e| e <= self.values.len());
+            let ordered = end.is_none_or(|(c, e)| c < r.col || (c == r.col && e <= r.row));
+            if !fits || !ordered {
+                return Err(StudyError::Invalid(format!(
+                    "{}: run {i} (column {}, rows {}..{}) is outside {n} x {n} or out of \
+                     column-major order",
+                    what(),
+                    r.col,
+                    r.row,
+                    r.row.saturating_add(r.len)
+                )));
             }
-            let mut num = yj.dotc(&dkx.column(j)) + yj.dotc(&dmx.column(j)) * (s[j] * s[j]);
-            if let Some(dcx) = &dcx {
-                num += yj.dotc(&dcx.column(j)) * s[j];
+            end = Some((r.col, r.row + r.len));
+            nnz += r.len;
+        }
+        Ok(nnz)
+    }
+
+    /// The diagonal entries `(d, T_dd)`.
+    fn diagonal(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.runs.iter().filter_map(|r| {
+            (r.row <= r.col && r.col < r.row + r.len)
+                .then(|| self.values_of(r).get(r.col - r.row).map(|&v| (r.col, v)))
+                .flatten()
+        })
+    }
+}
+
+/// A table of our own (a dense matrix's non-zero entries, a diagonal): runs and values.
+#[derive(Clone, Debug, Default)]
+struct OwnedTable {
+    runs: Vec<Run>,
+    values: Vec<f64>,
+}
+
+impl OwnedTable {
+    /// The borrowed view.
+    fn table(&self) -> Table<'_> {
+        Table {
+            runs: &self.runs,
+            values: &self.values,
+        }
+    }
+
+    /// Empties the table (keeps the buffers).
+    fn clear(&mut self) {
+        self.runs.clear();
+        self.values.clear();
+    }
+
+    /// Appends entry `(row, col)` (in column-major order), extending the last run when it can.
+    fn push(&mut self, row: usize, col: usize, value: f64) {
+        if let Some(last) = self.runs.last_mut() {
+            if last.col == col && last.row + last.len == row {
+                last.len += 1;
+                self.values.push(value);
+                return;
             }
+        }
+        self.runs.push(Run {
+            col,
+            row,
+            len: 1,
+            offset: self.values.len(),
+            assign: false,
+        });
+        self.values.push(value);
+    }
+
+    /// The non-zero entries of a dense matrix.
+    fn dense(&mut self, m: &DMatrix<f64>) {
+        self.clear();
+        for (c, col) in m.column_iter().enumerate() {
+            for (r, &v) in col.iter().enumerate() {
+                if v != 0.0 {
+                    self.push(r, c, v);
+                }
+            }
+        }
+    }
+}
+
+/// Right and left vectors laid out for the kernels (module docs): entry (dof `d`, mode `j`) at
+/// `d * stride + j`, real and imaginary parts apart, modes padded with zeros to `stride`, a
+/// multiple of [`BLOCK`].
+#[derive(Clone, Debug)]
+struct Basis {
+    /// Number of dofs.
+    n: usize,
+    /// Padded number of modes.
+    stride: usize,
+    xr: Vec<f64>,
+    xi: Vec<f64>,
+    yr: Vec<f64>,
+    yi: Vec<f64>,
+}
+
+/// A block of [`BLOCK`] values of `v` from `o` (zeros past the end: the callers keep every
+/// offset inside, so this only keeps the kernels free of panics).
+#[inline(always)]
+fn block(v: &[f64], o: usize) -> &[f64; BLOCK] {
+    const ZERO: [f64; BLOCK] = [0.0; BLOCK];
+    v.get(o..o + BLOCK)
+        .and_then(|s| s.try_into().ok())
+        .unwrap_or(&ZERO)
+}
+
+/// The SIMD vectors of one block (`BLOCK / lanes` of them).
+#[inline(always)]
+fn vectors<S: Simd>(v: &[f64], o: usize) -> &[S::f64s] {
+    S::as_simd_f64s(block(v, o)).0
+}
+
+/// Adds the accumulators `(re, im)` of one block to `out` at mode `k0`.
+#[inline(always)]
+fn store<S: Simd>(simd: S, re: &[S::f64s], im: &[S::f64s], out: &mut Forms, k0: usize) {
+    for (dst, src) in [(&mut out.re, re), (&mut out.im, im)] {
+        if let Some(d) = dst.get_mut(k0..k0 + BLOCK) {
+            for (d, &s) in S::as_mut_simd_f64s(d).0.iter_mut().zip(src) {
+                *d = simd.add_f64s(*d, s);
+            }
+        }
+    }
+}
+
+/// `out += y_j^H T x_j` for every mode (module docs, the kernel).
+struct Bilinear<'a> {
+    basis: &'a Basis,
+    table: Table<'a>,
+    out: &'a mut Forms,
+}
+
+impl WithSimd for Bilinear<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Bilinear { basis, table, out } = self;
+        let st = basis.stride;
+        // Lanes divide BLOCK (1, 2, 4 or 8), so a block is `nv` whole vectors.
+        let nv = BLOCK / S::F64_LANES;
+        let zero = simd.splat_f64s(0.0);
+        for k0 in (0..st).step_by(BLOCK) {
+            let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
+            let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+            let mut runs = table.runs.iter().peekable();
+            while let Some(run) = runs.next() {
+                // t = sum over the column's entries of T_rc conj(y_r).
+                for (k, &v) in table.values_of(run).iter().enumerate() {
+                    let o = (run.row + k) * st + k0;
+                    let (yr, yi) = (vectors::<S>(&basis.yr, o), vectors::<S>(&basis.yi, o));
+                    let v = simd.splat_f64s(v);
+                    for q in 0..nv {
+                        tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
+                        ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
+                    }
+                }
+                if runs.peek().is_some_and(|next| next.col == run.col) {
+                    continue;
+                }
+                // Column done: b += t x_c.
+                let o = run.col * st + k0;
+                let (xr, xi) = (vectors::<S>(&basis.xr, o), vectors::<S>(&basis.xi, o));
+                for q in 0..nv {
+                    br[q] = simd.mul_add_e_f64s(tr[q], xr[q], br[q]);
+                    br[q] = simd.negate_mul_add_e_f64s(ti[q], xi[q], br[q]);
+                    bi[q] = simd.mul_add_e_f64s(tr[q], xi[q], bi[q]);
+                    bi[q] = simd.mul_add_e_f64s(ti[q], xr[q], bi[q]);
+                    tr[q] = zero;
+                    ti[q] = zero;
+                }
+            }
+            store(simd, &br[..nv], &bi[..nv], out, k0);
+        }
+    }
+}
+
+/// `out += (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`: the form of the outer product `u w^T`.
+struct Outer<'a> {
+    basis: &'a Basis,
+    u: &'a [(usize, f64)],
+    w: &'a [(usize, f64)],
+    out: &'a mut Forms,
+}
+
+impl WithSimd for Outer<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Outer { basis, u, w, out } = self;
+        let st = basis.stride;
+        let nv = BLOCK / S::F64_LANES;
+        let zero = simd.splat_f64s(0.0);
+        for k0 in (0..st).step_by(BLOCK) {
+            let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+            for &(r, v) in u {
+                let o = r * st + k0;
+                let (yr, yi) = (vectors::<S>(&basis.yr, o), vectors::<S>(&basis.yi, o));
+                let v = simd.splat_f64s(v);
+                for q in 0..nv {
+                    tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
+                    ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
+                }
+            }
+            let (mut qr, mut qi) = ([zero; BLOCK], [zero; BLOCK]);
+            for &(c, v) in w {
+                let o = c * st + k0;
+                let (xr, xi) = (vectors::<S>(&basis.xr, o), vectors::<S>(&basis.xi, o));
+                let v = simd.splat_f64s(v);
+                for q in 0..nv {
+                    qr[q] = simd.mul_add_e_f64s(v, xr[q], qr[q]);
+                    qi[q] = simd.mul_add_e_f64s(v, xi[q], qi[q]);
+                }
+            }
+            let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
+            for q in 0..nv {
+                br[q] = simd.mul_f64s(tr[q], qr[q]);
+                br[q] = simd.negate_mul_add_e_f64s(ti[q], qi[q], br[q]);
+                bi[q] = simd.mul_f64s(tr[q], qi[q]);
+                bi[q] = simd.mul_add_e_f64s(ti[q], qr[q], bi[q]);
+            }
+            store(simd, &br[..nv], &bi[..nv], out, k0);
+        }
+    }
+}
+
+impl Basis {
+    /// The vectors of `sol`, which must have both kinds, `n` rows and one column per mode.
+    fn of(sol: &EigenSolution, n: usize) -> Result<Basis, StudyError> {
+        let (Some(x), Some(y)) = (&sol.right, &sol.left) else {
+            return Err(StudyError::Invalid(
+                "eigenvalue derivatives need right and left vectors".into(),
+            ));
+        };
+        let modes = sol.s.len();
+        for (what, v) in [("right", x), ("left", y)] {
+            if v.nrows() != n || v.ncols() != modes {
+                return Err(StudyError::Invalid(format!(
+                    "{what} vectors are {} x {}, expected {n} x {modes} (dofs x modes)",
+                    v.nrows(),
+                    v.ncols()
+                )));
+            }
+        }
+        let stride = modes.div_ceil(BLOCK) * BLOCK;
+        let mut b = Basis {
+            n,
+            stride,
+            xr: vec![0.0; n * stride],
+            xi: vec![0.0; n * stride],
+            yr: vec![0.0; n * stride],
+            yi: vec![0.0; n * stride],
+        };
+        for j in 0..modes {
+            for (d, (xv, yv)) in x.column(j).iter().zip(y.column(j).iter()).enumerate() {
+                let o = d * stride + j;
+                b.xr[o] = xv.re;
+                b.xi[o] = xv.im;
+                b.yr[o] = yv.re;
+                b.yi[o] = yv.im;
+            }
+        }
+        Ok(b)
+    }
+
+    /// Adds `y_j^H T x_j` of a checked table to `out`, as one outer product when it is one.
+    fn add_table(&self, table: Table<'_>, nnz: usize, scratch: &mut RankOne, out: &mut Forms) {
+        let arch = Arch::new();
+        if scratch.factor(table, nnz, self.n) {
+            arch.dispatch(Outer {
+                basis: self,
+                u: &scratch.u,
+                w: &scratch.w,
+                out,
+            });
+        } else {
+            arch.dispatch(Bilinear {
+                basis: self,
+                table,
+                out,
+            });
+        }
+    }
+}
+
+/// Relative accuracy to which every entry of a table must equal `u_r w_c` to count as one
+/// outer product (a few roundings of the product that built it).
+const RANK_ONE_TOLERANCE: f64 = 64.0 * f64::EPSILON;
+
+/// The factors of a table that is one outer product, with reused buffers.
+#[derive(Clone, Debug, Default)]
+struct RankOne {
+    /// `(row, u_r)`.
+    u: Vec<(usize, f64)>,
+    /// `(col, w_c)`.
+    w: Vec<(usize, f64)>,
+    /// `u` and `w` by dof, NaN where absent (so that an entry outside the product fails the
+    /// check); back to NaN after each use.
+    u_at: Vec<f64>,
+    w_at: Vec<f64>,
+}
+
+impl RankOne {
+    /// Whether a checked table with `nnz` entries is `u w^T` to [`RANK_ONE_TOLERANCE`] and the
+    /// factors pay (`|u| + |w|` well under `|u| |w|`); then `self.u`, `self.w` hold them. The
+    /// pivot is the first non-zero entry `(r0, c0)`: `u` is column `c0`, `w` row `r0` over the
+    /// pivot. As the entries are distinct, `nnz = |u| |w|` and every entry in `rows(u) x
+    /// cols(w)` make the pattern the whole product; the per-entry check does the rest.
+    fn factor(&mut self, table: Table<'_>, nnz: usize, n: usize) -> bool {
+        self.u.clear();
+        self.w.clear();
+        if nnz < 16 {
+            return false;
+        }
+        let pivot = table.runs.iter().find_map(|r| {
+            let vals = table.values_of(r);
+            vals.iter()
+                .position(|&v| v != 0.0)
+                .map(|k| (r.row + k, r.col, vals[k]))
+        });
+        let Some((r0, c0, v0)) = pivot else {
+            return false;
+        };
+        if !v0.is_finite() {
+            return false;
+        }
+        for r in table.runs.iter().filter(|r| r.col == c0) {
+            let vals = table.values_of(r);
+            self.u
+                .extend(vals.iter().enumerate().map(|(k, &v)| (r.row + k, v)));
+        }
+        for r in table.runs {
+            if r.row <= r0 && r0 < r.row + r.len {
+                if let Some(&v) = table.values_of(r).get(r0 - r.row) {
+                    self.w.push((r.col, v / v0));
+                }
+            }
+        }
+        let (nu, nw) = (self.u.len(), self.w.len());
+        if nu * nw != nnz || 2 * (nu + nw) > nnz {
+            return false;
+        }
+        if self.u_at.len() != n {
+            self.u_at = vec![f64::NAN; n];
+            self.w_at = vec![f64::NAN; n];
+        }
+        for &(r, v) in &self.u {
+            self.u_at[r] = v;
+        }
+        for &(c, v) in &self.w {
+            self.w_at[c] = v;
+        }
+        let ok = table.runs.iter().all(|r| {
+            let w = self.w_at[r.col];
+            table.values_of(r).iter().enumerate().all(|(k, &v)| {
+                let p = self.u_at[r.row + k] * w;
+                (v - p).abs() <= RANK_ONE_TOLERANCE * v.abs()
+            })
+        });
+        for &(r, _) in &self.u {
+            self.u_at[r] = f64::NAN;
+        }
+        for &(c, _) in &self.w {
+            self.w_at[c] = f64::NAN;
+        }
+        ok
+    }
+}
+
+/// The numerators (per coefficient and mode) and denominators (per mode) being summed.
+#[derive(Clone, Debug)]
+struct Sums {
+    /// Number of coefficients.
+    coefficients: usize,
+    /// Padded number of modes.
+    stride: usize,
+    /// `sum w(s_j) dc/dp b_j`, coefficient `p` at `p * stride + j`.
+    num: Vec<Complex64>,
+    /// `y_j^H (2 s_j M + C) x_j`.
+    den: Vec<Complex64>,
+    /// Reused buffers.
+    forms: Forms,
+    table: OwnedTable,
+    rank_one: RankOne,
+}
+
+impl Sums {
+    /// Zero sums for `coefficients` coefficients and `stride` (padded) modes.
+    fn new(coefficients: usize, stride: usize) -> Self {
+        Sums {
+            coefficients,
+            stride,
+            num: vec![Complex64::new(0.0, 0.0); coefficients * stride],
+            den: vec![Complex64::new(0.0, 0.0); stride],
+            forms: Forms::new(stride),
+            table: OwnedTable::default(),
+            rank_one: RankOne::default(),
+        }
+    }
+
+    /// Adds `factor w(part, s_j) b_j` to the numerators of coefficient `p`.
+    fn add_numerator(&mut self, p: usize, part: Part, factor: f64, s: &[Complex64]) {
+        let num = &mut self.num[p * self.stride..][..s.len()];
+        for (j, (n, &sj)) in num.iter_mut().zip(s).enumerate() {
+            *n += weight(part, sj) * self.forms.at(j) * factor;
+        }
+    }
+
+    /// Adds `factor b_j` (times `2 s_j` for the mass) to the denominators.
+    fn add_denominator(&mut self, part: Part, factor: f64, s: &[Complex64]) {
+        for (j, (d, &sj)) in self.den.iter_mut().zip(s).enumerate() {
+            let w = if part == Part::Mass {
+                sj * 2.0
+            } else {
+                1.0.into()
+            };
+            *d += w * self.forms.at(j) * factor;
+        }
+    }
+
+    /// The forms of `self.table` into `self.forms` (zero first).
+    fn forms_of_own_table(&mut self, basis: &Basis) -> Result<(), StudyError> {
+        let table = self.table.table();
+        let nnz = table.check(basis.n, &|| "a derivative matrix".into())?;
+        self.forms.clear();
+        basis.add_table(table, nnz, &mut self.rank_one, &mut self.forms);
+        Ok(())
+    }
+
+    /// The forms of a dense matrix into `self.forms` (zero first).
+    fn forms_of_dense(&mut self, basis: &Basis, m: &DMatrix<f64>) -> Result<(), StudyError> {
+        if m.nrows() != basis.n || m.ncols() != basis.n {
+            return Err(StudyError::Invalid(format!(
+                "a matrix is {} x {}, expected {n} x {n}",
+                m.nrows(),
+                m.ncols(),
+                n = basis.n
+            )));
+        }
+        self.table.dense(m);
+        self.forms_of_own_table(basis)
+    }
+
+    /// Denominators from dense `M` and `C`.
+    fn denominator_of(
+        &mut self,
+        basis: &Basis,
+        s: &[Complex64],
+        mass: &DMatrix<f64>,
+        damping: Option<&DMatrix<f64>>,
+    ) -> Result<(), StudyError> {
+        self.forms_of_dense(basis, mass)?;
+        self.add_denominator(Part::Mass, 1.0, s);
+        if let Some(c) = damping {
+            self.forms_of_dense(basis, c)?;
+            self.add_denominator(Part::Damping, 1.0, s);
+        }
+        Ok(())
+    }
+
+    /// Numerators of coefficient `p` from its dense derivatives.
+    fn numerator_of(
+        &mut self,
+        basis: &Basis,
+        s: &[Complex64],
+        p: usize,
+        dp: &MatrixDerivatives,
+    ) -> Result<(), StudyError> {
+        let mut parts = vec![(Part::Mass, &dp.mass), (Part::K0, &dp.stiffness)];
+        if let Some(d) = &dp.damping {
+            parts.push((Part::Damping, &d.c));
+            parts.push((Part::KImag, &d.k_imag));
+        }
+        for (part, m) in parts {
+            self.forms_of_dense(basis, m)?;
+            self.add_numerator(p, part, 1.0, s);
+        }
+        Ok(())
+    }
+
+    /// `ds/dp = -num / den`, `modes x coefficients` (infinite where `den = 0`).
+    fn finish(&self, s: &[Complex64]) -> DMatrix<Complex64> {
+        DMatrix::from_fn(s.len(), self.coefficients, |j, p| {
+            let den = self.den[j];
             if den.norm() > 0.0 {
-                -num / den
+                -self.num[p * self.stride + j] / den
             } else {
                 Complex64::new(f64::INFINITY, 0.0)
             }
         })
-        .collect())
+    }
+}
+
+/// The groups road (module docs): numerators and denominators from one form per group.
+fn grouped<M: Model + ?Sized>(
+    model: &M,
+    groups: &Groups<'_>,
+    values: &[f64],
+    basis: &Basis,
+    s: &[Complex64],
+    sums: &mut Sums,
+) -> Result<(), StudyError> {
+    let (n, nc) = (basis.n, sums.coefficients);
+    if groups.n != n || values.len() != nc {
+        return Err(StudyError::Invalid(format!(
+            "the model's groups are for {} dofs and {} coefficients, the model has {n} and {nc}",
+            groups.n,
+            values.len()
+        )));
+    }
+    let modal = model.has_modal_damping();
+    // The damping groups, for the modal share.
+    let mut damping_groups: Vec<usize> = Vec::new();
+    for g in 0..groups.len() {
+        let part = groups.part(g);
+        let slots = groups.slots(g);
+        let in_denominator = matches!(part, Part::Mass | Part::Damping);
+        if slots.is_empty() && !in_denominator {
+            continue;
+        }
+        if let Some(&bad) = slots.iter().find(|&&p| p >= nc) {
+            return Err(StudyError::Invalid(format!(
+                "group {g} uses coefficient slot {bad}, the model has {nc} coefficients"
+            )));
+        }
+        let table = Table {
+            runs: groups.runs(g),
+            values: groups.values,
+        };
+        let nnz = table.check(n, &|| format!("group {g}"))?;
+        if modal && part == Part::Damping {
+            damping_groups.push(g);
+        }
+        sums.forms.clear();
+        basis.add_table(table, nnz, &mut sums.rank_one, &mut sums.forms);
+        if in_denominator {
+            sums.add_denominator(part, groups.coefficient(g, values), s);
+        }
+        for (k, &p) in slots.iter().enumerate() {
+            // Each distinct slot once (the derivative counts repeats).
+            if slots[..k].contains(&p) {
+                continue;
+            }
+            let d = groups.coefficient_derivative(g, values, p);
+            if d != 0.0 {
+                sums.add_numerator(p, part, d, s);
+            }
+        }
+    }
+    if modal {
+        modal_share(model, groups, values, &damping_groups, basis, s, sums)?;
+    }
+    Ok(())
+}
+
+/// The modal damping's share of the denominators and numerators: its diagonal is `C`'s less
+/// the damping groups', its derivative [`Model::derivatives`]' `dC/dp` diagonal less theirs.
+fn modal_share<M: Model + ?Sized>(
+    model: &M,
+    groups: &Groups<'_>,
+    values: &[f64],
+    damping_groups: &[usize],
+    basis: &Basis,
+    s: &[Complex64],
+    sums: &mut Sums,
+) -> Result<(), StudyError> {
+    let n = basis.n;
+    let square = |what: &str, m: &DMatrix<f64>| {
+        if m.nrows() == n && m.ncols() == n {
+            Ok(())
+        } else {
+            Err(StudyError::Invalid(format!(
+                "{what} is {} x {}, expected {n} x {n}",
+                m.nrows(),
+                m.ncols()
+            )))
+        }
+    };
+    // The diagonal of `full` less `sum_g scale(g) T_g` over the damping groups, into `out`.
+    let modal_diagonal =
+        |full: &DMatrix<f64>, scale: &dyn Fn(usize) -> f64, out: &mut OwnedTable| {
+            let mut d: Vec<f64> = (0..n).map(|i| full[(i, i)]).collect();
+            for &g in damping_groups {
+                let c = scale(g);
+                if c != 0.0 {
+                    let table = Table {
+                        runs: groups.runs(g),
+                        values: groups.values,
+                    };
+                    for (i, v) in table.diagonal() {
+                        d[i] -= c * v;
+                    }
+                }
+            }
+            out.clear();
+            for (i, &v) in d.iter().enumerate() {
+                if v != 0.0 {
+                    out.push(i, i, v);
+                }
+            }
+        };
+    let Some(damping) = model.damping_parts() else {
+        return Err(StudyError::Invalid(
+            "the model declares modal damping but has no damping matrices".into(),
+        ));
+    };
+    square("C", &damping.c)?;
+    modal_diagonal(
+        &damping.c,
+        &|g| groups.coefficient(g, values),
+        &mut sums.table,
+    );
+    sums.forms_of_own_table(basis)?;
+    sums.add_denominator(Part::Damping, 1.0, s);
+    for (p, coef) in model.coefficients().iter().enumerate() {
+        let Some(dc) = model.derivatives(p).and_then(|d| d.damping) else {
+            return Err(StudyError::Invalid(format!(
+                "the model declares modal damping but gives no exact dC/d{}",
+                coef.name
+            )));
+        };
+        square(&format!("dC/d{}", coef.name), &dc.c)?;
+        modal_diagonal(
+            &dc.c,
+            &|g| groups.coefficient_derivative(g, values, p),
+            &mut sums.table,
+        );
+        if sums.table.values.is_empty() {
+            continue;
+        }
+        sums.forms_of_own_table(basis)?;
+        sums.add_numerator(p, Part::Damping, 1.0, s);
+    }
+    Ok(())
 }
