@@ -33,15 +33,14 @@ pub use sensitivity::{sensitivities, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
 pub use stability_map::{stability_map, stability_map_with, MapOptions, StabilityMap};
 pub use sweep::{
-    sweep, Coalescence, CoalescenceKind, Crossing, CrossingKind, Progress, Sweep, SweepOptions,
-    Track, WaveSample,
+    sweep, Coalescence, CoalescenceKind, Crossing, CrossingKind, EventSearch, Progress, Sweep,
+    SweepOptions, Track, WaveSample,
 };
 
 use crate::check::Problems;
 use crate::coefficient::CoefficientError;
 use crate::model::Model;
 use crate::modes::SolveError;
-use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 /// Why a study could not run.
@@ -65,13 +64,4 @@ pub enum StudyError {
 /// every sweep, map and onset search runs per point.
 pub(crate) fn point_values<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, StudyError> {
     Ok(crate::modes::eigenvalues_of(model)?)
-}
-
-/// Right vectors (unit columns) of `model` for the eigenvalues `s` (each matched to the
-/// nearest eigenvalue of the vector solve), in the order of `s`.
-pub(crate) fn point_vectors<M: Model + ?Sized>(
-    model: &M,
-    s: &[Complex64],
-) -> Result<DMatrix<Complex64>, StudyError> {
-    Ok(crate::modes::aligned_vectors(model, s)?)
 }

@@ -24,20 +24,32 @@
 //! at that value, shared by the tracks that need it there. With `vectors_everywhere` every point
 //! gets vectors, MAC on every step and a wave on every track point ([`Track::waves`]).
 //!
-//! **Bounded memory.** The grid is solved in chunks of [`CHUNK`] points and tracked as it
-//! comes; only the current point's vectors are kept, so peak memory is the result (`s` of every
+//! **Bounded memory.** The grid is solved in half chunks of [`CHUNK`] / 2 points and tracked as
+//! it comes; at most two half chunks are held (one tracked while the next is solved) and only
+//! the current point's vectors are kept beyond them, so peak memory is the result (`s` of every
 //! track at every value, 16 bytes each) plus one chunk, whatever the number of values.
-//! **Parallel**: the points of a chunk (and the event refinements and wave samples) are solved
-//! with rayon, each worker on its own clone of the model; tracking runs serially in a fixed
-//! order, so a parallel sweep is bit-identical to a serial one whatever the thread count.
+//! **Parallel**: the points of a half chunk are solved with rayon, each worker on its own clone
+//! of the model, while the previous half chunk is tracked (serially, in a fixed order, on its
+//! own clone); then the event refinements and the wave samples are solved in one parallel
+//! batch. A parallel sweep is bit-identical to a serial one whatever the thread count.
 //!
 //! **Events.** A track turns unstable (an *onset*) or stable again (a *restabilization*)
 //! between two values where [`is_unstable`] changes. When another track is its mirror
 //! (`-sigma + i omega`, same frequency) at the unstable end, the event is a *coalescence* of the
 //! two (flutter): a merge or, the reverse, a split. Every event is refined inside its step to
-//! `event_tolerance` relative in the coefficient, by bracketed root finding (Illinois regula
-//! falsi with bisection safeguards, at most [`MAX_EVENT_ITERATIONS`] solves) on the tracked
-//! mode(s), re-identified at each trial value by nearest assignment to the interpolated tracks:
+//! `event_tolerance` relative in the coefficient, by bracketed root finding on a level function
+//! of the tracked mode(s) (below), re-identified at each trial value by nearest assignment to the
+//! interpolated tracks, at most [`MAX_EVENT_ITERATIONS`] solves an event
+//! ([`EventSearch::Interpolation`], the default): the level is known without a solve at the
+//! bracket's ends and at the [`NEIGHBOURS`] grid values either side (the tracks there), so the
+//! first estimate is the zero of the inverse interpolant through them (`v` as a polynomial in
+//! the level, points keeping the level monotone); once the change from dropping the farthest
+//! point is within a fifth of the tolerance, two solves 0.4 tolerance either side of the
+//! estimate close the bracket (usually two solves an event on a fine grid), otherwise the
+//! estimate itself is solved and the interpolation repeated; an iteration that with the one
+//! before it did not halve the bracket is followed by a bisection. The value reported is the
+//! secant of the final bracket. [`EventSearch::Bisection`] bisects to the tolerance instead
+//! (the tests' independent road). The level functions:
 //! - an event of a mode that is damped on its stable side (`Re s < -DAMPED_RELATIVE |s|` there,
 //!   beyond round-off): the zero of `Re s` of the tracked mode, found from the last value where
 //!   `Re s < 0` (the threshold of [`is_unstable`] is for round-off on neutral modes; a damped
@@ -48,17 +60,18 @@
 //!   frequencies, `4 sigma^2` after the merge);
 //! - an event of an undamped (neutral) mode: bisection on [`is_unstable`] itself.
 
-use super::{point_values, point_vectors, StudyError};
+use super::{point_values, StudyError};
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable, DiscWave};
-use crate::modes::{by_frequency, nearest_assignment};
+use crate::modes::{by_frequency, nearest_assignment, solve_model, Want};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::Arc;
 
-/// Number of grid points solved (in parallel) before they are tracked and dropped.
+/// Most solved grid points held at once: two half chunks, one tracked while the next is solved
+/// (in parallel), then dropped.
 pub const CHUNK: usize = 256;
 
 /// Decay `-Re s / |s|` above which a mode counts as damped rather than neutral with round-off
@@ -126,6 +139,8 @@ pub struct SweepOptions {
     pub mac_min: f64,
     /// Relative tolerance in the coefficient to which onsets and coalescences are refined.
     pub event_tolerance: f64,
+    /// How events are refined inside their step (both reach `event_tolerance`).
+    pub event_search: EventSearch,
     /// Called as solves finish (the grid, refinement points, events, vectors).
     pub progress: Option<Progress>,
 }
@@ -139,9 +154,22 @@ impl Default for SweepOptions {
             eigen_margin: 0.3,
             mac_min: 0.8,
             event_tolerance: 1e-9,
+            event_search: EventSearch::Interpolation,
             progress: None,
         }
     }
+}
+
+/// How an event is refined inside its step (module docs, *Events*).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventSearch {
+    /// Inverse interpolation through the bracket and its grid neighbours, closed by two solves
+    /// a quarter tolerance either side of the estimate (bisection when that stalls): about two
+    /// solves per event on a fine grid.
+    Interpolation,
+    /// Plain bisection to the tolerance, the midpoint reported: slow (about 30 solves per event
+    /// at 1e-9), kept as the independent road the tests hold the interpolation to.
+    Bisection,
 }
 
 impl SweepOptions {
@@ -390,7 +418,7 @@ fn solve_point<M: Model>(
     model.set_coefficient(name, value)?;
     let s = point_values(model)?;
     let x = if vectors {
-        Some(point_vectors(model, &s)?)
+        Some(vectors_for(model, &s)?)
     } else {
         None
     };
@@ -447,39 +475,52 @@ pub fn sweep<M: Model + Clone>(
 ) -> Result<Sweep, StudyError> {
     options.check()?;
     check_values(model, name, values, "a sweep")?;
-    let mut work = model.clone();
-    work.set_coefficient(name, values[0])?;
     let vectors = options.vectors_everywhere;
     let progress = &options.progress;
-    let mut tracker: Option<Tracker<M>> = None;
-    for chunk in values.chunks(CHUNK) {
-        let solved: Vec<Snapshot> = if options.parallel {
+    let mut serial = model.clone();
+    let mut solve_chunk = |chunk: &[f64]| -> Result<Vec<Snapshot>, StudyError> {
+        if options.parallel {
             chunk
                 .par_iter()
                 .map_init(
                     || model.clone(),
                     |m, &v| solve_point(m, name, v, vectors, progress),
                 )
-                .collect::<Result<_, _>>()?
+                .collect()
         } else {
             chunk
                 .iter()
-                .map(|&v| solve_point(&mut work, name, v, vectors, progress))
-                .collect::<Result<_, _>>()?
-        };
-        for b in solved {
-            match tracker.as_mut() {
-                None => tracker = Some(Tracker::new(work.clone(), name, options, b)),
-                Some(t) => t.step(b, 0, true)?,
-            }
+                .map(|&v| solve_point(&mut serial, name, v, vectors, progress))
+                .collect()
         }
+    };
+    let mut chunks = values.chunks(CHUNK / 2);
+    let first = solve_chunk(chunks.next().expect("at least one value"))?;
+    let mut solved = first.into_iter();
+    let start = solved.next().expect("at least one value");
+    let mut tracker = Tracker::new(model.clone(), name, options, start);
+    let track = |tracker: &mut Tracker<M>, points: std::vec::IntoIter<Snapshot>| {
+        points
+            .into_iter()
+            .try_for_each(|b| tracker.step(b, 0, true))
+    };
+    // Tracking is serial; on more than one thread it runs while the next half chunk is solved
+    // (the tracker has its own model), so the serial part of the grid is the first half chunk's
+    // start-up and the last one's tracking.
+    for chunk in chunks {
+        let (tracked, next) = if options.parallel {
+            rayon::join(|| track(&mut tracker, solved), || solve_chunk(chunk))
+        } else {
+            (track(&mut tracker, solved), solve_chunk(chunk))
+        };
+        tracked?;
+        solved = next?.into_iter();
     }
-    let tracker = tracker.expect("at least one value");
+    track(&mut tracker, solved)?;
     // With vectors everywhere, every solved point (grid and refinement) had its vectors.
     let vector_solves = tracker.vector_solves + if vectors { tracker.values.len() } else { 0 };
     let mut out = tracker.finish();
-    let extra = events(model, &mut out, options)?;
-    out.vector_solves = vector_solves + extra + sample_waves(model, &mut out, options)?;
+    out.vector_solves = vector_solves + events_and_waves(model, &mut out, options)?;
     Ok(out)
 }
 
@@ -546,7 +587,7 @@ impl<'a, M: Model> Tracker<'a, M> {
         };
         if snap.x.is_none() {
             self.model.set_coefficient(self.name, snap.value)?;
-            snap.x = Some(point_vectors(&self.model, &snap.s)?);
+            snap.x = Some(vectors_for(&self.model, &snap.s)?);
             self.vector_solves += 1;
             tick(&self.options.progress, 1);
         }
@@ -672,22 +713,120 @@ enum Which {
 fn eigen_choices(pred: &[Complex64], s: &[Complex64], margin: f64) -> Vec<Option<usize>> {
     pred.iter()
         .map(|p| {
-            let (mut i1, mut d1, mut d2) = (usize::MAX, f64::INFINITY, f64::INFINITY);
-            for (i, z) in s.iter().enumerate() {
-                let d = (z - p).norm();
-                if d < d1 {
-                    d2 = d1;
-                    d1 = d;
-                    i1 = i;
-                } else if d < d2 {
-                    d2 = d;
-                }
-            }
+            let (i1, d1, d2) = nearest_two(p, s);
             // Two candidates equal to 1e-12 |s|: either choice gives the same path.
             let degenerate = d2 - d1 <= 1e-12 * p.norm();
             (d1 <= margin * d2 || (degenerate && d1 <= 1e-9 * p.norm())).then_some(i1)
         })
         .collect()
+}
+
+/// Relative gap between squared distances beyond which their order is that of the distances
+/// themselves (`hypot` and `norm_sqr` round differently, by a few ulp at most).
+const ORDER_GAP: f64 = 1e-9;
+
+/// The index of the entry of `s` nearest `p` (the first of equals), its distance and the
+/// second-nearest distance, as a scan by `(z - p).norm()` gives them. Tracking runs this for
+/// every track at every step (`n^2` distances a step, serially), so candidates are ranked by
+/// squared distance and only the nearest two get a `hypot`; near ties (and NaN) take the scan.
+fn nearest_two(p: &Complex64, s: &[Complex64]) -> (usize, f64, f64) {
+    let (mut i1, mut i2) = (usize::MAX, usize::MAX);
+    let (mut q1, mut q2, mut q3) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut nan = false;
+    for (i, z) in s.iter().enumerate() {
+        let q = (z - p).norm_sqr();
+        nan |= q.is_nan();
+        if q < q1 {
+            (q3, q2, i2) = (q2, q1, i1);
+            (q1, i1) = (q, i);
+        } else if q < q2 {
+            (q3, q2, i2) = (q2, q, i);
+        } else if q < q3 {
+            q3 = q;
+        }
+    }
+    let clear = |a: f64, b: f64| b.is_infinite() || b > a * (1.0 + ORDER_GAP);
+    if !nan && clear(q1, q2) && clear(q2, q3) {
+        let d2 = if i2 == usize::MAX {
+            f64::INFINITY
+        } else {
+            (s[i2] - p).norm()
+        };
+        let d1 = if i1 == usize::MAX {
+            f64::INFINITY
+        } else {
+            (s[i1] - p).norm()
+        };
+        return (i1, d1, d2);
+    }
+    let (mut i1, mut d1, mut d2) = (usize::MAX, f64::INFINITY, f64::INFINITY);
+    for (i, z) in s.iter().enumerate() {
+        let d = (z - p).norm();
+        if d < d1 {
+            d2 = d1;
+            d1 = d;
+            i1 = i;
+        } else if d < d2 {
+            d2 = d;
+        }
+    }
+    (i1, d1, d2)
+}
+
+/// For each of `ours`, a distinct index into `theirs`: exactly [`nearest_assignment`] (greedy
+/// by increasing distance), with a fast road for the usual case where every one of `ours` has
+/// its own clearly nearest entry (then greedy matching takes exactly those pairs). The full
+/// assignment sorts all `n^2` pairs, which costs about as much as the eigenvalue solve of a
+/// 66-dof brake: this runs after every event trial and vector solve.
+fn assign(ours: &[Complex64], theirs: &[Complex64]) -> Vec<usize> {
+    let mut out = Vec::with_capacity(ours.len());
+    let mut taken = vec![false; theirs.len()];
+    for a in ours {
+        let (mut j1, mut q1, mut q2) = (usize::MAX, f64::INFINITY, f64::INFINITY);
+        let mut nan = false;
+        for (j, b) in theirs.iter().enumerate() {
+            let q = (a - b).norm_sqr();
+            nan |= q.is_nan();
+            if q < q1 {
+                (q2, q1, j1) = (q1, q, j);
+            } else if q < q2 {
+                q2 = q;
+            }
+        }
+        let clear = q1.is_finite() && (q2.is_infinite() || q2 > q1 * (1.0 + ORDER_GAP));
+        if nan || !clear || taken[j1] {
+            return nearest_assignment(ours, theirs);
+        }
+        taken[j1] = true;
+        out.push(j1);
+    }
+    out
+}
+
+/// Right vectors of `model` for the eigenvalues `s`, in the order of `s` (unit columns): what
+/// `modes::aligned_vectors` gives, matched by [`assign`].
+fn vectors_for<M: Model>(model: &M, s: &[Complex64]) -> Result<DMatrix<Complex64>, StudyError> {
+    let sol = solve_model(model, Want::RIGHT)?;
+    Ok(aligned(&sol.s, sol.right, s, model.ndof()))
+}
+
+/// The columns of `right` (eigenvectors of the eigenvalues `all`, `n` rows) for the
+/// eigenvalues `s`.
+fn aligned(
+    all: &[Complex64],
+    right: Option<DMatrix<Complex64>>,
+    s: &[Complex64],
+    n: usize,
+) -> DMatrix<Complex64> {
+    let right = right.unwrap_or_else(|| DMatrix::zeros(n, 0));
+    let order = assign(s, all);
+    let mut out = DMatrix::zeros(right.nrows(), s.len());
+    for (i, &j) in order.iter().enumerate() {
+        if j < right.ncols() {
+            out.set_column(i, &right.column(j));
+        }
+    }
+    out
 }
 
 /// The best MAC partner in `xb` of column `j` of `xa`, when decisive.
@@ -895,6 +1034,26 @@ struct End {
     f: f64,
 }
 
+/// The tracks' `s` at `v` predicted by linear interpolation between `lo` and `hi`.
+fn interpolated(v: f64, lo: &End, hi: &End) -> Vec<Complex64> {
+    let r = (v - lo.v) / (hi.v - lo.v);
+    lo.s.iter()
+        .zip(&hi.s)
+        .map(|(&a, &b)| a + (b - a) * r)
+        .collect()
+}
+
+/// Checks that a trial value has as many modes as the sweep.
+fn same_count(found: usize, lo: &End, name: &str, v: f64) -> Result<(), StudyError> {
+    if found != lo.s.len() {
+        return Err(StudyError::Invalid(format!(
+            "{found} modes at {name} = {v} but {} along the sweep",
+            lo.s.len()
+        )));
+    }
+    Ok(())
+}
+
 /// Every track's `s` at `v`: the eigenvalues there, assigned to the tracks by nearest
 /// distance to their linear interpolation between `lo` and `hi`.
 fn identify<M: Model>(
@@ -908,20 +1067,8 @@ fn identify<M: Model>(
     model.set_coefficient(name, v)?;
     let s = point_values(model)?;
     tick(progress, 1);
-    if s.len() != lo.s.len() {
-        return Err(StudyError::Invalid(format!(
-            "{} modes at {name} = {v} but {} along the sweep",
-            s.len(),
-            lo.s.len()
-        )));
-    }
-    let r = (v - lo.v) / (hi.v - lo.v);
-    let pred: Vec<Complex64> =
-        lo.s.iter()
-            .zip(&hi.s)
-            .map(|(&a, &b)| a + (b - a) * r)
-            .collect();
-    let order = nearest_assignment(&pred, &s);
+    same_count(s.len(), lo, name, v)?;
+    let order = assign(&interpolated(v, lo, hi), &s);
     Ok(order.into_iter().map(|j| s[j]).collect())
 }
 
@@ -963,6 +1110,9 @@ struct Refined {
     coalescence: Option<Coalescence>,
 }
 
+/// Grid values on each side of an event's bracket whose tracks feed its first interpolation.
+pub const NEIGHBOURS: usize = 3;
+
 /// Refines one event inside its step (module docs, *Events*).
 fn refine<M: Model>(
     model: &mut M,
@@ -971,33 +1121,24 @@ fn refine<M: Model>(
     options: &SweepOptions,
 ) -> Result<Refined, StudyError> {
     let name = sweep.coefficient.as_str();
+    let len = sweep.values.len();
     let (k, u) = (ev.step, ev.track);
     let at = |i: usize| -> Vec<Complex64> { sweep.tracks.iter().map(|t| t.s[i]).collect() };
-    let mut lo = End {
-        v: sweep.values[k],
-        s: at(k),
-        f: 0.0,
-    };
-    let mut hi = End {
-        v: sweep.values[k + 1],
-        s: at(k + 1),
-        f: 0.0,
+    let end = |i: usize, level: Level| -> End {
+        let s = at(i);
+        End {
+            v: sweep.values[i],
+            f: level.eval(&s),
+            s,
+        }
     };
     // A mode damped on its stable side: bracket its own `Re s = 0`, which may lie a few values
     // before the first value classified unstable (growth below the threshold of
     // `is_unstable` in between). Otherwise a merge of neutral modes, or a neutral mode alone.
+    let (mut il, mut ih) = (k, k + 1);
     let mut level = match growth_crossing(&sweep.tracks[u].s, k, ev.onset) {
         Some(j) => {
-            lo = End {
-                v: sweep.values[j],
-                s: at(j),
-                f: 0.0,
-            };
-            hi = End {
-                v: sweep.values[j + 1],
-                s: at(j + 1),
-                f: 0.0,
-            };
+            (il, ih) = (j, j + 1);
             Level::Growth(u)
         }
         None => match ev.partner {
@@ -1005,30 +1146,19 @@ fn refine<M: Model>(
             None => Level::Threshold(u),
         },
     };
-    lo.f = level.eval(&lo.s);
-    hi.f = level.eval(&hi.s);
+    let (mut lo, mut hi) = (end(il, level), end(ih, level));
     // A merge just before the first point classified unstable (its growth still below the
     // threshold of `is_unstable` there): the zero of the pair's level is one step back.
     if matches!(level, Level::Pair(..)) && lo.f * hi.f >= 0.0 {
-        let widened = if ev.onset && k > 0 {
-            Some((k - 1, true))
-        } else if !ev.onset && k + 2 < sweep.values.len() {
-            Some((k + 2, false))
-        } else {
-            None
-        };
-        if let Some((i, back)) = widened {
-            let s = at(i);
-            let f = level.eval(&s);
-            let end = End {
-                v: sweep.values[i],
-                s,
-                f,
-            };
-            if back && f * hi.f < 0.0 {
-                lo = end;
-            } else if !back && f * lo.f < 0.0 {
-                hi = end;
+        if ev.onset && k > 0 {
+            let e = end(k - 1, level);
+            if e.f * hi.f < 0.0 {
+                (lo, il) = (e, k - 1);
+            }
+        } else if !ev.onset && k + 2 < len {
+            let e = end(k + 2, level);
+            if e.f * lo.f < 0.0 {
+                (hi, ih) = (e, k + 2);
             }
         }
     }
@@ -1046,62 +1176,74 @@ fn refine<M: Model>(
         hi.f = level.eval(&hi.s);
     }
     let smooth = !matches!(level, Level::Threshold(_));
-    let span = (sweep.values[sweep.values.len() - 1] - sweep.values[0]).abs();
-    let floor = 1e-3 * span;
-    // Illinois: which end moved last (-1 lo, +1 hi), and the width two iterations back.
-    let mut side = 0i8;
-    let mut width_before = f64::INFINITY;
-    for it in 0..MAX_EVENT_ITERATIONS {
-        if exact.is_some() {
-            break;
+    let interpolate = smooth && options.event_search == EventSearch::Interpolation;
+    // The tracks at the grid values around the bracket are known without a solve.
+    let mut known: Vec<(f64, f64)> = Vec::new();
+    if interpolate {
+        let first = il.saturating_sub(NEIGHBOURS);
+        let last = (ih + NEIGHBOURS).min(len - 1);
+        for i in (first..=last).filter(|&i| i != il && i != ih) {
+            known.push((sweep.values[i], level.eval(&at(i))));
         }
+    }
+    let span = (sweep.values[len - 1] - sweep.values[0]).abs();
+    let floor = 1e-3 * span;
+    let progress = &options.progress;
+    let mut solves = 0;
+    // Bisect when an iteration and the one before it did not halve the bracket together.
+    let (mut width_1, mut width_2) = (f64::INFINITY, f64::INFINITY);
+    while exact.is_none() && solves < MAX_EVENT_ITERATIONS {
         let width = (hi.v - lo.v).abs();
         let scale = lo.v.abs().max(hi.v.abs()).max(floor);
-        if width <= options.event_tolerance * scale {
+        let tolerance = options.event_tolerance * scale;
+        if width <= tolerance {
             break;
         }
-        let secant = (lo.v * hi.f - hi.v * lo.f) / (hi.f - lo.f);
-        let inside = secant.is_finite()
-            && (secant - lo.v) * (secant - hi.v) < 0.0
-            && secant != lo.v
-            && secant != hi.v;
-        // Bisect when the secant is unusable or two secant steps did not halve the bracket.
-        let stalled = it % 2 == 0 && width > 0.5 * width_before;
-        if it % 2 == 0 {
-            width_before = width;
-        }
-        let c = if smooth && inside && !stalled {
-            secant
-        } else {
-            0.5 * (lo.v + hi.v)
+        let mid = 0.5 * (lo.v + hi.v);
+        let stalled = width > 0.5 * width_2;
+        (width_2, width_1) = (width_1, width);
+        let trials = match interpolate && !stalled {
+            true => match estimate(&known, &lo, &hi) {
+                // Close the bracket round a good estimate: two solves, a width of 0.8 tolerance.
+                Some((x, err)) if err <= 0.2 * tolerance => {
+                    [Some(x - 0.4 * tolerance), Some(x + 0.4 * tolerance)]
+                }
+                Some((x, _)) => [Some(x), None],
+                None => [Some(mid), None],
+            },
+            false => [Some(mid), None],
         };
-        if c == lo.v || c == hi.v {
-            break;
-        }
-        let s = identify(model, name, c, &lo, &hi, &options.progress)?;
-        let f = level.eval(&s);
-        let end = End { v: c, s, f };
-        if f == 0.0 {
-            exact = Some(end);
-            break;
-        }
-        if f.signum() == lo.f.signum() {
-            lo = end;
-            if side == -1 {
-                hi.f *= 0.5;
+        let mut moved = false;
+        for c in trials.into_iter().flatten() {
+            // (a trial outside the bracket narrowed by the first one is not needed)
+            let inside = (c - lo.v) * (c - hi.v) < 0.0;
+            if !inside || solves >= MAX_EVENT_ITERATIONS {
+                continue;
             }
-            side = -1;
-        } else {
-            hi = end;
-            if side == 1 {
-                lo.f *= 0.5;
+            let s = identify(model, name, c, &lo, &hi, progress)?;
+            solves += 1;
+            moved = true;
+            let f = level.eval(&s);
+            known.push((c, f));
+            let e = End { v: c, s, f };
+            if f == 0.0 {
+                exact = Some(e);
+                break;
             }
-            side = 1;
+            if f.signum() == lo.f.signum() {
+                lo = e;
+            } else {
+                hi = e;
+            }
+        }
+        if !moved {
+            // Rounding leaves no value strictly inside: the bracket is as narrow as it gets.
+            break;
         }
     }
     let value = match &exact {
         Some(e) => e.v,
-        None if smooth => {
+        None if interpolate => {
             let secant = (lo.v * hi.f - hi.v * lo.f) / (hi.f - lo.f);
             if secant.is_finite() && (secant - lo.v) * (secant - hi.v) <= 0.0 {
                 secant
@@ -1111,15 +1253,22 @@ fn refine<M: Model>(
         }
         None => 0.5 * (lo.v + hi.v),
     };
-    // The mode at the refined value, with its vector for the wave.
-    let s = identify(model, name, value, &lo, &hi, &options.progress)?;
-    let s_u = match ev.partner {
-        Some(p) if s[p].re > s[u].re => s[p],
-        _ => s[u],
+    // The modes at the refined value and their vectors for the wave, from one vector solve.
+    model.set_coefficient(name, value)?;
+    let sol = solve_model(model, Want::RIGHT)?;
+    tick(progress, 1);
+    same_count(sol.s.len(), &lo, name, value)?;
+    let order = assign(&interpolated(value, &lo, &hi), &sol.s);
+    let (su, sp) = (sol.s[order[u]], ev.partner.map(|p| sol.s[order[p]]));
+    let (s_u, column) = match (sp, ev.partner) {
+        (Some(z), Some(p)) if z.re > su.re => (z, order[p]),
+        _ => (su, order[u]),
     };
-    let x = point_vectors(model, &[s_u])?;
-    tick(&options.progress, 1);
-    let wave = disc_wave(&model.layout(), &x.column(0).into_owned());
+    let wave = sol
+        .right
+        .as_ref()
+        .filter(|x| column < x.ncols())
+        .and_then(|x| disc_wave(&model.layout(), &x.column(column).into_owned()));
     let crossing = Crossing {
         value,
         kind: if ev.onset {
@@ -1131,7 +1280,7 @@ fn refine<M: Model>(
         frequency_hz: frequency_hz(s_u),
         wave,
         partner: ev.partner,
-        step: (0..sweep.values.len() - 1)
+        step: (0..len - 1)
             .find(|&i| (value - sweep.values[i]) * (value - sweep.values[i + 1]) <= 0.0)
             .unwrap_or(k),
     };
@@ -1152,41 +1301,75 @@ fn refine<M: Model>(
     })
 }
 
-/// Finds and refines every event of `sweep`; returns the number of vector solves.
-fn events<M: Model + Clone>(
-    model: &M,
-    sweep: &mut Sweep,
-    options: &SweepOptions,
-) -> Result<usize, StudyError> {
-    let raw = raw_events(sweep.values.len(), &sweep.tracks);
-    let refined: Vec<Refined> = if options.parallel {
-        raw.par_iter()
-            .map_init(|| model.clone(), |m, ev| refine(m, sweep, ev, options))
-            .collect::<Result<_, _>>()?
-    } else {
-        let mut m = model.clone();
-        raw.iter()
-            .map(|ev| refine(&mut m, sweep, ev, options))
-            .collect::<Result<_, _>>()?
-    };
-    let mut coalescences = Vec::new();
-    for (ev, r) in raw.iter().zip(refined) {
-        let track = &mut sweep.tracks[ev.track];
-        match r.crossing.kind {
-            CrossingKind::Onset => track.onsets.push(r.crossing.value),
-            CrossingKind::Restabilization => track.restabilizations.push(r.crossing.value),
+/// The zero of the inverse interpolant (`v` as a polynomial in the level `f`) through the
+/// bracket's ends and the known points nearest it, with the change from dropping the farthest
+/// of those as its error estimate (infinite with the ends alone: the secant). Points that would
+/// make `f` non-monotone along `v` are dropped; None when the zero is not inside the bracket.
+fn estimate(known: &[(f64, f64)], lo: &End, hi: &End) -> Option<(f64, f64)> {
+    let (a, b) = (lo.v.min(hi.v), lo.v.max(hi.v));
+    let dist = |v: f64| (a - v).max(v - b).max(0.0);
+    let mut others: Vec<(f64, f64)> = known
+        .iter()
+        .copied()
+        .filter(|&(v, f)| f.is_finite() && v != lo.v && v != hi.v)
+        .collect();
+    others.sort_by(|x, y| dist(x.0).total_cmp(&dist(y.0)));
+    others.truncate(2 * NEIGHBOURS);
+    let rising = (hi.f - lo.f) * (hi.v - lo.v) > 0.0;
+    let mut pts = vec![(lo.v, lo.f), (hi.v, hi.f)];
+    for p in others {
+        pts.push(p);
+        let mut sorted = pts.clone();
+        sorted.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let monotone = sorted
+            .windows(2)
+            .all(|w| (w[1].1 > w[0].1) == rising && w[1].1 != w[0].1);
+        if !monotone {
+            pts.pop();
         }
-        track.crossings.push(r.crossing);
-        coalescences.extend(r.coalescence);
     }
-    coalescences.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.tracks.cmp(&b.tracks)));
-    sweep.coalescences = coalescences;
-    Ok(raw.len())
+    let x = inverse_zero(&pts);
+    if !(x.is_finite() && a < x && x < b) {
+        return None;
+    }
+    let err = if pts.len() > 2 {
+        (x - inverse_zero(&pts[..pts.len() - 1])).abs()
+    } else {
+        f64::INFINITY
+    };
+    Some((x, err))
 }
 
-/// Fills [`Track::samples`]: the wave at the first and last value of every track and at the
-/// growth peak of every track that turns unstable; returns the number of vector solves.
-fn sample_waves<M: Model + Clone>(
+/// Neville's scheme for the polynomial `v(f)` through `pts` (`(v, f)`, distinct `f`) at `f = 0`.
+fn inverse_zero(pts: &[(f64, f64)]) -> f64 {
+    let mut p: Vec<f64> = pts.iter().map(|q| q.0).collect();
+    let n = pts.len();
+    for m in 1..n {
+        for i in 0..n - m {
+            let (yi, yj) = (pts[i].1, pts[i + m].1);
+            p[i] = (yi * p[i + 1] - yj * p[i]) / (yi - yj);
+        }
+    }
+    p[0]
+}
+
+/// Work done after tracking, in one parallel batch: refining an event, or the waves of the
+/// tracks that report one at a value (the value's index and those tracks).
+enum Job {
+    Event(RawEvent),
+    Waves(usize, Vec<usize>),
+}
+
+/// What a [`Job`] gives.
+enum Done {
+    Event(Box<Refined>),
+    Waves(Vec<Option<DiscWave>>),
+}
+
+/// Refines every event of `sweep` and fills [`Track::samples`] (the wave at the first and last
+/// value of every track and at the growth peak of every track that turns unstable); returns
+/// the number of vector solves.
+fn events_and_waves<M: Model + Clone>(
     model: &M,
     sweep: &mut Sweep,
     options: &SweepOptions,
@@ -1205,6 +1388,10 @@ fn sample_waves<M: Model + Clone>(
             w
         })
         .collect();
+    let mut jobs: Vec<Job> = raw_events(sweep.values.len(), &sweep.tracks)
+        .into_iter()
+        .map(Job::Event)
+        .collect();
     if options.vectors_everywhere {
         for (t, idx) in sweep.tracks.iter_mut().zip(&wanted) {
             t.samples = idx
@@ -1215,46 +1402,164 @@ fn sample_waves<M: Model + Clone>(
                 })
                 .collect();
         }
-        return Ok(0);
-    }
-    // Per value index: the tracks that need a wave there.
-    let mut points: Vec<(usize, Vec<usize>)> = Vec::new();
-    for (t, idx) in wanted.iter().enumerate() {
-        for &i in idx {
-            match points.binary_search_by_key(&i, |p| p.0) {
-                Ok(k) => points[k].1.push(t),
-                Err(k) => points.insert(k, (i, vec![t])),
+    } else {
+        // Per value index: the tracks that need a wave there.
+        let mut points: Vec<(usize, Vec<usize>)> = Vec::new();
+        for (t, idx) in wanted.iter().enumerate() {
+            for &i in idx {
+                match points.binary_search_by_key(&i, |p| p.0) {
+                    Ok(k) => points[k].1.push(t),
+                    Err(k) => points.insert(k, (i, vec![t])),
+                }
             }
         }
+        jobs.extend(points.into_iter().map(|(i, ts)| Job::Waves(i, ts)));
     }
     let layout = model.layout();
-    let name = sweep.coefficient.as_str();
-    let solve =
-        |m: &mut M, (i, ts): &(usize, Vec<usize>)| -> Result<Vec<Option<DiscWave>>, StudyError> {
-            m.set_coefficient(name, sweep.values[*i])?;
-            let s: Vec<Complex64> = ts.iter().map(|&t| sweep.tracks[t].s[*i]).collect();
-            let x = point_vectors(m, &s)?;
-            tick(&options.progress, 1);
-            Ok((0..ts.len())
-                .map(|c| disc_wave(&layout, &x.column(c).into_owned()))
-                .collect())
-        };
-    let waves: Vec<Vec<Option<DiscWave>>> = if options.parallel {
-        points
-            .par_iter()
-            .map_init(|| model.clone(), solve)
+    let shared: &Sweep = sweep;
+    let run = |m: &mut M, job: &Job| -> Result<Done, StudyError> {
+        match job {
+            Job::Event(ev) => Ok(Done::Event(Box::new(refine(m, shared, ev, options)?))),
+            Job::Waves(i, ts) => {
+                m.set_coefficient(&shared.coefficient, shared.values[*i])?;
+                let s: Vec<Complex64> = ts.iter().map(|&t| shared.tracks[t].s[*i]).collect();
+                let x = vectors_for(m, &s)?;
+                tick(&options.progress, 1);
+                Ok(Done::Waves(
+                    (0..ts.len())
+                        .map(|c| disc_wave(&layout, &x.column(c).into_owned()))
+                        .collect(),
+                ))
+            }
+        }
+    };
+    let done: Vec<Done> = if options.parallel {
+        jobs.par_iter()
+            .map_init(|| model.clone(), run)
             .collect::<Result<_, _>>()?
     } else {
         let mut m = model.clone();
-        points
-            .iter()
-            .map(|p| solve(&mut m, p))
+        jobs.iter()
+            .map(|job| run(&mut m, job))
             .collect::<Result<_, _>>()?
     };
-    for ((i, ts), ws) in points.iter().zip(waves) {
-        for (&t, wave) in ts.iter().zip(ws) {
-            sweep.tracks[t].samples.push(WaveSample { index: *i, wave });
+    let mut coalescences = Vec::new();
+    for (job, result) in jobs.iter().zip(done) {
+        match (job, result) {
+            (Job::Event(ev), Done::Event(r)) => {
+                let track = &mut sweep.tracks[ev.track];
+                match r.crossing.kind {
+                    CrossingKind::Onset => track.onsets.push(r.crossing.value),
+                    CrossingKind::Restabilization => track.restabilizations.push(r.crossing.value),
+                }
+                track.crossings.push(r.crossing);
+                coalescences.extend(r.coalescence);
+            }
+            (Job::Waves(i, ts), Done::Waves(ws)) => {
+                for (&t, wave) in ts.iter().zip(ws) {
+                    sweep.tracks[t].samples.push(WaveSample { index: *i, wave });
+                }
+            }
+            _ => unreachable!("each job gives its own kind of result"),
         }
     }
-    Ok(points.len())
+    coalescences.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.tracks.cmp(&b.tracks)));
+    sweep.coalescences = coalescences;
+    // One vector solve a job: at each refined event and at each value reporting waves.
+    Ok(jobs.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lists of eigenvalue-like numbers with exact ties, near ties (a few ulp apart) and NaN,
+    /// from a fixed linear congruential sequence.
+    fn lists() -> Vec<Vec<Complex64>> {
+        let mut x: u64 = 12345;
+        let mut next = move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut out = Vec::new();
+        for case in 0..400 {
+            let n = 1 + case % 12;
+            let mut s: Vec<Complex64> = (0..n)
+                .map(|_| Complex64::new(next() - 0.5, 1e4 * next()))
+                .collect();
+            match case % 5 {
+                1 if n > 1 => s[1] = s[0],
+                2 if n > 1 => s[1] = Complex64::new(s[0].re, s[0].im * (1.0 + 2e-16)),
+                3 if n > 2 => s[2] = Complex64::new(f64::NAN, 1.0),
+                _ => {}
+            }
+            out.push(s);
+        }
+        out
+    }
+
+    #[test]
+    fn assign_is_nearest_assignment() {
+        let all = lists();
+        for (a, b) in all.iter().zip(all.iter().skip(1)) {
+            for (ours, theirs) in [(a, b), (b, a), (a, a)] {
+                assert_eq!(
+                    assign(ours, theirs),
+                    nearest_assignment(ours, theirs),
+                    "{ours:?} to {theirs:?}"
+                );
+            }
+            // Predictions a little off their targets: the fast road.
+            let moved: Vec<Complex64> = a.iter().map(|z| z * 1.000001).collect();
+            assert_eq!(assign(&moved, a), nearest_assignment(&moved, a));
+        }
+    }
+
+    #[test]
+    fn nearest_two_is_the_scan_by_distance() {
+        let scan = |p: &Complex64, s: &[Complex64]| {
+            let (mut i1, mut d1, mut d2) = (usize::MAX, f64::INFINITY, f64::INFINITY);
+            for (i, z) in s.iter().enumerate() {
+                let d = (z - p).norm();
+                if d < d1 {
+                    (d2, d1, i1) = (d1, d, i);
+                } else if d < d2 {
+                    d2 = d;
+                }
+            }
+            (i1, d1, d2)
+        };
+        let all = lists();
+        for (a, b) in all.iter().zip(all.iter().skip(1)) {
+            for p in a.iter().chain(b) {
+                let (i, d1, d2) = nearest_two(p, b);
+                let (j, e1, e2) = scan(p, b);
+                assert_eq!(i, j, "{p} in {b:?}");
+                assert_eq!(d1.to_bits(), e1.to_bits(), "{p} in {b:?}");
+                assert_eq!(d2.to_bits(), e2.to_bits(), "{p} in {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_interpolation_finds_the_zero_of_a_cubic() {
+        // v(f) cubic: the interpolant through four points is exact.
+        let v = |f: f64| 0.3 + 0.01 * f + 0.002 * f * f - 0.0005 * f * f * f;
+        let pts: Vec<(f64, f64)> = [-2.0, -0.5, 0.7, 1.9].iter().map(|&f| (v(f), f)).collect();
+        assert!((inverse_zero(&pts) - 0.3).abs() < 1e-15);
+        // Through the bracket ends and two more known points, the estimate and its error.
+        let end = |(v, f): (f64, f64)| End {
+            v,
+            s: Vec::new(),
+            f,
+        };
+        let (x, err) = estimate(&[pts[0], pts[3]], &end(pts[1]), &end(pts[2])).unwrap();
+        assert!((x - 0.3).abs() < 1e-15 && err < 1e-3, "{x} {err}");
+        // A point that breaks monotonicity is left out; the ends alone give the secant.
+        let (x, err) = estimate(&[(0.29, 5.0)], &end(pts[1]), &end(pts[2])).unwrap();
+        let secant = (pts[1].0 * pts[2].1 - pts[2].0 * pts[1].1) / (pts[2].1 - pts[1].1);
+        assert_eq!((x, err), (secant, f64::INFINITY));
+    }
 }
