@@ -25,7 +25,7 @@ mod common;
 
 use common::MUS;
 use criterion::{criterion_group, criterion_main, Criterion};
-use model_core::__private::{bake, Method, Part, Plan};
+use model_core::__private::{bake, Block, Method, Part, Plan};
 use model_core::assembly::{GroupedTables, Reassembly};
 use model_core::check::{self, CheckOptions};
 use model_core::{brakes, Model, RuntimeModel, StiffnessParts};
@@ -128,10 +128,19 @@ fn assembly(c: &mut Criterion) {
     let changed_entries: usize = changed.iter().map(|&g| groups.nnz(g)).sum();
     let all_entries: usize = (0..groups.len()).map(|g| groups.nnz(g)).sum();
     assert_eq!(gvalues.len(), generated.coefficients().len());
+    let term_entries: usize = baked
+        .terms
+        .iter()
+        .map(|t| match t.block {
+            Block::Dense { table, .. } => baked.dense[table].len(),
+            Block::Outer { row, col } => baked.vectors[row].len() * baked.vectors[col].len(),
+            Block::Entry { .. } => 1,
+        })
+        .sum();
     eprintln!(
-        "assembly66: {} groups, {all_entries} entries ({} term-table entries), {} groups and {changed_entries} entries depend on mu",
+        "assembly66: {} terms ({term_entries} table entries) in {} groups ({all_entries} entries); {} groups ({changed_entries} entries) depend on mu",
+        baked.terms.len(),
         groups.len(),
-        baked.dense.iter().map(Vec::len).sum::<usize>(),
         changed.len()
     );
     let mut floor = Reassembly::new(n).into_parts();
