@@ -11,9 +11,34 @@ pub struct GaussRule {
     pub weights: Vec<f64>,
 }
 
+/// Rules of at most this many points are kept once computed: assembling a brake asks for the
+/// same few orders table after table, and each costs `O(n^2)` Newton work on the serial start-up
+/// of every command (bounded: at most `CACHED_ORDERS` rules of up to 8 kB each).
+const CACHED_ORDERS: usize = 512;
+
 impl GaussRule {
-    /// The `n`-point rule (Newton on the Legendre polynomial from Tricomi's initial guesses).
+    /// The `n`-point rule (Newton on the Legendre polynomial from Tricomi's initial guesses),
+    /// computed once per process for `n <= CACHED_ORDERS` (the same bits every call).
     pub fn new(n: usize) -> Self {
+        use std::collections::HashMap;
+        use std::sync::{Mutex, OnceLock};
+        static CACHE: OnceLock<Mutex<HashMap<usize, GaussRule>>> = OnceLock::new();
+        if n > CACHED_ORDERS {
+            return Self::compute(n);
+        }
+        let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+        if let Some(rule) = cache.lock().ok().and_then(|c| c.get(&n).cloned()) {
+            return rule;
+        }
+        let rule = Self::compute(n);
+        if let Ok(mut c) = cache.lock() {
+            c.insert(n, rule.clone());
+        }
+        rule
+    }
+
+    /// The `n`-point rule, computed.
+    fn compute(n: usize) -> Self {
         let mut nodes = vec![0.0; n];
         let mut weights = vec![0.0; n];
         let nf = n as f64;
