@@ -9,8 +9,9 @@
 # (under the target directory; VENV=path to use another), writes the built-in brake with
 # `squeal spec`, then times each job as a whole process (start-up, reading, assembly, solves,
 # printing) pinned to one core with `taskset -c 0`, squeal and peer runs alternating so that
-# drift on a shared machine hits both alike. Prints medians and peer/squeal ratios, and a
-# two-core run of squeal's sweep and map (`taskset -c 0,1`). Output goes to /dev/null.
+# drift on a shared machine hits both alike. Prints medians (wall clock, and CPU time, which
+# other work on a shared machine disturbs less) and peer/squeal ratios, a two-core run of
+# squeal's sweep and map (`taskset -c 0,1`), and the load average. Output goes to /dev/null.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -56,16 +57,25 @@ SPEC="$WORK/brake.toml"
 echo "peer analyze (unstable modes):" >&2
 sed 's/^/  /' "$WORK/peer_analyze.txt" >&2
 
-# seconds of one run of "$@" (wall clock, bash's microsecond clock)
+# CPU seconds (user + system) of the children in a saved `times` output (1 ms steps)
+child_cpu() { awk 'NR == 2 { n = 0; for (i = 1; i <= 2; i++) { split($i, t, "m"); n += t[1] * 60 + t[2] } printf "%.3f\n", n }' "$1"; }
+
+# seconds of one run of "$@": wall clock (bash's microsecond clock) and CPU (user + system of
+# the run, from bash's `times` in this shell just before and after it), the CPU figure being
+# less sensitive to other work on a shared machine
 elapsed() {
     local t0 t1
+    times >"$WORK/times0"
     t0=$EPOCHREALTIME
     "$@" >/dev/null
     t1=$EPOCHREALTIME
-    echo "$t1 - $t0" | awk '{ printf "%.6f\n", $1 - $3 }'
+    times >"$WORK/times1"
+    echo "$t1 - $t0 $(child_cpu "$WORK/times1") $(child_cpu "$WORK/times0")" |
+        awk '{ printf "%.6f %.3f\n", $1 - $3, $4 - $5 }'
 }
 
-median() { sort -g | awk '{ a[NR] = $1 } END { if (NR % 2) print a[(NR + 1) / 2]; else printf "%.6f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
+# median of column 1 (wall) or 2 (CPU)
+median() { awk -v c="${1:-1}" '{ print $c }' | sort -g | awk '{ a[NR] = $1 } END { if (NR % 2) print a[(NR + 1) / 2]; else printf "%.6f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
 
 # job NAME -- SQUEAL_ARGS... -- PEER_SCRIPT: alternating one-core runs, then medians.
 declare -A MED
@@ -87,6 +97,8 @@ job() {
     done
     MED["$name.squeal"]=$(median <"$WORK/$name.squeal")
     MED["$name.peer"]=$(median <"$WORK/$name.peer")
+    MED["$name.squeal.cpu"]=$(median 2 <"$WORK/$name.squeal")
+    MED["$name.peer.cpu"]=$(median 2 <"$WORK/$name.peer")
 }
 
 two_cores() {
@@ -96,6 +108,7 @@ two_cores() {
         elapsed taskset -c 0,1 "$SQUEAL" "$@" >>"$WORK/$name.two"
     done
     MED["$name.two"]=$(median <"$WORK/$name.two")
+    MED["$name.two.cpu"]=$(median 2 <"$WORK/$name.two")
 }
 
 echo "timing, $RUNS alternating runs each..." >&2
@@ -111,13 +124,16 @@ echo "Whole process, median of $RUNS runs, one core (taskset -c 0); $CORES cores
 echo "$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ //')"
 echo "numpy $("$PY" -c 'import numpy; print(numpy.__version__)'), scipy $("$PY" -c 'import scipy; print(scipy.__version__)'), $("$PY" --version)"
 echo
-printf "%-28s %10s %10s %12s %12s\n" "job" "squeal s" "peer s" "peer/squeal" "squeal 2c s"
+printf "%-28s %10s %10s %12s %12s   %s\n" "job" "squeal s" "peer s" "peer/squeal" "squeal 2c s" \
+    "CPU s: squeal, peer, squeal 2c"
 row() {
     local name="$1" label="$2" two="${3:-}"
     local s="${MED[$name.squeal]}" p="${MED[$name.peer]}"
-    local t="-"
-    [ -n "$two" ] && t="$(printf "%.3f" "${MED[$two.two]}")"
-    printf "%-28s %10.3f %10.3f %12.2f %12s\n" "$label" "$s" "$p" "$(awk -v a="$p" -v b="$s" 'BEGIN { print a / b }')" "$t"
+    local t="-" tc="-"
+    [ -n "$two" ] && t="$(printf "%.3f" "${MED[$two.two]}")" && tc="${MED[$two.two.cpu]}"
+    printf "%-28s %10.3f %10.3f %12.2f %12s   %s, %s, %s\n" "$label" "$s" "$p" \
+        "$(awk -v a="$p" -v b="$s" 'BEGIN { print a / b }')" "$t" \
+        "${MED[$name.squeal.cpu]}" "${MED[$name.peer.cpu]}" "$tc"
 }
 row analyze "analyze / analyze.py"
 row sweep "sweep 701 / sweep.py" sweep
@@ -126,3 +142,4 @@ row map "map 15x9 / map.py" map
 echo
 awk -v a="${MED[sweep.squeal]}" -v b="${MED[sweep.two]}" -v c="${MED[map.squeal]}" -v d="${MED[map.two]}" \
     'BEGIN { printf "two cores over one: sweep %.2fx, map %.2fx\n", a / b, c / d }'
+echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
