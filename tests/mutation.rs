@@ -6,9 +6,10 @@
 //! Every run must end within the watchdog with exit 0, 1 (the solve failed or cannot be
 //! trusted) or 2 (bad input), never a panic (101) or a signal; a failing run must say why on
 //! stderr; a run that exits 0 must print JSON with no `null` (a documented number that was NaN
-//! or infinite) except at the keys the README documents as nullable. 300 cases by default (each is up to two processes; the in-process test
-//! in model-core runs 12,000); `MUTATION_CLI_CASES=N` changes the count. Cases slower than 5 s
-//! are listed on stderr, not failed.
+//! or infinite) except at the keys the README documents as nullable. 300 cases by default (each
+//! is up to two processes; the in-process test in model-core runs 12,000), in four `#[test]`
+//! shards that run on every core; `MUTATION_CLI_CASES=N` changes the count. Cases slower than
+//! 5 s are listed on stderr, not failed.
 
 #[path = "../model-core/tests/mutation_edits/mod.rs"]
 mod mutation_edits;
@@ -167,16 +168,62 @@ fn example_spec_runs() {
     assert_eq!(case(EXAMPLE, usize::MAX).map_err(|e| e.to_string()), Ok(3));
 }
 
-/// Mutated specs through the binary: exit 0, 1 or 2, a reason on stderr, and no null in JSON.
-#[test]
-fn mutated_specs_through_the_cli() {
-    let counter = AtomicUsize::new(0);
+/// Numbers the spec files of every shard, so that shards running at once never share a file.
+static CASE: AtomicUsize = AtomicUsize::new(0);
+
+/// Shards of the mutation test: one `#[test]` per shard, so that the harness runs them on every
+/// core. Each shard draws its own random cases; together they run the full count.
+const SHARDS: u32 = 4;
+
+/// The number of cases of shard `i` (0-based) of `SHARDS`: the counts add up to `total`.
+fn shard_cases(total: u32, i: u32) -> u32 {
+    total / SHARDS + u32::from(i < total % SHARDS)
+}
+
+/// Shard `i` of the mutation test: 300 cases in all by default.
+fn shard(i: u32) {
+    let n = shard_cases(cases("MUTATION_CLI_CASES", 300), i);
     let c = drive(
         EXAMPLE,
-        cases("MUTATION_CLI_CASES", 300),
+        n,
         &ENDS,
-        |text| case(&text, counter.fetch_add(1, Ordering::Relaxed)),
+        |text| case(&text, CASE.fetch_add(1, Ordering::Relaxed)),
         |_, _| {},
     );
-    assert!(c[3] > 0, "no mutated spec was analysed and swept");
+    assert!(n == 0 || c[3] > 0, "no mutated spec was analysed and swept");
+}
+
+/// The shards add up to the full count, whatever it is.
+#[test]
+fn shards_cover_every_case() {
+    for total in [0, 1, 3, 4, 5, 300, 301] {
+        let counts: Vec<u32> = (0..SHARDS).map(|i| shard_cases(total, i)).collect();
+        assert_eq!(counts.iter().sum::<u32>(), total, "{total}: {counts:?}");
+        assert!(counts.iter().max().unwrap() - counts.iter().min().unwrap() <= 1);
+    }
+}
+
+/// Mutated specs through the binary: exit 0, 1 or 2, a reason on stderr, and no null in JSON;
+/// shard 1 of 4.
+#[test]
+fn mutated_specs_through_the_cli_1() {
+    shard(0);
+}
+
+/// Shard 2 of 4.
+#[test]
+fn mutated_specs_through_the_cli_2() {
+    shard(1);
+}
+
+/// Shard 3 of 4.
+#[test]
+fn mutated_specs_through_the_cli_3() {
+    shard(2);
+}
+
+/// Shard 4 of 4.
+#[test]
+fn mutated_specs_through_the_cli_4() {
+    shard(3);
 }

@@ -11,8 +11,8 @@
 //! the test with the mutated input instead of stalling CI.
 //!
 //! 10,000 cases of the example and 2,000 of the example with every kind of damping declared, by
-//! default; `MUTATION_CASES=N` and `MUTATION_DAMPED_CASES=N` change the counts (e.g. 200 for a
-//! quick look).
+//! default, each split into four `#[test]` shards so that they run on every core;
+//! `MUTATION_CASES=N` and `MUTATION_DAMPED_CASES=N` change the counts (e.g. 200 for a quick look).
 
 mod mutation_edits;
 
@@ -161,39 +161,95 @@ const ENDS: [&str; 5] = [
     "solved",
 ];
 
-/// The mutation test itself: 10,000 cases of the example spec by default.
-#[test]
-fn mutated_specs_end_in_modes_or_a_clear_error() {
-    let c = drive(
-        EXAMPLE,
-        cases("MUTATION_CASES", 10_000),
-        &ENDS,
-        guarded,
-        rerun,
-    );
+/// Shards of each mutation test: one `#[test]` per shard, so that the harness runs them on
+/// every core (one test of 10,000 cases kept one core busy for a minute while the other idled).
+/// Each shard draws its own random cases; together they run the full count.
+const SHARDS: u32 = 4;
+
+/// The number of cases of shard `i` (0-based) of `SHARDS`: the counts add up to `total`.
+fn shard_cases(total: u32, i: u32) -> u32 {
+    total / SHARDS + u32::from(i < total % SHARDS)
+}
+
+/// Shard `i` of the mutation test of the example spec: 10,000 cases in all by default.
+fn undamped_shard(i: u32) {
+    let n = shard_cases(cases("MUTATION_CASES", 10_000), i);
+    let c = drive(EXAMPLE, n, &ENDS, guarded, rerun);
     // Most cases are single-number edits that still validate: make sure the solver ran.
     assert!(
-        c[End::Modes as usize] > 0,
+        n == 0 || c[End::Modes as usize] > 0,
         "no mutated spec reached the solver"
     );
 }
 
-/// The same on the damped example (the first-order road is about 8 times the work per solve):
-/// 2,000 cases by default.
-#[test]
-fn mutated_damped_specs_end_in_modes_or_a_clear_error() {
+/// Shard `i` of the same on the damped example (the first-order road is about 8 times the work
+/// per solve): 2,000 cases in all by default.
+fn damped_shard(i: u32) {
     let base = damped_example();
-    let c = drive(
-        &base,
-        cases("MUTATION_DAMPED_CASES", 2_000),
-        &ENDS,
-        guarded,
-        rerun,
-    );
+    let n = shard_cases(cases("MUTATION_DAMPED_CASES", 2_000), i);
+    let c = drive(&base, n, &ENDS, guarded, rerun);
     assert!(
-        c[End::Modes as usize] > 0,
+        n == 0 || c[End::Modes as usize] > 0,
         "no mutated spec reached the solver"
     );
+}
+
+/// The shards add up to the full count, whatever it is.
+#[test]
+fn shards_cover_every_case() {
+    for total in [0, 1, 3, 4, 5, 2_000, 10_000, 10_003] {
+        let counts: Vec<u32> = (0..SHARDS).map(|i| shard_cases(total, i)).collect();
+        assert_eq!(counts.iter().sum::<u32>(), total, "{total}: {counts:?}");
+        assert!(counts.iter().max().unwrap() - counts.iter().min().unwrap() <= 1);
+    }
+}
+
+/// The mutation test of the example spec, shard 1 of 4.
+#[test]
+fn mutated_specs_end_in_modes_or_a_clear_error_1() {
+    undamped_shard(0);
+}
+
+/// Shard 2 of 4.
+#[test]
+fn mutated_specs_end_in_modes_or_a_clear_error_2() {
+    undamped_shard(1);
+}
+
+/// Shard 3 of 4.
+#[test]
+fn mutated_specs_end_in_modes_or_a_clear_error_3() {
+    undamped_shard(2);
+}
+
+/// Shard 4 of 4.
+#[test]
+fn mutated_specs_end_in_modes_or_a_clear_error_4() {
+    undamped_shard(3);
+}
+
+/// The mutation test of the damped example, shard 1 of 4.
+#[test]
+fn mutated_damped_specs_end_in_modes_or_a_clear_error_1() {
+    damped_shard(0);
+}
+
+/// Shard 2 of 4.
+#[test]
+fn mutated_damped_specs_end_in_modes_or_a_clear_error_2() {
+    damped_shard(1);
+}
+
+/// Shard 3 of 4.
+#[test]
+fn mutated_damped_specs_end_in_modes_or_a_clear_error_3() {
+    damped_shard(2);
+}
+
+/// Shard 4 of 4.
+#[test]
+fn mutated_damped_specs_end_in_modes_or_a_clear_error_4() {
+    damped_shard(3);
 }
 
 /// Re-runs a panicking case outside the test runner, so that the default panic hook prints
