@@ -164,8 +164,8 @@ fn nearest(list: &[Complex64], s0: Complex64) -> Complex64 {
 }
 
 /// Central differences of every mode's `s` in coefficient `name` at `p`: plain and
-/// Richardson-extrapolated, at relative steps 1e-5 to 1e-2 (one solve per point, every mode
-/// matched to the nearest eigenvalue there). Entry `[mode]` lists the candidates.
+/// Richardson-extrapolated, at the relative `steps` (e.g. 1e-5 to 1e-2; one solve per point,
+/// every mode matched to the nearest eigenvalue there). Entry `[mode]` lists the candidates.
 ///
 /// No single step serves every (mode, coefficient) pair in double precision: the eigenvalues
 /// carry round-off near `1e-12 |s|`, so for a weak coefficient (a 4e11 N/m contact spring moves
@@ -177,9 +177,10 @@ fn central<M: Model + Clone>(
     name: &str,
     p: f64,
     s0: &[Complex64],
+    steps: &[f64],
 ) -> Vec<Vec<Complex64>> {
     let mut out = vec![Vec::new(); s0.len()];
-    for rel in [1e-5, 1e-4, 1e-3, 1e-2] {
+    for &rel in steps {
         let d = rel * p;
         let pts = [p + d, p - d, p + d / 2.0, p - d / 2.0].map(|v| values_at(model, name, v));
         for (j, &s) in s0.iter().enumerate() {
@@ -213,6 +214,7 @@ fn check_against_differences<M: Model + Clone>(
     sens: &Sensitivity,
     modes: &[usize],
     noise: f64,
+    steps: &[f64],
 ) {
     let s0: Vec<Complex64> = modes.iter().map(|&j| sens.s[j]).collect();
     // Worst error of the pairs held to 1e-5 and of the others held, and how many of each.
@@ -227,7 +229,7 @@ fn check_against_differences<M: Model + Clone>(
             // coefficients (a damping of 0). The closed form below covers alpha = 0.
             continue;
         }
-        let fd = central(model, &coef.name, coef.value, &s0);
+        let fd = central(model, &coef.name, coef.value, &s0, steps);
         for (k, &j) in modes.iter().enumerate() {
             let an = sens.ds[(j, ci)];
             let (err, best) = fd[k]
@@ -290,7 +292,15 @@ fn sensitivities_agree_with_central_differences_for_every_coefficient() {
     let b = brake();
     let sens = sensitivities(&b).unwrap();
     // The undamped road's eigenvalues carry round-off of some 1e-11 |s| on its lowest modes.
-    check_against_differences("undamped", &b, &sens, &some_modes(&sens, Some(5)), 3e-11);
+    let steps = [1e-5, 1e-4, 1e-3, 1e-2];
+    check_against_differences(
+        "undamped",
+        &b,
+        &sens,
+        &some_modes(&sens, Some(5)),
+        3e-11,
+        &steps,
+    );
 }
 
 #[test]
@@ -307,6 +317,8 @@ fn damped_sensitivities_of_every_kind_agree_with_central_differences() {
         &sens,
         &some_modes(&sens, None),
         1e-10,
+        // Steps under 1e-4 only resolve that round-off (and each step is four damped solves).
+        &[1e-4, 1e-3, 1e-2],
     );
 }
 

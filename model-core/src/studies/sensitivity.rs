@@ -35,13 +35,15 @@
 //!
 //! **The kernel.** The vectors are laid out dof-major with the modes innermost, real and
 //! imaginary parts apart (`x_re[d * stride + j]`), so that one table entry updates a block of
-//! [`BLOCK`] modes with contiguous loads that the compiler vectorizes. A column `c` of a table
+//! [`BLOCK`] modes with whole SIMD vectors (contiguous loads). A column `c` of a table
 //! is one accumulation `t_j = sum_r T_rc conj(y_rj)` (two real multiply-adds per entry and mode)
 //! followed by `b_j += t_j x_cj`. A group that is one outer product `u w^T` to round-off (a
 //! point spring or dashpot `k g g^T`: most of `K0`'s entries on the paper's brake) is found by
 //! its pattern and a per-entry check and costs `(|u| + |w|)` instead of `|u| |w|` per mode:
-//! `b_j = (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`. No sum is reordered across modes, so the
-//! result does not depend on the vector width the compiler chose.
+//! `b_j = (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`. The kernels run in AVX2 with fused
+//! multiply-adds where the CPU has them (`pulp`'s runtime dispatch, no `unsafe` here) and as
+//! plain multiply-adds elsewhere; the two agree to round-off. On the paper's brake 28 of the 48
+//! groups (the point springs, 13,750 of the 23,390 entries) are outer products.
 //!
 //! The public API kept its names; what is new: [`sensitivities_of`] (from a solution with both
 //! vectors, on a chosen [`Road`]) and [`Road`]; [`matrix_derivatives`] now takes the model's
@@ -443,6 +445,8 @@ struct Basis {
     n: usize,
     /// Padded number of modes.
     stride: usize,
+    /// The instruction set the kernels run with (detected once).
+    arch: Arch,
     xr: Vec<f64>,
     xi: Vec<f64>,
     yr: Vec<f64>,
@@ -601,6 +605,7 @@ impl Basis {
         let mut b = Basis {
             n,
             stride,
+            arch: Arch::new(),
             xr: vec![0.0; n * stride],
             xi: vec![0.0; n * stride],
             yr: vec![0.0; n * stride],
@@ -620,16 +625,15 @@ impl Basis {
 
     /// Adds `y_j^H T x_j` of a checked table to `out`, as one outer product when it is one.
     fn add_table(&self, table: Table<'_>, nnz: usize, scratch: &mut RankOne, out: &mut Forms) {
-        let arch = Arch::new();
         if scratch.factor(table, nnz, self.n) {
-            arch.dispatch(Outer {
+            self.arch.dispatch(Outer {
                 basis: self,
                 u: &scratch.u,
                 w: &scratch.w,
                 out,
             });
         } else {
-            arch.dispatch(Bilinear {
+            self.arch.dispatch(Bilinear {
                 basis: self,
                 table,
                 out,
@@ -835,13 +839,14 @@ impl Sums {
 
     /// `ds/dp = -num / den`, `modes x coefficients` (infinite where `den = 0`).
     fn finish(&self, s: &[Complex64]) -> DMatrix<Complex64> {
-        DMatrix::from_fn(s.len(), self.coefficients, |j, p| {
-            let den = self.den[j];
-            if den.norm() > 0.0 {
-                -self.num[p * self.stride + j] / den
-            } else {
-                Complex64::new(f64::INFINITY, 0.0)
-            }
+        // One reciprocal per mode (a test for zero, not a modulus: no hypot per entry).
+        let inverse: Vec<Option<Complex64>> = self.den[..s.len()]
+            .iter()
+            .map(|d| (d.re != 0.0 || d.im != 0.0).then(|| d.conj() / d.norm_sqr()))
+            .collect();
+        DMatrix::from_fn(s.len(), self.coefficients, |j, p| match inverse[j] {
+            Some(inv) => -self.num[p * self.stride + j] * inv,
+            None => Complex64::new(f64::INFINITY, 0.0),
         })
     }
 }
