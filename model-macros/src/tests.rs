@@ -29,13 +29,15 @@ fn expansion_size_of_the_paper_brake() {
     let tokens = out.into_iter().map(count).sum::<usize>();
     // Printed for BENCHMARKS.md ("Compile time"); the bound only catches a blow-up.
     println!(
-        "expansion: {} bytes, {tokens} tokens, {} dense tables, {} spring vectors, {} terms",
+        "expansion: {} bytes, {tokens} tokens, {} group values, {} dense tables, {} spring vectors, {} terms (modal ratios)",
         text.len(),
+        text.split("static __BM_G_VALUES : [f64 ;").nth(1).and_then(|t| t.split(']').next()).unwrap_or("?").trim(),
         text.matches("static __BM_D").count(),
         text.matches("static __BM_V").count(),
         text.matches("BakedTerm { part").count()
     );
-    assert!(text.len() < 400_000, "{} bytes", text.len());
+    // The groups pre-sum each spring's outer products into entries (about 23,400 f64 in all).
+    assert!(text.len() < 1_000_000, "{} bytes", text.len());
 }
 
 fn count(t: proc_macro2::TokenTree) -> usize {
@@ -125,7 +127,7 @@ fn the_expansion_has_no_loop_of_its_own() {
     ] {
         assert!(!text.contains(word), "`{word}` in the expansion");
     }
-    assert!(text.contains("__BM_TABLES . add_part"));
+    assert!(text.contains("__BM_GROUPS . write_part"));
 }
 
 #[test]

@@ -133,14 +133,14 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             /// Whether a body declares a modal damping ratio (that part of `C` is not in the groups).
             pub const MODAL_DAMPING: bool = #modal;
 
-            /// Fresh re-assembly buffers for this model (writes nothing yet).
+            /// Fresh re-assembly buffers of this model's size (written by the first `reassemble`).
             pub fn reassembly(&self) -> ::model_core::assembly::Reassembly {
                 ::model_core::assembly::Reassembly::new(#n)
             }
 
             /// `K0`, `K_FF`, `K_LD` into the buffers of `r`, rewriting only the parts whose
             /// groups use a field changed since `r` last saw this model, each over its own
-            /// pattern; equal to `stiffness_parts()` bit for bit.
+            /// pattern; the same bits as `stiffness_parts()`.
             pub fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
                 r.update(__BM_GROUPS, &self.coefficient_values())
             }
