@@ -10,6 +10,8 @@
 //! the undamped reference `s0` itself carries `eps |s|max^2 / 2|s|`, so no road in double
 //! precision can do better there) and to the largest `|s|` elsewhere (1e-12), printing both.
 
+mod common;
+
 use model_core::model::DampingParts;
 use model_core::modes::{self, nearest_assignment, solve_damped, Want};
 use model_core::{brakes, Model, RuntimeModel};
@@ -188,15 +190,7 @@ fn zero_damping_given_explicitly_equals_the_undamped_road() {
 
 /// The calibrated brake with global Rayleigh damping and a dashpot on each lining.
 fn damped_brake(alpha: f64, beta: f64, lining: Option<f64>) -> RuntimeModel {
-    let mut spec = brakes::calibrated();
-    spec.damping = Some(model_core::spec::Damping {
-        alpha: alpha.into(),
-        beta: beta.into(),
-    });
-    for l in &mut spec.linings {
-        l.damping = lining.map(Into::into);
-    }
-    RuntimeModel::new(&spec).unwrap()
+    RuntimeModel::new(&common::damped_spec(alpha, beta, lining)).unwrap()
 }
 
 #[test]

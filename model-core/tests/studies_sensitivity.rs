@@ -2,6 +2,8 @@
 //! road against central differences of the eigenvalues themselves (an independent road), the
 //! closed form of mass-proportional damping, and the left-vector convention.
 
+mod common;
+
 use model_core::assembly::Method;
 use model_core::check::CheckOptions;
 use model_core::model::{DampingParts, Derivatives, Layout};
@@ -39,14 +41,7 @@ fn damped(
     eta: Option<f64>,
     zeta: Option<f64>,
 ) -> RuntimeModel {
-    let mut spec = brakes::calibrated();
-    spec.damping = Some(model_core::spec::Damping {
-        alpha: alpha.into(),
-        beta: beta.into(),
-    });
-    for l in &mut spec.linings {
-        l.damping = lining.map(Into::into);
-    }
+    let mut spec = common::damped_spec(alpha, beta, lining);
     set_body_damping(&mut spec, eta, zeta);
     RuntimeModel::new(&spec).unwrap()
 }

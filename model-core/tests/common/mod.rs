@@ -1,4 +1,4 @@
-//! Small spec builders shared by the foundation tests.
+//! Small spec builders shared by the foundation and damping tests.
 #![allow(dead_code)]
 
 use model_core::spec::*;
@@ -71,4 +71,18 @@ pub fn spec(bodies: Vec<Body>, linings: Vec<Lining>, springs: Vec<Spring>) -> Sp
 /// Relative Frobenius difference.
 pub fn rel(a: &nalgebra::DMatrix<f64>, b: &nalgebra::DMatrix<f64>) -> f64 {
     (a - b).norm() / a.norm().max(b.norm())
+}
+
+/// The calibrated brake (docs/model.md section 6) with Rayleigh damping `alpha M + beta K0` and,
+/// when given, a dashpot on each lining.
+pub fn damped_spec(alpha: f64, beta: f64, lining: Option<f64>) -> Spec {
+    let mut spec = model_core::brakes::calibrated();
+    spec.damping = Some(Damping {
+        alpha: alpha.into(),
+        beta: beta.into(),
+    });
+    for l in &mut spec.linings {
+        l.damping = lining.map(Into::into);
+    }
+    spec
 }
