@@ -641,13 +641,8 @@ pub fn prepare_text(path: &Path, text: &str) -> Result<String, LoadError> {
     })
 }
 
-/// Reads a spec from TOML text (no `base`: it has no file to be relative to), units converted.
-pub fn spec_from_str(text: &str) -> Result<Spec, String> {
-    let mut value: toml::Value =
-        toml::Value::Table(toml::from_str(text).map_err(|e| e.to_string())?);
-    if value.get("base").is_some() {
-        return Err("`base` needs a file: load the spec from its path".into());
-    }
+/// A merged spec document with its units normalised to SI, read as a [`Spec`].
+fn normalized_spec(mut value: toml::Value) -> Result<Spec, String> {
     units::normalize_units(&mut value).map_err(|p| {
         p.iter()
             .map(ToString::to_string)
@@ -655,6 +650,15 @@ pub fn spec_from_str(text: &str) -> Result<Spec, String> {
             .join("\n")
     })?;
     value.try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
+/// Reads a spec from TOML text (no `base`: it has no file to be relative to), units converted.
+pub fn spec_from_str(text: &str) -> Result<Spec, String> {
+    let value: toml::Value = toml::Value::Table(toml::from_str(text).map_err(|e| e.to_string())?);
+    if value.get("base").is_some() {
+        return Err("`base` needs a file: load the spec from its path".into());
+    }
+    normalized_spec(value)
 }
 
 /// Reads a spec from in-memory TOML: `text`, whose `base` (if any) names one of `files`
@@ -699,14 +703,7 @@ pub fn spec_from_texts(text: &str, files: &[(&str, &str)]) -> Result<Spec, Strin
     while let Some(over) = chain.pop() {
         merge(&mut acc, over).map_err(|p| p.join("\n"))?;
     }
-    let mut value = toml::Value::Table(acc);
-    units::normalize_units(&mut value).map_err(|p| {
-        p.iter()
-            .map(ToString::to_string)
-            .collect::<Vec<_>>()
-            .join("\n")
-    })?;
-    value.try_into().map_err(|e: toml::de::Error| e.to_string())
+    normalized_spec(toml::Value::Table(acc))
 }
 
 #[cfg(test)]

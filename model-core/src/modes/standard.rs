@@ -112,15 +112,7 @@ impl MassMetric {
     /// `L^-T v` for every column of a real `v` (packed standard-form vectors back to dofs).
     pub fn to_dofs_real(&self, v: DMatrix<f64>) -> DMatrix<f64> {
         match self {
-            MassMetric::Diagonal(d) => {
-                let mut v = v;
-                for mut col in v.column_iter_mut() {
-                    for (z, &di) in col.iter_mut().zip(d) {
-                        *z *= di;
-                    }
-                }
-                v
-            }
+            MassMetric::Diagonal(d) => scale_rows(v, d),
             MassMetric::Cholesky { l, .. } => {
                 // L is invertible (its inverse exists), so the solve cannot fail.
                 l.transpose().solve_upper_triangular(&v).unwrap_or(v)
@@ -131,15 +123,7 @@ impl MassMetric {
     /// `L^-T v` for every column of `v` (standard-form vectors back to dof coordinates).
     pub fn to_dofs(&self, v: DMatrix<Complex64>) -> DMatrix<Complex64> {
         match self {
-            MassMetric::Diagonal(d) => {
-                let mut v = v;
-                for mut col in v.column_iter_mut() {
-                    for (z, &di) in col.iter_mut().zip(d) {
-                        *z *= di;
-                    }
-                }
-                v
-            }
+            MassMetric::Diagonal(d) => scale_rows(v, d),
             MassMetric::Cholesky { l, .. } => {
                 let lt = l.transpose().map(|x| Complex64::new(x, 0.0));
                 // L is invertible (its inverse exists), so the solve cannot fail.
@@ -174,4 +158,17 @@ impl StandardForm {
         }
         Ok(StandardForm { a, metric })
     }
+}
+
+/// `diag(d) v`: row `i` of `v` times `d[i]` (real or complex `v`).
+fn scale_rows<T>(mut v: DMatrix<T>, d: &[f64]) -> DMatrix<T>
+where
+    T: nalgebra::Scalar + std::ops::MulAssign<f64>,
+{
+    for mut col in v.column_iter_mut() {
+        for (z, &di) in col.iter_mut().zip(d) {
+            *z *= di;
+        }
+    }
+    v
 }
