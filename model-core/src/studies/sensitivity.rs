@@ -33,9 +33,9 @@
 //!   coefficient (every model of this crate), one-sided `(P(p + D) - P(p)) / D` when the rule of
 //!   the coefficient refuses `p - D` (exact for degree 1).
 //!
-//! **The kernel.** The vectors are laid out dof-major with the modes innermost, real and
-//! imaginary parts apart (`x_re[d * stride + j]`), so that one table entry updates a block of
-//! [`BLOCK`] modes with whole SIMD vectors (contiguous loads). A column `c` of a table
+//! **The kernel.** The vectors are laid out in blocks of [`BLOCK`] modes, dof-major within a
+//! block, real and imaginary parts apart, so that one table entry updates a block of modes with
+//! whole SIMD vectors (contiguous loads) and a run of rows is one slice. A column `c` of a table
 //! is one accumulation `t_j = sum_r T_rc conj(y_rj)` (two real multiply-adds per entry and mode)
 //! followed by `b_j += t_j x_cj`. A group that is one outer product `u w^T` to round-off (a
 //! point spring or dashpot `k g g^T`: most of `K0`'s entries on the paper's brake) is found by
@@ -57,6 +57,7 @@ use crate::modes::{solve_model, EigenSolution, Want};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use pulp::{Arch, Simd, WithSimd};
+use std::ops::Range;
 
 /// `ds/dp` of every mode (rows, sorted by frequency) to every coefficient (columns).
 #[derive(Clone, Debug, PartialEq)]
@@ -139,8 +140,10 @@ pub enum Road {
     Differences,
 }
 
-/// Modes per block of the kernels: the accumulators of one block stay in registers.
-pub const BLOCK: usize = 8;
+/// Modes per block of the kernels: the accumulators of one block stay in registers. Sixteen
+/// (four AVX2 vectors each for `Re t`, `Im t`) gives eight independent multiply-add chains,
+/// enough to hide their latency at two per cycle; eight gave four and ran latency-bound.
+pub const BLOCK: usize = 16;
 
 /// The matrices of `model` at its current coefficients.
 fn matrices<M: Model + ?Sized>(model: &M) -> (DMatrix<f64>, DMatrix<f64>, Option<DampingParts>) {
@@ -298,32 +301,37 @@ fn weight(part: Part, s: Complex64) -> Complex64 {
     }
 }
 
-/// Bilinear forms `y_j^H T x_j` of one table for every mode, real and imaginary parts apart,
-/// padded like the [`Basis`].
+/// Bilinear forms `y_j^H T_i x_j` of a list of tables for every mode, real and imaginary parts
+/// apart, padded like the [`Basis`]: table `i`, mode `j` at `i * stride + j`.
 #[derive(Clone, Debug)]
 struct Forms {
+    stride: usize,
     re: Vec<f64>,
     im: Vec<f64>,
 }
 
 impl Forms {
-    /// Zero forms for `stride` (padded) modes.
+    /// No forms yet, for `stride` (padded) modes.
     fn new(stride: usize) -> Self {
         Forms {
-            re: vec![0.0; stride],
-            im: vec![0.0; stride],
+            stride,
+            re: Vec::new(),
+            im: Vec::new(),
         }
     }
 
-    /// Back to zero.
-    fn clear(&mut self) {
-        self.re.fill(0.0);
-        self.im.fill(0.0);
+    /// Zero forms for `tables` tables (keeps the buffers).
+    fn reset(&mut self, tables: usize) {
+        for v in [&mut self.re, &mut self.im] {
+            v.clear();
+            v.resize(tables * self.stride, 0.0);
+        }
     }
 
-    /// Form of mode `j`.
-    fn at(&self, j: usize) -> Complex64 {
-        Complex64::new(self.re[j], self.im[j])
+    /// Form of table `i` for mode `j`.
+    fn at(&self, i: usize, j: usize) -> Complex64 {
+        let o = i * self.stride + j;
+        Complex64::new(self.re[o], self.im[o])
     }
 }
 
@@ -436,9 +444,12 @@ impl OwnedTable {
     }
 }
 
-/// Right and left vectors laid out for the kernels (module docs): entry (dof `d`, mode `j`) at
-/// `d * stride + j`, real and imaginary parts apart, modes padded with zeros to `stride`, a
-/// multiple of [`BLOCK`].
+/// Right and left vectors laid out for the kernels (module docs): the modes in blocks of
+/// [`BLOCK`], and within block `b` the dofs one after the other, each as its [`BLOCK`] real
+/// parts then its [`BLOCK`] imaginary parts (entry (dof `d`, mode `b BLOCK + l`) at
+/// `(b n + d) 2 BLOCK + l`, its imaginary part [`BLOCK`] further). A run of rows of one block is
+/// then one contiguous slice the kernels walk without an index check per entry; the modes are
+/// padded with zeros to `stride`, a multiple of [`BLOCK`].
 #[derive(Clone, Debug)]
 struct Basis {
     /// Number of dofs.
@@ -447,33 +458,52 @@ struct Basis {
     stride: usize,
     /// The instruction set the kernels run with (detected once).
     arch: Arch,
-    xr: Vec<f64>,
-    xi: Vec<f64>,
-    yr: Vec<f64>,
-    yi: Vec<f64>,
+    /// Right vectors `x`.
+    x: Vec<f64>,
+    /// Left vectors `y`.
+    y: Vec<f64>,
 }
 
-/// A block of [`BLOCK`] values of `v` from `o` (zeros past the end: the callers keep every
-/// offset inside, so this only keeps the kernels free of panics).
-#[inline(always)]
-fn block(v: &[f64], o: usize) -> &[f64; BLOCK] {
-    const ZERO: [f64; BLOCK] = [0.0; BLOCK];
-    v.get(o..o + BLOCK)
-        .and_then(|s| s.try_into().ok())
-        .unwrap_or(&ZERO)
+/// Values per dof of one block: [`BLOCK`] real parts, then [`BLOCK`] imaginary parts.
+const CHUNK: usize = 2 * BLOCK;
+
+impl Basis {
+    /// Block `b` of `v` (`x` or `y`): `n` chunks of [`CHUNK`] values.
+    #[inline(always)]
+    fn block<'v>(&self, v: &'v [f64], b: usize) -> &'v [f64] {
+        let len = self.n * CHUNK;
+        v.get(b * len..(b + 1) * len).unwrap_or(&[])
+    }
 }
 
-/// The SIMD vectors of one block (`BLOCK / lanes` of them).
+/// Rows `row..row + len` of a block (empty outside it: the callers check their tables
+/// beforehand, so this only keeps the kernels free of panics).
 #[inline(always)]
-fn vectors<S: Simd>(v: &[f64], o: usize) -> &[S::f64s] {
-    S::as_simd_f64s(block(v, o)).0
+fn rows(block: &[f64], row: usize, len: usize) -> &[f64] {
+    block.get(row * CHUNK..(row + len) * CHUNK).unwrap_or(&[])
 }
 
-/// Adds the accumulators `(re, im)` of one block to `out` at mode `k0`.
+/// The real and imaginary SIMD vectors (`BLOCK / lanes` each) of one dof's chunk.
 #[inline(always)]
-fn store<S: Simd>(simd: S, re: &[S::f64s], im: &[S::f64s], out: &mut Forms, k0: usize) {
+fn parts<S: Simd>(chunk: &[f64]) -> (&[S::f64s], &[S::f64s]) {
+    const ZERO: [f64; CHUNK] = [0.0; CHUNK];
+    let c: &[f64; CHUNK] = chunk.try_into().unwrap_or(&ZERO);
+    let (re, im) = c.split_at(BLOCK);
+    (S::as_simd_f64s(re).0, S::as_simd_f64s(im).0)
+}
+
+/// Adds the accumulators `(re, im)` of one block to the forms of table `i` at mode `k0`.
+#[inline(always)]
+fn store<S: Simd>(
+    simd: S,
+    (re, im): (&[S::f64s], &[S::f64s]),
+    out: &mut Forms,
+    i: usize,
+    k0: usize,
+) {
+    let o = i * out.stride + k0;
     for (dst, src) in [(&mut out.re, re), (&mut out.im, im)] {
-        if let Some(d) = dst.get_mut(k0..k0 + BLOCK) {
+        if let Some(d) = dst.get_mut(o..o + BLOCK) {
             for (d, &s) in S::as_mut_simd_f64s(d).0.iter_mut().zip(src) {
                 *d = simd.add_f64s(*d, s);
             }
@@ -481,106 +511,137 @@ fn store<S: Simd>(simd: S, re: &[S::f64s], im: &[S::f64s], out: &mut Forms, k0: 
     }
 }
 
-/// `out += y_j^H T x_j` for every mode (module docs, the kernel).
-struct Bilinear<'a> {
+/// One table of a [`Pass`]: its column runs, or the factors `u`, `w` of its outer product
+/// (ranges of the pass's factor list).
+#[derive(Clone, Debug)]
+enum Item<'a> {
+    /// A general table (the kernel of the module docs).
+    Runs(Table<'a>),
+    /// `u w^T`.
+    Outer { u: Range<usize>, w: Range<usize> },
+}
+
+/// The forms of every item for every mode: the blocks of modes outermost and every item within
+/// a block, so that the block's vectors (`2 n` chunks, 34 kB on the paper's brake) stay in the
+/// first-level cache while the tables stream past; table by table, every table read the whole
+/// basis from the second level (256 bytes per entry and block) and ran at its bandwidth.
+struct Pass<'a> {
     basis: &'a Basis,
-    table: Table<'a>,
+    items: &'a [Item<'a>],
+    factors: &'a [(usize, f64)],
     out: &'a mut Forms,
 }
 
-impl WithSimd for Bilinear<'_> {
+impl WithSimd for Pass<'_> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        let Bilinear { basis, table, out } = self;
-        let st = basis.stride;
-        // Lanes divide BLOCK (1, 2, 4 or 8), so a block is `nv` whole vectors.
+        let Pass {
+            basis,
+            items,
+            factors,
+            out,
+        } = self;
+        // Lanes divide BLOCK (1, 2, 4, 8 or 16), so a block is `nv` whole vectors.
         let nv = BLOCK / S::F64_LANES;
-        let zero = simd.splat_f64s(0.0);
-        for k0 in (0..st).step_by(BLOCK) {
-            let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
-            let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
-            let mut runs = table.runs.iter().peekable();
-            while let Some(run) = runs.next() {
-                // t = sum over the column's entries of T_rc conj(y_r).
-                for (k, &v) in table.values_of(run).iter().enumerate() {
-                    let o = (run.row + k) * st + k0;
-                    let (yr, yi) = (vectors::<S>(&basis.yr, o), vectors::<S>(&basis.yi, o));
-                    let v = simd.splat_f64s(v);
-                    for q in 0..nv {
-                        tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
-                        ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
+        for b in 0..basis.stride / BLOCK {
+            let (xb, yb) = (basis.block(&basis.x, b), basis.block(&basis.y, b));
+            for (i, item) in items.iter().enumerate() {
+                let (br, bi) = match item {
+                    Item::Runs(table) => runs_block(simd, *table, xb, yb),
+                    Item::Outer { u, w } => {
+                        let u = factors.get(u.clone()).unwrap_or(&[]);
+                        let w = factors.get(w.clone()).unwrap_or(&[]);
+                        outer_block(simd, u, w, xb, yb)
                     }
-                }
-                if runs.peek().is_some_and(|next| next.col == run.col) {
-                    continue;
-                }
-                // Column done: b += t x_c.
-                let o = run.col * st + k0;
-                let (xr, xi) = (vectors::<S>(&basis.xr, o), vectors::<S>(&basis.xi, o));
-                for q in 0..nv {
-                    br[q] = simd.mul_add_e_f64s(tr[q], xr[q], br[q]);
-                    br[q] = simd.negate_mul_add_e_f64s(ti[q], xi[q], br[q]);
-                    bi[q] = simd.mul_add_e_f64s(tr[q], xi[q], bi[q]);
-                    bi[q] = simd.mul_add_e_f64s(ti[q], xr[q], bi[q]);
-                    tr[q] = zero;
-                    ti[q] = zero;
-                }
+                };
+                store(simd, (&br[..nv], &bi[..nv]), out, i, b * BLOCK);
             }
-            store(simd, &br[..nv], &bi[..nv], out, k0);
         }
     }
 }
 
-/// `out += (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`: the form of the outer product `u w^T`.
-struct Outer<'a> {
-    basis: &'a Basis,
-    u: &'a [(usize, f64)],
-    w: &'a [(usize, f64)],
-    out: &'a mut Forms,
-}
-
-impl WithSimd for Outer<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
-        let Outer { basis, u, w, out } = self;
-        let st = basis.stride;
-        let nv = BLOCK / S::F64_LANES;
-        let zero = simd.splat_f64s(0.0);
-        for k0 in (0..st).step_by(BLOCK) {
-            let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
-            for &(r, v) in u {
-                let o = r * st + k0;
-                let (yr, yi) = (vectors::<S>(&basis.yr, o), vectors::<S>(&basis.yi, o));
-                let v = simd.splat_f64s(v);
-                for q in 0..nv {
-                    tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
-                    ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
-                }
-            }
-            let (mut qr, mut qi) = ([zero; BLOCK], [zero; BLOCK]);
-            for &(c, v) in w {
-                let o = c * st + k0;
-                let (xr, xi) = (vectors::<S>(&basis.xr, o), vectors::<S>(&basis.xi, o));
-                let v = simd.splat_f64s(v);
-                for q in 0..nv {
-                    qr[q] = simd.mul_add_e_f64s(v, xr[q], qr[q]);
-                    qi[q] = simd.mul_add_e_f64s(v, xi[q], qi[q]);
-                }
-            }
-            let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
+/// `y_j^H T x_j` of one block of modes (vectors `xb`, `yb`) for a table of runs (module docs,
+/// the kernel): the first `BLOCK / lanes` accumulators, real and imaginary.
+#[inline(always)]
+fn runs_block<S: Simd>(
+    simd: S,
+    table: Table<'_>,
+    xb: &[f64],
+    yb: &[f64],
+) -> ([S::f64s; BLOCK], [S::f64s; BLOCK]) {
+    let nv = BLOCK / S::F64_LANES;
+    let zero = simd.splat_f64s(0.0);
+    let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
+    let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+    let mut runs = table.runs.iter().peekable();
+    while let Some(run) = runs.next() {
+        // t = sum over the column's entries of T_rc conj(y_r).
+        let ys = rows(yb, run.row, run.len);
+        for (&v, chunk) in table.values_of(run).iter().zip(ys.chunks_exact(CHUNK)) {
+            let (yr, yi) = parts::<S>(chunk);
+            let v = simd.splat_f64s(v);
             for q in 0..nv {
-                br[q] = simd.mul_f64s(tr[q], qr[q]);
-                br[q] = simd.negate_mul_add_e_f64s(ti[q], qi[q], br[q]);
-                bi[q] = simd.mul_f64s(tr[q], qi[q]);
-                bi[q] = simd.mul_add_e_f64s(ti[q], qr[q], bi[q]);
+                tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
+                ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
             }
-            store(simd, &br[..nv], &bi[..nv], out, k0);
+        }
+        if runs.peek().is_some_and(|next| next.col == run.col) {
+            continue;
+        }
+        // Column done: b += t x_c.
+        let (xr, xi) = parts::<S>(rows(xb, run.col, 1));
+        for q in 0..nv {
+            br[q] = simd.mul_add_e_f64s(tr[q], xr[q], br[q]);
+            br[q] = simd.negate_mul_add_e_f64s(ti[q], xi[q], br[q]);
+            bi[q] = simd.mul_add_e_f64s(tr[q], xi[q], bi[q]);
+            bi[q] = simd.mul_add_e_f64s(ti[q], xr[q], bi[q]);
+            tr[q] = zero;
+            ti[q] = zero;
         }
     }
+    (br, bi)
+}
+
+/// `(sum_r u_r conj(y_rj)) (sum_c w_c x_cj)` of one block of modes: the form of the outer
+/// product `u w^T`, as [`runs_block`] returns it.
+#[inline(always)]
+fn outer_block<S: Simd>(
+    simd: S,
+    u: &[(usize, f64)],
+    w: &[(usize, f64)],
+    xb: &[f64],
+    yb: &[f64],
+) -> ([S::f64s; BLOCK], [S::f64s; BLOCK]) {
+    let nv = BLOCK / S::F64_LANES;
+    let zero = simd.splat_f64s(0.0);
+    let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+    for &(r, v) in u {
+        let (yr, yi) = parts::<S>(rows(yb, r, 1));
+        let v = simd.splat_f64s(v);
+        for q in 0..nv {
+            tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
+            ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
+        }
+    }
+    let (mut qr, mut qi) = ([zero; BLOCK], [zero; BLOCK]);
+    for &(c, v) in w {
+        let (xr, xi) = parts::<S>(rows(xb, c, 1));
+        let v = simd.splat_f64s(v);
+        for q in 0..nv {
+            qr[q] = simd.mul_add_e_f64s(v, xr[q], qr[q]);
+            qi[q] = simd.mul_add_e_f64s(v, xi[q], qi[q]);
+        }
+    }
+    let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
+    for q in 0..nv {
+        br[q] = simd.mul_f64s(tr[q], qr[q]);
+        br[q] = simd.negate_mul_add_e_f64s(ti[q], qi[q], br[q]);
+        bi[q] = simd.mul_f64s(tr[q], qi[q]);
+        bi[q] = simd.mul_add_e_f64s(ti[q], qr[q], bi[q]);
+    }
+    (br, bi)
 }
 
 impl Basis {
@@ -602,43 +663,56 @@ impl Basis {
             }
         }
         let stride = modes.div_ceil(BLOCK) * BLOCK;
-        let mut b = Basis {
+        let lay = |v: &DMatrix<Complex64>| {
+            let mut out = vec![0.0; n * stride * 2];
+            for (j, col) in v.column_iter().enumerate() {
+                let (b, l) = (j / BLOCK, j % BLOCK);
+                let block = out[b * n * CHUNK..(b + 1) * n * CHUNK].chunks_exact_mut(CHUNK);
+                for (chunk, z) in block.zip(col.iter()) {
+                    chunk[l] = z.re;
+                    chunk[BLOCK + l] = z.im;
+                }
+            }
+            out
+        };
+        Ok(Basis {
             n,
             stride,
             arch: Arch::new(),
-            xr: vec![0.0; n * stride],
-            xi: vec![0.0; n * stride],
-            yr: vec![0.0; n * stride],
-            yi: vec![0.0; n * stride],
-        };
-        for j in 0..modes {
-            for (d, (xv, yv)) in x.column(j).iter().zip(y.column(j).iter()).enumerate() {
-                let o = d * stride + j;
-                b.xr[o] = xv.re;
-                b.xi[o] = xv.im;
-                b.yr[o] = yv.re;
-                b.yi[o] = yv.im;
-            }
-        }
-        Ok(b)
+            x: lay(x),
+            y: lay(y),
+        })
     }
 
-    /// Adds `y_j^H T x_j` of a checked table to `out`, as one outer product when it is one.
-    fn add_table(&self, table: Table<'_>, nnz: usize, scratch: &mut RankOne, out: &mut Forms) {
+    /// The item of a checked table with `nnz` entries: its outer product when it is one (the
+    /// factors appended to `factors`), else its runs.
+    fn item<'t>(
+        &self,
+        table: Table<'t>,
+        nnz: usize,
+        scratch: &mut RankOne,
+        factors: &mut Vec<(usize, f64)>,
+    ) -> Item<'t> {
         if scratch.factor(table, nnz, self.n) {
-            self.arch.dispatch(Outer {
-                basis: self,
-                u: &scratch.u,
-                w: &scratch.w,
-                out,
-            });
+            let u = factors.len()..factors.len() + scratch.u.len();
+            factors.extend_from_slice(&scratch.u);
+            let w = u.end..u.end + scratch.w.len();
+            factors.extend_from_slice(&scratch.w);
+            Item::Outer { u, w }
         } else {
-            self.arch.dispatch(Bilinear {
-                basis: self,
-                table,
-                out,
-            });
+            Item::Runs(table)
         }
+    }
+
+    /// The forms `y_j^H T_i x_j` of every item into `out` (zero first), in one [`Pass`].
+    fn forms(&self, items: &[Item<'_>], factors: &[(usize, f64)], out: &mut Forms) {
+        out.reset(items.len());
+        self.arch.dispatch(Pass {
+            basis: self,
+            items,
+            factors,
+            out,
+        });
     }
 }
 
@@ -709,12 +783,15 @@ impl RankOne {
         for &(c, v) in &self.w {
             self.w_at[c] = v;
         }
+        // Per run without an early exit, so that the check vectorises (a NaN factor fails it).
         let ok = table.runs.iter().all(|r| {
             let w = self.w_at[r.col];
-            table.values_of(r).iter().enumerate().all(|(k, &v)| {
-                let p = self.u_at[r.row + k] * w;
-                (v - p).abs() <= RANK_ONE_TOLERANCE * v.abs()
-            })
+            let us = self.u_at.get(r.row..r.row + r.len).unwrap_or(&[]);
+            let vals = table.values_of(r);
+            us.len() == vals.len()
+                && vals.iter().zip(us).fold(true, |ok, (&v, &u)| {
+                    ok & ((v - u * w).abs() <= RANK_ONE_TOLERANCE * v.abs())
+                })
         });
         for &(r, _) in &self.u {
             self.u_at[r] = f64::NAN;
@@ -741,6 +818,7 @@ struct Sums {
     forms: Forms,
     table: OwnedTable,
     rank_one: RankOne,
+    factors: Vec<(usize, f64)>,
 }
 
 impl Sums {
@@ -754,35 +832,39 @@ impl Sums {
             forms: Forms::new(stride),
             table: OwnedTable::default(),
             rank_one: RankOne::default(),
+            factors: Vec::new(),
         }
     }
 
-    /// Adds `factor w(part, s_j) b_j` to the numerators of coefficient `p`.
-    fn add_numerator(&mut self, p: usize, part: Part, factor: f64, s: &[Complex64]) {
+    /// Adds `factor w(part, s_j) b_j` (`b` the forms of table `i`) to the numerators of
+    /// coefficient `p`.
+    fn add_numerator(&mut self, p: usize, part: Part, factor: f64, s: &[Complex64], i: usize) {
         let num = &mut self.num[p * self.stride..][..s.len()];
         for (j, (n, &sj)) in num.iter_mut().zip(s).enumerate() {
-            *n += weight(part, sj) * self.forms.at(j) * factor;
+            *n += weight(part, sj) * self.forms.at(i, j) * factor;
         }
     }
 
-    /// Adds `factor b_j` (times `2 s_j` for the mass) to the denominators.
-    fn add_denominator(&mut self, part: Part, factor: f64, s: &[Complex64]) {
+    /// Adds `factor b_j` (times `2 s_j` for the mass; `b` the forms of table `i`) to the
+    /// denominators.
+    fn add_denominator(&mut self, part: Part, factor: f64, s: &[Complex64], i: usize) {
         for (j, (d, &sj)) in self.den.iter_mut().zip(s).enumerate() {
             let w = if part == Part::Mass {
                 sj * 2.0
             } else {
                 1.0.into()
             };
-            *d += w * self.forms.at(j) * factor;
+            *d += w * self.forms.at(i, j) * factor;
         }
     }
 
-    /// The forms of `self.table` into `self.forms` (zero first).
+    /// The forms of `self.table` into `self.forms` as table 0 (zero first).
     fn forms_of_own_table(&mut self, basis: &Basis) -> Result<(), StudyError> {
         let table = self.table.table();
         let nnz = table.check(basis.n, &|| "a derivative matrix".into())?;
-        self.forms.clear();
-        basis.add_table(table, nnz, &mut self.rank_one, &mut self.forms);
+        self.factors.clear();
+        let item = basis.item(table, nnz, &mut self.rank_one, &mut self.factors);
+        basis.forms(&[item], &self.factors, &mut self.forms);
         Ok(())
     }
 
@@ -809,10 +891,10 @@ impl Sums {
         damping: Option<&DMatrix<f64>>,
     ) -> Result<(), StudyError> {
         self.forms_of_dense(basis, mass)?;
-        self.add_denominator(Part::Mass, 1.0, s);
+        self.add_denominator(Part::Mass, 1.0, s, 0);
         if let Some(c) = damping {
             self.forms_of_dense(basis, c)?;
-            self.add_denominator(Part::Damping, 1.0, s);
+            self.add_denominator(Part::Damping, 1.0, s, 0);
         }
         Ok(())
     }
@@ -832,7 +914,7 @@ impl Sums {
         }
         for (part, m) in parts {
             self.forms_of_dense(basis, m)?;
-            self.add_numerator(p, part, 1.0, s);
+            self.add_numerator(p, part, 1.0, s, 0);
         }
         Ok(())
     }
@@ -871,6 +953,10 @@ fn grouped<M: Model + ?Sized>(
     let modal = model.has_modal_damping();
     // The damping groups, for the modal share.
     let mut damping_groups: Vec<usize> = Vec::new();
+    // The groups that count and their items, for one pass over the basis (see [`Pass`]).
+    let mut kept: Vec<usize> = Vec::new();
+    let mut items: Vec<Item<'_>> = Vec::new();
+    sums.factors.clear();
     for g in 0..groups.len() {
         let part = groups.part(g);
         let slots = groups.slots(g);
@@ -891,10 +977,14 @@ fn grouped<M: Model + ?Sized>(
         if modal && part == Part::Damping {
             damping_groups.push(g);
         }
-        sums.forms.clear();
-        basis.add_table(table, nnz, &mut sums.rank_one, &mut sums.forms);
-        if in_denominator {
-            sums.add_denominator(part, groups.coefficient(g, values), s);
+        items.push(basis.item(table, nnz, &mut sums.rank_one, &mut sums.factors));
+        kept.push(g);
+    }
+    basis.forms(&items, &sums.factors, &mut sums.forms);
+    for (i, &g) in kept.iter().enumerate() {
+        let (part, slots) = (groups.part(g), groups.slots(g));
+        if matches!(part, Part::Mass | Part::Damping) {
+            sums.add_denominator(part, groups.coefficient(g, values), s, i);
         }
         for (k, &p) in slots.iter().enumerate() {
             // Each distinct slot once (the derivative counts repeats).
@@ -903,7 +993,7 @@ fn grouped<M: Model + ?Sized>(
             }
             let d = groups.coefficient_derivative(g, values, p);
             if d != 0.0 {
-                sums.add_numerator(p, part, d, s);
+                sums.add_numerator(p, part, d, s, i);
             }
         }
     }
@@ -971,7 +1061,7 @@ fn modal_share<M: Model + ?Sized>(
         &mut sums.table,
     );
     sums.forms_of_own_table(basis)?;
-    sums.add_denominator(Part::Damping, 1.0, s);
+    sums.add_denominator(Part::Damping, 1.0, s, 0);
     for (p, coef) in model.coefficients().iter().enumerate() {
         let Some(dc) = model.derivatives(p).and_then(|d| d.damping) else {
             return Err(StudyError::Invalid(format!(
@@ -989,7 +1079,7 @@ fn modal_share<M: Model + ?Sized>(
             continue;
         }
         sums.forms_of_own_table(basis)?;
-        sums.add_numerator(p, Part::Damping, 1.0, s);
+        sums.add_numerator(p, Part::Damping, 1.0, s, 0);
     }
     Ok(())
 }
