@@ -19,7 +19,7 @@
 
 use super::engine::{Baked, Block};
 use super::plan::Part;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Counter behind [`Groups::build`]: every [`GroupedTables::new`] gets its own number.
@@ -116,27 +116,59 @@ impl GroupedTables {
             run_starts: vec![0],
             ..GroupedTables::default()
         };
-        // Entries already written by an earlier group of the same part (then a run adds).
-        let mut touched: HashMap<Part, HashSet<(usize, usize)>> = HashMap::new();
+        // Entries already written by an earlier group of the same part (then a run adds), one
+        // flag per matrix entry and part; and one group's running sums, dense, with the entries
+        // it has touched. A dense accumulator (not a hash set or a sort of every entry) because
+        // this runs on the serial start-up of every command; its memory is that of one matrix.
+        let mut seen_by_part: Vec<(Part, Vec<bool>)> = Vec::new();
+        let mut sum = vec![0.0; n * n];
+        let mut held = vec![false; n * n];
+        let mut touched: Vec<usize> = Vec::new();
         for ((part, slots), terms) in keys.into_iter().zip(members) {
-            // (col, row, factor * table entry) of every term of the group, in plan order.
-            let mut entries: Vec<(usize, usize, f64)> = Vec::new();
+            // Each entry's sum runs over the group's terms in plan order, starting from the first
+            // term's value (so a lone `-0.0` stays `-0.0`).
+            // Columns and rows touched: min..=max (none while `bounds.0 > bounds.1`).
+            let mut bounds = (usize::MAX, 0, usize::MAX, 0);
             for &k in &terms {
                 let t = &baked.terms[k];
-                block_entries(&tables, t, n, &mut entries);
+                block_entries(&tables, t, n, |c, r, v| {
+                    let at = c * n + r;
+                    if held[at] {
+                        sum[at] += v;
+                    } else {
+                        held[at] = true;
+                        sum[at] = v;
+                        bounds = (
+                            bounds.0.min(c),
+                            bounds.1.max(c),
+                            bounds.2.min(r),
+                            bounds.3.max(r),
+                        );
+                    }
+                });
             }
-            // Stable: equal positions keep plan order, so each sum runs in plan order.
-            entries.sort_by_key(|&(c, r, _)| (c, r));
-            let mut summed: Vec<(usize, usize, f64)> = Vec::with_capacity(entries.len());
-            for (c, r, v) in entries {
-                match summed.last_mut() {
-                    Some(last) if last.0 == c && last.1 == r => last.2 += v,
-                    _ => summed.push((c, r, v)),
+            // The touched entries in column-major order (`at = col * n + row`), read off the
+            // flags within the touched rectangle: cheaper than sorting them.
+            touched.clear();
+            for c in bounds.0..=bounds.1 {
+                for r in bounds.2..=bounds.3 {
+                    if held[c * n + r] {
+                        touched.push(c * n + r);
+                    }
                 }
             }
-            let seen = touched.entry(part).or_default();
-            for (c, r, v) in summed {
-                let assign = seen.insert((c, r));
+            let seen = match seen_by_part.iter().position(|(p, _)| *p == part) {
+                Some(i) => &mut seen_by_part[i].1,
+                None => {
+                    seen_by_part.push((part, vec![false; n * n]));
+                    &mut seen_by_part.last_mut().expect("just pushed").1
+                }
+            };
+            for &at in &touched {
+                let (c, r, v) = (at / n, at % n, sum[at]);
+                held[at] = false;
+                let assign = !seen[at];
+                seen[at] = true;
                 let start = out.run_starts.last().copied().unwrap_or(0);
                 let extends = out.runs[start..].last().is_some_and(|run: &Run| {
                     run.col == c && run.row + run.len == r && run.assign == assign
@@ -194,12 +226,13 @@ impl PartialEq for GroupedTables {
     }
 }
 
-/// Appends `(col, row, factor * entry)` for every entry of a term's block that fits `n x n`.
+/// Calls `out(col, row, factor * entry)` for every entry of a term's block that fits `n x n`,
+/// column by column.
 fn block_entries<D: AsRef<[f64]>>(
     tables: &super::engine::Tables<'_, D>,
     t: &super::engine::BakedTerm,
     n: usize,
-    out: &mut Vec<(usize, usize, f64)>,
+    mut out: impl FnMut(usize, usize, f64),
 ) {
     let (r0, c0, f) = (t.r0, t.c0, t.factor);
     match t.block {
@@ -212,7 +245,9 @@ fn block_entries<D: AsRef<[f64]>>(
                 return;
             }
             for (j, col) in v.chunks_exact(rows).enumerate() {
-                out.extend(col.iter().enumerate().map(|(i, x)| (c0 + j, r0 + i, f * x)));
+                for (i, x) in col.iter().enumerate() {
+                    out(c0 + j, r0 + i, f * x);
+                }
             }
         }
         Block::Outer { row, col } => {
@@ -224,16 +259,14 @@ fn block_entries<D: AsRef<[f64]>>(
                 return;
             }
             for (j, wj) in w.iter().enumerate() {
-                out.extend(
-                    u.iter()
-                        .enumerate()
-                        .map(|(i, ui)| (c0 + j, r0 + i, f * (ui * wj))),
-                );
+                for (i, ui) in u.iter().enumerate() {
+                    out(c0 + j, r0 + i, f * (ui * wj));
+                }
             }
         }
         Block::Entry { i, j } => {
             if r0 + i < n && c0 + j < n {
-                out.push((c0 + j, r0 + i, f));
+                out(c0 + j, r0 + i, f);
             }
         }
     }

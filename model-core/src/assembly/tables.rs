@@ -55,25 +55,10 @@ pub fn evaluate_one(c: &CheckedSpec, key: &TableKey, method: Method) -> Table {
                 }
             }
             Method::Quadrature => {
-                let rate = max_rate(rb) + max_rate(cb);
-                let rule = gauss::GaussRule::new(gauss::order_for(rate, 0.5 * (b - a)));
-                let (x, w) = rule.on(a, b);
-                let fr: Vec<Vec<f64>> = (0..rows)
-                    .map(|i| x.iter().map(|&x| rb.eval(i, dr, x)).collect())
-                    .collect();
-                let fc: Vec<Vec<f64>> = (0..cols)
-                    .map(|j| x.iter().map(|&x| cb.eval(j, dc, x)).collect())
-                    .collect();
-                for i in 0..rows {
-                    for j in 0..cols {
-                        values[i * cols + j] = fr[i]
-                            .iter()
-                            .zip(&fc[j])
-                            .zip(&w)
-                            .map(|((p, q), w)| p * q * w)
-                            .sum();
-                    }
-                }
+                let (order, a, b) = quadrature_rule(rb, cb, a, b);
+                let fr = samples(rb, dr, a, b, order);
+                let fc = samples(cb, dc, a, b, order);
+                values = quadrature_table(&fr, &fc, &gauss::GaussRule::new(order).on(a, b).1);
             }
         },
     }
@@ -84,11 +69,110 @@ fn max_rate(b: &Basis) -> f64 {
     (0..b.len()).map(|j| b.wavenumber(j)).fold(0.0, f64::max)
 }
 
+/// The Gauss rule of a product table over `[a, b]`: its order (set by the two bodies' highest
+/// rates) and the interval, as the key its samples are shared under.
+fn quadrature_rule(rb: &Basis, cb: &Basis, a: f64, b: f64) -> (usize, f64, f64) {
+    let rate = max_rate(rb) + max_rate(cb);
+    (gauss::order_for(rate, 0.5 * (b - a)), a, b)
+}
+
+/// `phi_i^(d)` of every function of `basis` at the nodes of the `order`-point rule on `[a, b]`.
+fn samples(basis: &Basis, d: u32, a: f64, b: f64, order: usize) -> Vec<Vec<f64>> {
+    let (x, _) = gauss::GaussRule::new(order).on(a, b);
+    (0..basis.len())
+        .map(|i| basis.eval_points(i, d, &x))
+        .collect()
+}
+
+/// `T[i][j] = sum_k fr[i][k] fc[j][k] w[k]`, row-major.
+fn quadrature_table(fr: &[Vec<f64>], fc: &[Vec<f64>], w: &[f64]) -> Vec<f64> {
+    let mut values = Vec::with_capacity(fr.len() * fc.len());
+    for p in fr {
+        for q in fc {
+            values.push(p.iter().zip(q).zip(w).map(|((p, q), w)| p * q * w).sum());
+        }
+    }
+    values
+}
+
+/// Runs `f` on every item, in parallel where rayon is built in (the tables of a plan are
+/// independent; the result is in item order and does not depend on the thread count).
+fn map_all<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    #[cfg(feature = "linalg")]
+    {
+        use rayon::prelude::*;
+        items.par_iter().map(f).collect()
+    }
+    #[cfg(not(feature = "linalg"))]
+    {
+        items.iter().map(f).collect()
+    }
+}
+
+/// The dense table of every `Product` key of `plan` that a term uses (`None` for the others),
+/// row-major. By quadrature, each body's samples on a rule are evaluated once and shared by
+/// every table over that rule (the same bits as [`evaluate_one`]); tables and samples are
+/// evaluated in parallel where rayon is built in: this runs on the serial start-up of every
+/// command that reads a spec.
+fn product_tables(c: &CheckedSpec, plan: &Plan, method: Method) -> Vec<Option<Table>> {
+    let bodies = c.bodies();
+    let mut used = vec![false; plan.tables.len()];
+    for t in &plan.terms {
+        used[t.table] = matches!(plan.tables[t.table].integrand, Integrand::Product { .. });
+    }
+    let keys: Vec<usize> = (0..plan.tables.len()).filter(|&k| used[k]).collect();
+    let tables: Vec<Table> = match method {
+        Method::Exact => map_all(&keys, |&k| evaluate_one(c, &plan.tables[k], method)),
+        Method::Quadrature => {
+            // (body, derivative, a, b, order) of every sample set, and which two each table uses.
+            type SampleKey = (usize, u32, u64, u64, usize);
+            let mut sample_keys: Vec<SampleKey> = Vec::new();
+            let mut index: HashMap<SampleKey, usize> = HashMap::new();
+            let mut pairs: Vec<(usize, usize, usize, f64, f64)> = Vec::with_capacity(keys.len());
+            for &k in &keys {
+                let key = &plan.tables[k];
+                let Integrand::Product { a, b, dr, dc } = key.integrand else {
+                    continue;
+                };
+                let (rb, cb) = (&bodies[key.row].basis, &bodies[key.col].basis);
+                let (order, a, b) = quadrature_rule(rb, cb, a, b);
+                let mut id = |body: usize, d: u32| -> usize {
+                    let sk = (body, d, a.to_bits(), b.to_bits(), order);
+                    *index.entry(sk).or_insert_with(|| {
+                        sample_keys.push(sk);
+                        sample_keys.len() - 1
+                    })
+                };
+                let (r, q) = (id(key.row, dr), id(key.col, dc));
+                pairs.push((r, q, order, a, b));
+            }
+            let sampled = map_all(&sample_keys, |&(body, d, a, b, order)| {
+                let (a, b) = (f64::from_bits(a), f64::from_bits(b));
+                samples(&bodies[body].basis, d, a, b, order)
+            });
+            map_all(&pairs, |&(r, q, order, a, b)| {
+                let w = gauss::GaussRule::new(order).on(a, b).1;
+                Table {
+                    rows: sampled[r].len(),
+                    cols: sampled[q].len(),
+                    values: quadrature_table(&sampled[r], &sampled[q], &w),
+                }
+            })
+        }
+    };
+    let mut out: Vec<Option<Table>> = vec![None; plan.tables.len()];
+    for (k, t) in keys.into_iter().zip(tables) {
+        out[k] = Some(t);
+    }
+    out
+}
+
 /// The engine data of a plan: dense tables evaluated with `method` (stored column-major), spring points as vectors of
 /// test-function values (deduplicated per body and position), terms with block offsets.
 pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
     let mut baked = Baked::default();
     let mut dense_of: Vec<Option<usize>> = vec![None; plan.tables.len()];
+    let mut evaluated = product_tables(c, plan, method);
     let mut vector_of: HashMap<(usize, u64), usize> = HashMap::new();
     let bodies = c.bodies();
     for t in &plan.terms {
@@ -108,7 +192,9 @@ pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
                     Some(i) => i,
                     None => {
                         // Column-major, so that the engine adds each block column contiguously.
-                        let tab = evaluate_one(c, key, method);
+                        let tab = evaluated[t.table]
+                            .take()
+                            .unwrap_or_else(|| evaluate_one(c, key, method));
                         let mut col_major = vec![0.0; tab.values.len()];
                         for i in 0..tab.rows {
                             for j in 0..tab.cols {
@@ -158,4 +244,47 @@ pub fn bake(c: &CheckedSpec, plan: &Plan, method: Method) -> Baked {
         });
     }
     baked
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+
+    /// The shared-sample, parallel road of [`bake`] gives every dense table bit for bit as
+    /// [`evaluate_one`] evaluates it alone, by quadrature and exactly, and in first-use order.
+    #[test]
+    fn baked_tables_equal_tables_evaluated_one_by_one() {
+        for spec in [crate::brakes::calibrated(), crate::brakes::appendix_b()] {
+            let c = check::check(&spec).expect("a built-in brake checks");
+            let plan = Plan::new(&c);
+            for method in [Method::Quadrature, Method::Exact] {
+                let baked = bake(&c, &plan, method);
+                let mut expected: Vec<Vec<f64>> = Vec::new();
+                let mut seen = vec![false; plan.tables.len()];
+                for t in &plan.terms {
+                    let key = &plan.tables[t.table];
+                    if !matches!(key.integrand, Integrand::Product { .. }) || seen[t.table] {
+                        continue;
+                    }
+                    seen[t.table] = true;
+                    let tab = evaluate_one(&c, key, method);
+                    let mut col_major = vec![0.0; tab.values.len()];
+                    for i in 0..tab.rows {
+                        for j in 0..tab.cols {
+                            col_major[j * tab.rows + i] = tab.values[i * tab.cols + j];
+                        }
+                    }
+                    expected.push(col_major);
+                }
+                assert!(expected.len() > 10, "{method:?}: {} tables", expected.len());
+                assert_eq!(baked.dense.len(), expected.len(), "{method:?}");
+                for (k, (a, b)) in baked.dense.iter().zip(&expected).enumerate() {
+                    let same = a.len() == b.len()
+                        && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+                    assert!(same, "{method:?}: table {k} differs");
+                }
+            }
+        }
+    }
 }

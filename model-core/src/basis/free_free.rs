@@ -114,6 +114,38 @@ impl FreeFreeBasis {
         }
     }
 
+    /// [`Self::eval`] at every point of `xs`, the same values, with the function's constants
+    /// (`cos(beta a)`, `exp(-2 beta a)`, `beta^d`) computed once: quadrature samples every
+    /// function at tens of nodes on the start-up of every command.
+    pub fn eval_points(&self, j: usize, d: u32, xs: &[f64]) -> Vec<f64> {
+        if j < 2 {
+            return xs.iter().map(|&x| self.eval(j, d, x)).collect();
+        }
+        let l = self.length;
+        let b = self.betas[j - 2];
+        let a = l / 2.0;
+        let e2 = (-2.0 * b * a).exp();
+        let bd = b.powi(d as i32);
+        let odd = d % 2 == 1;
+        let sym = Self::symmetric(j);
+        let edge = if sym { (b * a).cos() } else { (b * a).sin() };
+        xs.iter()
+            .map(|&x| {
+                let xi = x - self.centre;
+                let ep = (b * (xi - a)).exp();
+                let em = (-b * (xi + a)).exp();
+                let hyp = match (sym, odd) {
+                    (true, true) => (ep - em) / (1.0 + e2),
+                    (true, false) => (ep + em) / (1.0 + e2),
+                    (false, true) => (ep + em) / (1.0 - e2),
+                    (false, false) => (ep - em) / (1.0 - e2),
+                };
+                let trig = trig_derivative(!sym, b * xi, d);
+                bd * (trig + edge * hyp) / edge
+            })
+            .collect()
+    }
+
     /// `d`-th derivative of function `j` as exponential terms in global `x`.
     pub fn terms(&self, j: usize, d: u32) -> Vec<ExpTerm> {
         let l = self.length;
@@ -189,5 +221,32 @@ fn trig_derivative(sine: bool, t: f64, d: u32) -> f64 {
         1 => t.cos(),
         2 => -t.sin(),
         _ => -t.cos(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `eval_points` is `eval` at each point, bit for bit, for every function and derivative
+    /// up to the fourth, inside and outside the pad.
+    #[test]
+    fn eval_points_equals_eval_at_each_point() {
+        let basis = FreeFreeBasis::new(0.17, 0.42, 12);
+        let xs: Vec<f64> = (0..41).map(|k| 0.42 - 0.1 + 0.005 * k as f64).collect();
+        for j in 0..basis.n {
+            for d in 0..5 {
+                let many = basis.eval_points(j, d, &xs);
+                assert_eq!(many.len(), xs.len());
+                for (&x, v) in xs.iter().zip(&many) {
+                    let one = basis.eval(j, d, x);
+                    assert_eq!(
+                        one.to_bits(),
+                        v.to_bits(),
+                        "j {j} d {d} x {x}: {one} vs {v}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -54,6 +54,14 @@ impl Basis {
         }
     }
 
+    /// [`Self::eval`] at every point of `xs` (the same values).
+    pub fn eval_points(&self, j: usize, d: u32, xs: &[f64]) -> Vec<f64> {
+        match self {
+            Basis::FreeFree(b) => b.eval_points(j, d, xs),
+            _ => xs.iter().map(|&x| self.eval(j, d, x)).collect(),
+        }
+    }
+
     /// `d`-th derivative of function `j` as exponential terms (distributed bodies only).
     pub fn terms(&self, j: usize, d: u32) -> Vec<ExpTerm> {
         match self {

@@ -5,6 +5,7 @@ use super::{point_values, StudyError};
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The result of [`stability_map`]; cell `(i, j)` is `a = a_values[i]`, `b = b_values[j]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,6 +32,9 @@ impl StabilityMap {
         self.max_growth[i * self.b_values.len() + j]
     }
 }
+
+/// One solved cell: the largest `Re s`, its frequency (Hz) and the number of unstable modes.
+type Cell = (f64, f64, usize);
 
 /// How a stability map is solved.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,7 +108,7 @@ pub fn stability_map_with<M: Model + Clone>(
         }
     }
     let nb = b_values.len();
-    let cell = |m: &mut M, k: usize| -> Result<(f64, f64, usize), StudyError> {
+    let cell = |m: &mut M, k: usize| -> Result<Cell, StudyError> {
         m.set_coefficient(a, a_values[k / nb])?;
         m.set_coefficient(b, b_values[k % nb])?;
         let s = point_values(m)?;
@@ -118,11 +122,37 @@ pub fn stability_map_with<M: Model + Clone>(
         Ok((top.re, frequency_hz(top), count))
     };
     let cells = a_values.len() * nb;
-    let solved: Vec<(f64, f64, usize)> = if options.parallel {
-        (0..cells)
+    let solved: Vec<Cell> = if options.parallel {
+        // One model clone per worker (not per rayon split), each taking the next cell as it is
+        // free: the cells cost about the same, so this balances and clones least.
+        let workers = rayon::current_num_threads().clamp(1, cells);
+        let next = AtomicUsize::new(0);
+        let batches: Vec<Vec<(usize, Cell)>> = (0..workers)
             .into_par_iter()
-            .map_init(|| model.clone(), cell)
-            .collect::<Result<_, _>>()?
+            .map(|_| {
+                let mut m = model.clone();
+                let mut done = Vec::new();
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    if k >= cells {
+                        return Ok(done);
+                    }
+                    match cell(&mut m, k) {
+                        Ok(c) => done.push((k, c)),
+                        Err(e) => {
+                            // The others stop at their next cell.
+                            next.store(cells, Ordering::Relaxed);
+                            return Err(e);
+                        }
+                    }
+                }
+            })
+            .collect::<Result<_, StudyError>>()?;
+        let mut solved = vec![(0.0, 0.0, 0); cells];
+        for (k, c) in batches.into_iter().flatten() {
+            solved[k] = c;
+        }
+        solved
     } else {
         let mut m = model.clone();
         (0..cells)
