@@ -4,6 +4,7 @@ use super::brake::{suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
 use super::grid::{check_values, parse_axis, Axis};
+use super::json::Lazy;
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, err};
 use super::progress::{bar, callback};
@@ -57,8 +58,8 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     let loaded = args.brake.model()?;
     check_values(&loaded.model, &args.x.name, &args.x.values, "--x")?;
     check_values(&loaded.model, &args.y.name, &args.y.values, "--y")?;
-    let cells = (args.x.values.len() * args.y.values.len()) as u64;
-    let progress = bar(cells, "stability map");
+    let count = (args.x.values.len() * args.y.values.len()) as u64;
+    let progress = bar(count, "stability map");
     let options = MapOptions {
         progress: Some(callback(&progress)),
         ..MapOptions::default()
@@ -98,7 +99,14 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     }
     match out.mode {
         Mode::Csv => csv(&map),
-        Mode::Json => output::json(&MapJson::new(&map, &title)),
+        Mode::Json => output::json(&MapJson {
+            model: &title,
+            x: &map.a,
+            y: &map.b,
+            x_values: &map.a_values,
+            y_values: &map.b_values,
+            cells: Lazy(|| cells(&map)),
+        }),
         Mode::Text => {
             let mut text = text(&map, &title);
             if let Some((path, _)) = &out.plot {
@@ -211,22 +219,20 @@ pub struct CellRow {
     pub unstable: usize,
 }
 
-/// Every cell, x-major.
-fn cells(m: &StabilityMap) -> Vec<CellRow> {
-    let mut rows = Vec::with_capacity(m.max_growth.len());
-    for (i, &x) in m.a_values.iter().enumerate() {
-        for (j, &y) in m.b_values.iter().enumerate() {
+/// Every cell, x-major, made as it is written (a map's rows are never held in memory).
+fn cells(m: &StabilityMap) -> impl Iterator<Item = CellRow> + '_ {
+    m.a_values.iter().enumerate().flat_map(move |(i, &x)| {
+        m.b_values.iter().enumerate().map(move |(j, &y)| {
             let k = at(m, i, j);
-            rows.push(CellRow {
+            CellRow {
                 x,
                 y,
                 max_growth: m.max_growth[k],
                 frequency_hz: unstable_frequency(m, k),
                 unstable: m.unstable[k],
-            });
-        }
-    }
-    rows
+            }
+        })
+    })
 }
 
 /// One row per cell.
@@ -234,35 +240,23 @@ fn csv(m: &StabilityMap) -> Result<String, CliError> {
     output::csv(cells(m), &[("x", &m.a), ("y", &m.b)])
 }
 
-/// The JSON document of `squeal map --json`.
+/// The JSON document of `squeal map --json`, a view of the map (its cells are serialised from
+/// the map as they are written).
 #[derive(Serialize)]
-pub struct MapJson {
+#[serde(bound = "Lazy<F>: Serialize")]
+pub struct MapJson<'a, F> {
     /// The brake, as `name (source)`.
-    pub model: String,
+    pub model: &'a str,
     /// Coefficient along x.
-    pub x: String,
+    pub x: &'a str,
     /// Coefficient along y.
-    pub y: String,
+    pub y: &'a str,
     /// Its values.
-    pub x_values: Vec<f64>,
+    pub x_values: &'a [f64],
     /// Its values.
-    pub y_values: Vec<f64>,
+    pub y_values: &'a [f64],
     /// Every cell, x-major (`frequency_hz` is null where no mode is unstable).
-    pub cells: Vec<CellRow>,
-}
-
-impl MapJson {
-    /// The JSON view of a map.
-    pub fn new(m: &StabilityMap, model: &str) -> MapJson {
-        MapJson {
-            model: model.to_string(),
-            x: m.a.clone(),
-            y: m.b.clone(),
-            x_values: m.a_values.clone(),
-            y_values: m.b_values.clone(),
-            cells: cells(m),
-        }
-    }
+    pub cells: Lazy<F>,
 }
 
 /// Light grey for cells where nothing squeals.
