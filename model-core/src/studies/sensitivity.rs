@@ -43,7 +43,9 @@
 //! `b_j = (sum_r u_r conj(y_rj)) (sum_c w_c x_cj)`. The kernels run in AVX2 with fused
 //! multiply-adds where the CPU has them (`pulp`'s runtime dispatch, no `unsafe` here) and as
 //! plain multiply-adds elsewhere; the two agree to round-off. On the paper's brake 28 of the 48
-//! groups (the point springs, 13,750 of the 23,390 entries) are outer products.
+//! groups (the point springs, 13,750 of the 23,390 entries) are outer products. All the groups'
+//! forms are one pass with the blocks of modes outermost (a block's vectors stay in the
+//! first-level cache); the last block, when partly padding, runs only its live vectors.
 //!
 //! The public API kept its names; what is new: [`sensitivities_of`] (from a solution with both
 //! vectors, on a chosen [`Road`]) and [`Road`]; [`matrix_derivatives`] now takes the model's
@@ -454,6 +456,8 @@ impl OwnedTable {
 struct Basis {
     /// Number of dofs.
     n: usize,
+    /// Number of modes.
+    modes: usize,
     /// Padded number of modes.
     stride: usize,
     /// The instruction set the kernels run with (detected once).
@@ -543,48 +547,114 @@ impl WithSimd for Pass<'_> {
             factors,
             out,
         } = self;
-        // Lanes divide BLOCK (1, 2, 4, 8 or 16), so a block is `nv` whole vectors.
-        let nv = BLOCK / S::F64_LANES;
+        // Lanes divide BLOCK (1, 2, 4, 8 or 16), so a block is `full` whole vectors.
+        let full = BLOCK / S::F64_LANES;
         for b in 0..basis.stride / BLOCK {
             let (xb, yb) = (basis.block(&basis.x, b), basis.block(&basis.y, b));
+            // The vectors with a mode in them: fewer in the last block (66 modes leave 2 of 16).
+            let live = (basis.modes - b * BLOCK).min(BLOCK).div_ceil(S::F64_LANES);
             for (i, item) in items.iter().enumerate() {
-                let (br, bi) = match item {
-                    Item::Runs(table) => runs_block(simd, *table, xb, yb),
-                    Item::Outer { u, w } => {
-                        let u = factors.get(u.clone()).unwrap_or(&[]);
-                        let w = factors.get(w.clone()).unwrap_or(&[]);
-                        outer_block(simd, u, w, xb, yb)
-                    }
+                let k0 = b * BLOCK;
+                let one = One {
+                    item,
+                    factors,
+                    xb,
+                    yb,
                 };
-                store(simd, (&br[..nv], &bi[..nv]), out, i, b * BLOCK);
+                // With AVX2 (four lanes) the last block runs only its live vectors, in parts
+                // enough for eight chains (the full blocks have them as they are: `P = 1`, the
+                // sums entry by entry); other instruction sets run whole blocks.
+                match (full, live) {
+                    (4, 1) => one.run::<S, 1, 4>(simd, out, i, k0),
+                    (4, 2) => one.run::<S, 2, 2>(simd, out, i, k0),
+                    (4, 3) => one.run::<S, 3, 2>(simd, out, i, k0),
+                    (4, _) => one.run::<S, 4, 1>(simd, out, i, k0),
+                    (8, _) => one.run::<S, 8, 1>(simd, out, i, k0),
+                    (2, _) => one.run::<S, 2, 1>(simd, out, i, k0),
+                    (1, _) => one.run::<S, 1, 1>(simd, out, i, k0),
+                    _ => one.run::<S, 16, 1>(simd, out, i, k0),
+                }
             }
         }
     }
 }
 
+/// One item of a [`Pass`] on one block of modes (vectors `xb`, `yb`).
+struct One<'a> {
+    item: &'a Item<'a>,
+    factors: &'a [(usize, f64)],
+    xb: &'a [f64],
+    yb: &'a [f64],
+}
+
+impl One<'_> {
+    /// The forms of the block's first `NV` vectors of modes into table `i` of `out` at `k0`
+    /// (a table of runs summed in `P` parts, [`runs_block`]).
+    #[inline(always)]
+    fn run<S: Simd, const NV: usize, const P: usize>(
+        &self,
+        simd: S,
+        out: &mut Forms,
+        i: usize,
+        k0: usize,
+    ) {
+        let (xb, yb) = (self.xb, self.yb);
+        let (br, bi) = match self.item {
+            Item::Runs(table) => runs_block::<S, NV, P>(simd, *table, xb, yb),
+            Item::Outer { u, w } => {
+                let u = self.factors.get(u.clone()).unwrap_or(&[]);
+                let w = self.factors.get(w.clone()).unwrap_or(&[]);
+                outer_block::<S, NV>(simd, u, w, xb, yb)
+            }
+        };
+        store(simd, (&br, &bi), out, i, k0);
+    }
+}
+
 /// `y_j^H T x_j` of one block of modes (vectors `xb`, `yb`) for a table of runs (module docs,
-/// the kernel): the first `BLOCK / lanes` accumulators, real and imaginary.
+/// the kernel): `NV` vectors of accumulators (the block's first `NV` lanes), real and imaginary.
+/// A column's `t` is summed in `P` interleaved parts (entry `k` of a run into part `k mod P`,
+/// the run's last `len mod P` into part 0), added at the column's end: with few vectors one
+/// chain of multiply-adds per vector waits on their latency, `P` chains do not. `P = 1` is the
+/// plain sum, entry by entry.
 #[inline(always)]
-fn runs_block<S: Simd>(
+fn runs_block<S: Simd, const NV: usize, const P: usize>(
     simd: S,
     table: Table<'_>,
     xb: &[f64],
     yb: &[f64],
-) -> ([S::f64s; BLOCK], [S::f64s; BLOCK]) {
-    let nv = BLOCK / S::F64_LANES;
+) -> ([S::f64s; NV], [S::f64s; NV]) {
     let zero = simd.splat_f64s(0.0);
-    let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
-    let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+    let (mut br, mut bi) = ([zero; NV], [zero; NV]);
+    let (mut tr, mut ti) = ([[zero; NV]; P], [[zero; NV]; P]);
     let mut runs = table.runs.iter().peekable();
     while let Some(run) = runs.next() {
         // t = sum over the column's entries of T_rc conj(y_r).
         let ys = rows(yb, run.row, run.len);
-        for (&v, chunk) in table.values_of(run).iter().zip(ys.chunks_exact(CHUNK)) {
+        let (mut vs, mut yc) = (
+            table.values_of(run).chunks_exact(P),
+            ys.chunks_exact(P * CHUNK),
+        );
+        for (v, y) in (&mut vs).zip(&mut yc) {
+            for (p, (&v, chunk)) in v.iter().zip(y.chunks_exact(CHUNK)).enumerate() {
+                let (yr, yi) = parts::<S>(chunk);
+                let v = simd.splat_f64s(v);
+                for q in 0..NV {
+                    tr[p][q] = simd.mul_add_e_f64s(v, yr[q], tr[p][q]);
+                    ti[p][q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[p][q]);
+                }
+            }
+        }
+        for (&v, chunk) in vs
+            .remainder()
+            .iter()
+            .zip(yc.remainder().chunks_exact(CHUNK))
+        {
             let (yr, yi) = parts::<S>(chunk);
             let v = simd.splat_f64s(v);
-            for q in 0..nv {
-                tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
-                ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
+            for q in 0..NV {
+                tr[0][q] = simd.mul_add_e_f64s(v, yr[q], tr[0][q]);
+                ti[0][q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[0][q]);
             }
         }
         if runs.peek().is_some_and(|next| next.col == run.col) {
@@ -592,13 +662,20 @@ fn runs_block<S: Simd>(
         }
         // Column done: b += t x_c.
         let (xr, xi) = parts::<S>(rows(xb, run.col, 1));
-        for q in 0..nv {
-            br[q] = simd.mul_add_e_f64s(tr[q], xr[q], br[q]);
-            br[q] = simd.negate_mul_add_e_f64s(ti[q], xi[q], br[q]);
-            bi[q] = simd.mul_add_e_f64s(tr[q], xi[q], bi[q]);
-            bi[q] = simd.mul_add_e_f64s(ti[q], xr[q], bi[q]);
-            tr[q] = zero;
-            ti[q] = zero;
+        for q in 0..NV {
+            let (mut t_re, mut t_im) = (tr[0][q], ti[0][q]);
+            for p in 1..P {
+                t_re = simd.add_f64s(t_re, tr[p][q]);
+                t_im = simd.add_f64s(t_im, ti[p][q]);
+            }
+            br[q] = simd.mul_add_e_f64s(t_re, xr[q], br[q]);
+            br[q] = simd.negate_mul_add_e_f64s(t_im, xi[q], br[q]);
+            bi[q] = simd.mul_add_e_f64s(t_re, xi[q], bi[q]);
+            bi[q] = simd.mul_add_e_f64s(t_im, xr[q], bi[q]);
+            for p in 0..P {
+                tr[p][q] = zero;
+                ti[p][q] = zero;
+            }
         }
     }
     (br, bi)
@@ -607,35 +684,34 @@ fn runs_block<S: Simd>(
 /// `(sum_r u_r conj(y_rj)) (sum_c w_c x_cj)` of one block of modes: the form of the outer
 /// product `u w^T`, as [`runs_block`] returns it.
 #[inline(always)]
-fn outer_block<S: Simd>(
+fn outer_block<S: Simd, const NV: usize>(
     simd: S,
     u: &[(usize, f64)],
     w: &[(usize, f64)],
     xb: &[f64],
     yb: &[f64],
-) -> ([S::f64s; BLOCK], [S::f64s; BLOCK]) {
-    let nv = BLOCK / S::F64_LANES;
+) -> ([S::f64s; NV], [S::f64s; NV]) {
     let zero = simd.splat_f64s(0.0);
-    let (mut tr, mut ti) = ([zero; BLOCK], [zero; BLOCK]);
+    let (mut tr, mut ti) = ([zero; NV], [zero; NV]);
     for &(r, v) in u {
         let (yr, yi) = parts::<S>(rows(yb, r, 1));
         let v = simd.splat_f64s(v);
-        for q in 0..nv {
+        for q in 0..NV {
             tr[q] = simd.mul_add_e_f64s(v, yr[q], tr[q]);
             ti[q] = simd.negate_mul_add_e_f64s(v, yi[q], ti[q]);
         }
     }
-    let (mut qr, mut qi) = ([zero; BLOCK], [zero; BLOCK]);
+    let (mut qr, mut qi) = ([zero; NV], [zero; NV]);
     for &(c, v) in w {
         let (xr, xi) = parts::<S>(rows(xb, c, 1));
         let v = simd.splat_f64s(v);
-        for q in 0..nv {
+        for q in 0..NV {
             qr[q] = simd.mul_add_e_f64s(v, xr[q], qr[q]);
             qi[q] = simd.mul_add_e_f64s(v, xi[q], qi[q]);
         }
     }
-    let (mut br, mut bi) = ([zero; BLOCK], [zero; BLOCK]);
-    for q in 0..nv {
+    let (mut br, mut bi) = ([zero; NV], [zero; NV]);
+    for q in 0..NV {
         br[q] = simd.mul_f64s(tr[q], qr[q]);
         br[q] = simd.negate_mul_add_e_f64s(ti[q], qi[q], br[q]);
         bi[q] = simd.mul_f64s(tr[q], qi[q]);
@@ -663,20 +739,26 @@ impl Basis {
             }
         }
         let stride = modes.div_ceil(BLOCK) * BLOCK;
+        // Chunk by chunk (the writes in order), each gathering its block's columns at one dof.
         let lay = |v: &DMatrix<Complex64>| {
             let mut out = vec![0.0; n * stride * 2];
-            for (j, col) in v.column_iter().enumerate() {
-                let (b, l) = (j / BLOCK, j % BLOCK);
-                let block = out[b * n * CHUNK..(b + 1) * n * CHUNK].chunks_exact_mut(CHUNK);
-                for (chunk, z) in block.zip(col.iter()) {
-                    chunk[l] = z.re;
-                    chunk[BLOCK + l] = z.im;
+            let cols = v.as_slice();
+            for (b, block) in out.chunks_exact_mut((n * CHUNK).max(1)).enumerate() {
+                let first = b * BLOCK;
+                let width = BLOCK.min(modes - first);
+                let src = cols.get(first * n..(first + width) * n).unwrap_or(&[]);
+                for (d, chunk) in block.chunks_exact_mut(CHUNK).enumerate() {
+                    for (l, z) in src.iter().skip(d).step_by(n).enumerate() {
+                        chunk[l] = z.re;
+                        chunk[BLOCK + l] = z.im;
+                    }
                 }
             }
             out
         };
         Ok(Basis {
             n,
+            modes,
             stride,
             arch: Arch::new(),
             x: lay(x),
@@ -1082,4 +1164,100 @@ fn modal_share<M: Model + ?Sized>(
         sums.add_numerator(p, Part::Damping, 1.0, s, 0);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic values in `[-1, 1)` (a 64-bit linear congruential generator).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+
+        fn vectors(&mut self, n: usize, modes: usize) -> DMatrix<Complex64> {
+            DMatrix::from_fn(n, modes, |_, _| Complex64::new(self.next(), self.next()))
+        }
+    }
+
+    /// `y_j^H T x_j` entry by entry, and the sum of the entries' magnitudes (for the tolerance).
+    fn entry_by_entry(t: &DMatrix<f64>, sol: &EigenSolution, j: usize) -> (Complex64, f64) {
+        let (Some(x), Some(y)) = (&sol.right, &sol.left) else {
+            unreachable!("the test's solutions have both kinds of vectors")
+        };
+        let (mut b, mut scale) = (Complex64::new(0.0, 0.0), 0.0);
+        for c in 0..t.ncols() {
+            for r in 0..t.nrows() {
+                let term = y[(r, j)].conj() * t[(r, c)] * x[(c, j)];
+                b += term;
+                scale += term.norm();
+            }
+        }
+        (b, scale)
+    }
+
+    /// Every block width (the last block's one to four vectors, split in parts, and whole
+    /// blocks), both kinds of table and both instruction sets give the forms of the plain sum.
+    #[test]
+    fn forms_equal_the_entry_by_entry_sum_for_every_block_width_and_kind_of_table() {
+        let n = 23;
+        let mut rng = Lcg(7);
+        // Columns of 0 to 23 rows in one or more runs of varied lengths; not a product.
+        let general = DMatrix::from_fn(n, n, |r, c| {
+            if r == c || (r * 7 + c * 3) % 5 < 2 {
+                rng.next()
+            } else {
+                0.0
+            }
+        });
+        // A point spring's `k g g^T`-like product over some rows and columns.
+        let u: Vec<f64> = (0..n)
+            .map(|r| if r % 4 == 1 { 0.0 } else { rng.next() })
+            .collect();
+        let w: Vec<f64> = (0..n)
+            .map(|c| if c % 3 == 0 { 0.0 } else { rng.next() })
+            .collect();
+        let outer = DMatrix::from_fn(n, n, |r, c| u[r] * w[c]);
+        for modes in [1, 2, 3, 4, 5, 7, 8, 9, 12, 13, 15, 16, 17, 20, 31, 33, 47] {
+            let sol = EigenSolution {
+                s: (0..modes).map(|j| Complex64::new(-0.1, j as f64)).collect(),
+                right: Some(rng.vectors(n, modes)),
+                left: Some(rng.vectors(n, modes)),
+                residuals: Vec::new(),
+            };
+            let mut basis = Basis::of(&sol, n).unwrap();
+            for arch in [Arch::new(), Arch::Scalar] {
+                basis.arch = arch;
+                let mut sums = Sums::new(0, basis.stride);
+                for (what, t, product) in [("general", &general, false), ("outer", &outer, true)] {
+                    sums.table.dense(t);
+                    let table = sums.table.table();
+                    let nnz = table.check(n, &|| what.into()).unwrap();
+                    let mut factors = Vec::new();
+                    let item = basis.item(table, nnz, &mut sums.rank_one, &mut factors);
+                    assert_eq!(matches!(item, Item::Outer { .. }), product, "{what}");
+                    // Twice in one pass: the second table's forms are not the first's.
+                    basis.forms(&[item.clone(), item], &factors, &mut sums.forms);
+                    for j in 0..modes {
+                        let (want, scale) = entry_by_entry(t, &sol, j);
+                        for i in 0..2 {
+                            let got = sums.forms.at(i, j);
+                            assert!(
+                                (got - want).norm() <= 1e-14 * scale,
+                                "{what}, {modes} modes, {arch:?}, table {i}, mode {j}: \
+                                 {got} vs {want}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
