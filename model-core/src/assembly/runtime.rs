@@ -11,16 +11,20 @@ use crate::coefficient::{find_checked, Coefficient, CoefficientError, Coefficien
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
+use std::sync::Arc;
 
 /// A model assembled at run time: the checked spec, its grouped tables (and the term tables of
 /// its modal damping ratios) and the coefficient values.
+///
+/// Everything but the coefficient values is shared (`Arc`) between clones: studies clone the
+/// model once per worker, and a clone then costs the values, not a copy of the tables.
 #[derive(Clone, Debug)]
 pub struct RuntimeModel {
-    checked: CheckedSpec,
-    plan: Plan,
-    grouped: GroupedTables,
+    checked: Arc<CheckedSpec>,
+    plan: Arc<Plan>,
+    grouped: Arc<GroupedTables>,
     /// The term tables the modal ratios sum their diagonals from (empty without modal ratios).
-    modal: Baked,
+    modal: Arc<Baked>,
     values: Vec<f64>,
     damped: bool,
 }
@@ -38,10 +42,10 @@ impl RuntimeModel {
         let values = checked.coefficients().iter().map(|c| c.value).collect();
         let damped = spec.declares_damping();
         let mut model = RuntimeModel {
-            checked,
-            plan,
-            grouped: GroupedTables::default(),
-            modal: Baked::default(),
+            checked: Arc::new(checked),
+            plan: Arc::new(plan),
+            grouped: Arc::default(),
+            modal: Arc::default(),
             values,
             damped,
         };
@@ -53,8 +57,8 @@ impl RuntimeModel {
     /// time with exact integrals).
     fn bake(&mut self, method: Method) {
         let baked = tables::bake(&self.checked, &self.plan, method);
-        self.grouped = GroupedTables::new(&baked, self.checked.ndof());
-        self.modal = baked.modal_only();
+        self.grouped = Arc::new(GroupedTables::new(&baked, self.checked.ndof()));
+        self.modal = Arc::new(baked.modal_only());
     }
 
     /// The checked spec behind the model.
