@@ -10,8 +10,9 @@
 # `squeal spec`, then times each job as a whole process (start-up, reading, assembly, solves,
 # printing) pinned to one core with `taskset -c 0`, squeal and peer runs alternating so that
 # drift on a shared machine hits both alike. Prints medians (wall clock, and CPU time, which
-# other work on a shared machine disturbs less) and peer/squeal ratios, a two-core run of
-# squeal's sweep and map (`taskset -c 0,1`), and the load average. Output goes to /dev/null.
+# other work on a shared machine disturbs less) and peer/squeal ratios; then squeal's sweep, map
+# and propensity sampling (which has no peer here) on two cores (`taskset -c 0,1`) against one,
+# in paired alternating runs; and the load average. Output goes to /dev/null.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -101,12 +102,22 @@ job() {
     MED["$name.peer.cpu"]=$(median 2 <"$WORK/$name.peer")
 }
 
+# two_cores NAME SQUEAL_ARGS...: squeal alone, one-core and two-core runs alternating (so that
+# drift on a shared machine hits both alike), the one-core runs alternating between core 0 and
+# core 1 (the cores of a shared VM need not run at the same speed): "two cores over one" is the
+# ratio of these paired medians, not of runs made minutes apart.
 two_cores() {
     local name="$1"; shift
+    : >"$WORK/$name.one"
     : >"$WORK/$name.two"
+    local core=0
     for _ in $(seq "$RUNS"); do
+        elapsed taskset -c "$core" "$SQUEAL" "$@" >>"$WORK/$name.one"
         elapsed taskset -c 0,1 "$SQUEAL" "$@" >>"$WORK/$name.two"
+        core=$(( (core + 1) % 2 ))
     done
+    MED["$name.one"]=$(median <"$WORK/$name.one")
+    MED["$name.one.cpu"]=$(median 2 <"$WORK/$name.one")
     MED["$name.two"]=$(median <"$WORK/$name.two")
     MED["$name.two.cpu"]=$(median 2 <"$WORK/$name.two")
 }
@@ -118,6 +129,10 @@ job naive -- sweep --steps 701 -- sweep_naive.py
 job map -- map -- map.py
 two_cores sweep sweep --steps 701
 two_cores map map
+# Propensity: 1,000 samples of the scatter in examples/cluster (each also runs the Sobol-index
+# solves), on one core and on two.
+PROPENSITY=(propensity --scatter "$ROOT/examples/cluster/scatter.toml" --samples 1000)
+two_cores propensity "${PROPENSITY[@]}"
 
 echo
 echo "Whole process, median of $RUNS runs, one core (taskset -c 0); $CORES cores, $(uname -m)"
@@ -140,6 +155,15 @@ row sweep "sweep 701 / sweep.py" sweep
 row naive "sweep 701 / sweep_naive.py"
 row map "map 15x9 / map.py" map
 echo
-awk -v a="${MED[sweep.squeal]}" -v b="${MED[sweep.two]}" -v c="${MED[map.squeal]}" -v d="${MED[map.two]}" \
-    'BEGIN { printf "two cores over one: sweep %.2fx, map %.2fx\n", a / b, c / d }'
+echo "Two cores over one (squeal alone, paired runs: one core alternating 0 and 1, then 0,1):"
+printf "%-28s %10s %10s %8s   %s\n" "job" "1 core s" "2 cores s" "ratio" "CPU s: 1 core, 2 cores"
+pair() {
+    local name="$1" label="$2"
+    printf "%-28s %10.3f %10.3f %7.2fx   %s, %s\n" "$label" "${MED[$name.one]}" "${MED[$name.two]}" \
+        "$(awk -v a="${MED[$name.one]}" -v b="${MED[$name.two]}" 'BEGIN { print a / b }')" \
+        "${MED[$name.one.cpu]}" "${MED[$name.two.cpu]}"
+}
+pair sweep "sweep --steps 701"
+pair map "map 15x9"
+pair propensity "propensity 1000 samples"
 echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"

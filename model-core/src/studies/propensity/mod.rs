@@ -38,7 +38,7 @@ use crate::modes::eigenvalues_of;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use tally::Contribution;
 
 /// When a mode counts as squealing.
@@ -130,7 +130,7 @@ pub struct SampleRecord {
 pub struct Control<'a> {
     /// Called after each chunk with the samples done so far in this run.
     pub progress: &'a (dyn Fn(u64) + Sync),
-    /// When set (e.g. by Ctrl-C), the run stops after the chunk in progress.
+    /// When set (e.g. by Ctrl-C), the run stops after the samples in progress.
     pub stop: &'a AtomicBool,
     /// Each sample, in index order (e.g. a CSV row); an error stops the run with it.
     pub on_sample: &'a mut dyn FnMut(&SampleRecord) -> Result<(), String>,
@@ -145,8 +145,13 @@ pub struct Propensity {
     pub stopped: bool,
 }
 
-/// Samples per worker per chunk: the stop flag and the progress are looked at between chunks.
-const CHUNK_PER_WORKER: u64 = 32;
+/// Samples per worker per chunk: the progress and the records are reported after each chunk,
+/// and the workers wait for each other only at its end (the stop flag is looked at before
+/// every sample).
+const CHUNK_PER_WORKER: u64 = 64;
+
+/// What one sample gives: its record and its contribution to the tally.
+type SampleResult = Result<(SampleRecord, Contribution), StudyError>;
 
 /// Checks a scatter against a model: known, distinct coefficients and values the coefficient's
 /// rules allow over the whole (truncated) support, as the model's `set_coefficient` judges them.
@@ -285,22 +290,36 @@ pub fn propensity<M: Model + Clone>(
             break;
         }
         let hi = (next + chunk).min(end);
-        let per = (hi - next).div_ceil(threads as u64);
-        let results: Vec<Vec<Result<(SampleRecord, Contribution), StudyError>>> = workers
+        // Each worker takes the next sample as it is free (samples differ in cost, and the
+        // cores of a shared machine in speed), until the chunk is done or the stop flag is
+        // set: the samples taken are always `next..next + taken`, every one finished, and they
+        // are tallied in sample order.
+        let counter = AtomicU64::new(next);
+        let results: Vec<Vec<(u64, SampleResult)>> = workers
             .par_iter_mut()
-            .enumerate()
-            .map(|(w, worker)| {
-                let a = (next + w as u64 * per).min(hi);
-                let b = (a + per).min(hi);
-                (a..b).map(|i| worker.sample(&plan, i)).collect()
+            .map(|worker| {
+                let mut done = Vec::new();
+                while !control.stop.load(Ordering::Relaxed) {
+                    let i = counter.fetch_add(1, Ordering::Relaxed);
+                    if i >= hi {
+                        break;
+                    }
+                    done.push((i, worker.sample(&plan, i)));
+                }
+                done
             })
             .collect();
-        for r in results.into_iter().flatten() {
+        let mut ordered: Vec<Option<SampleResult>> = (next..hi).map(|_| None).collect();
+        for (i, r) in results.into_iter().flatten() {
+            ordered[(i - next) as usize] = Some(r);
+        }
+        let taken = ordered.iter().take_while(|r| r.is_some()).count() as u64;
+        for r in ordered.into_iter().flatten() {
             let (record, contribution) = r?;
             tally.add(&contribution);
             (control.on_sample)(&record).map_err(invalid)?;
         }
-        next = hi;
+        next += taken;
         (control.progress)(next - start);
     }
     Ok(Propensity { tally, stopped })
