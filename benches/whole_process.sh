@@ -102,24 +102,37 @@ job() {
     MED["$name.peer.cpu"]=$(median 2 <"$WORK/$name.peer")
 }
 
+# two copies of "$@" at once, one pinned to each core (the machine's own ceiling, below)
+copies() {
+    taskset -c 0 "$SQUEAL" "$@" >/dev/null &
+    taskset -c 1 "$SQUEAL" "$@" >/dev/null
+    wait
+}
+
 # two_cores NAME SQUEAL_ARGS...: squeal alone, one-core and two-core runs alternating (so that
 # drift on a shared machine hits both alike), the one-core runs alternating between core 0 and
 # core 1 (the cores of a shared VM need not run at the same speed): "two cores over one" is the
-# ratio of these paired medians, not of runs made minutes apart.
+# ratio of these paired medians, not of runs made minutes apart. Alternating with them, two
+# single-core copies at once, one per core: `2 T1 / T(copies)` is the throughput two cores give
+# on independent work on this machine (1.6 to 1.7 rather than 2 when the VM's cores share the
+# host's), the ceiling of any one process's two-core speed-up.
 two_cores() {
     local name="$1"; shift
     : >"$WORK/$name.one"
     : >"$WORK/$name.two"
+    : >"$WORK/$name.copies"
     local core=0
     for _ in $(seq "$RUNS"); do
         elapsed taskset -c "$core" "$SQUEAL" "$@" >>"$WORK/$name.one"
         elapsed taskset -c 0,1 "$SQUEAL" "$@" >>"$WORK/$name.two"
+        elapsed copies "$@" >>"$WORK/$name.copies"
         core=$(( (core + 1) % 2 ))
     done
     MED["$name.one"]=$(median <"$WORK/$name.one")
     MED["$name.one.cpu"]=$(median 2 <"$WORK/$name.one")
     MED["$name.two"]=$(median <"$WORK/$name.two")
     MED["$name.two.cpu"]=$(median 2 <"$WORK/$name.two")
+    MED["$name.copies"]=$(median <"$WORK/$name.copies")
 }
 
 echo "timing, $RUNS alternating runs each..." >&2
@@ -155,13 +168,18 @@ row sweep "sweep 701 / sweep.py" sweep
 row naive "sweep 701 / sweep_naive.py"
 row map "map 15x9 / map.py" map
 echo
-echo "Two cores over one (squeal alone, paired runs: one core alternating 0 and 1, then 0,1):"
-printf "%-28s %10s %10s %8s   %s\n" "job" "1 core s" "2 cores s" "ratio" "CPU s: 1 core, 2 cores"
+echo "Two cores over one (squeal alone, paired runs: one core alternating 0 and 1, then 0,1),"
+echo "and the machine's ceiling: two single-core copies at once, 2 T1 / T(copies):"
+printf "%-26s %9s %10s %7s %12s %8s %9s   %s\n" "job" "1 core s" "2 cores s" "ratio" \
+    "2 copies s" "ceiling" "of it" "CPU s: 1 core, 2 cores"
 pair() {
     local name="$1" label="$2"
-    printf "%-28s %10.3f %10.3f %7.2fx   %s, %s\n" "$label" "${MED[$name.one]}" "${MED[$name.two]}" \
-        "$(awk -v a="${MED[$name.one]}" -v b="${MED[$name.two]}" 'BEGIN { print a / b }')" \
-        "${MED[$name.one.cpu]}" "${MED[$name.two.cpu]}"
+    local one="${MED[$name.one]}" two="${MED[$name.two]}" copies="${MED[$name.copies]}"
+    awk -v l="$label" -v a="$one" -v b="$two" -v c="$copies" -v x="${MED[$name.one.cpu]}" \
+        -v y="${MED[$name.two.cpu]}" 'BEGIN {
+            r = a / b; k = 2 * a / c
+            printf "%-26s %9.3f %10.3f %6.2fx %12.3f %7.2fx %8.0f%%   %s, %s\n", l, a, b, r, c, k, 100 * r / k, x, y
+        }'
 }
 pair sweep "sweep --steps 701"
 pair map "map 15x9"

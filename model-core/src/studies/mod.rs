@@ -60,8 +60,112 @@ pub enum StudyError {
     Invalid(String),
 }
 
+/// Runs `job(model, k)` for every `k` in `0..count` on rayon's current pool and returns the
+/// results in `k` order. Each worker runs on its own clone of `model` (one clone per thread,
+/// not per rayon split) and takes the next `k` as it is free, so that items of unequal cost and
+/// cores of unequal speed (a shared machine) still keep every thread busy to the end. The
+/// result does not depend on the thread count when `job` depends only on `k` (it sets every
+/// coefficient it reads). After an error no worker starts another item; the error of the
+/// smallest `k` that failed is returned.
+pub(crate) fn par_each<M, T, F>(model: &M, count: usize, job: F) -> Result<Vec<T>, StudyError>
+where
+    M: Model + Clone,
+    T: Send,
+    F: Fn(&mut M, usize) -> Result<T, StudyError> + Sync,
+{
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let workers = rayon::current_num_threads().clamp(1, count.max(1));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let batches: Vec<Vec<(usize, Result<T, StudyError>)>> = (0..workers)
+        .into_par_iter()
+        .map(|_| {
+            let mut m = model.clone();
+            let mut done = Vec::new();
+            while !failed.load(Ordering::Relaxed) {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= count {
+                    break;
+                }
+                let r = job(&mut m, k);
+                if r.is_err() {
+                    failed.store(true, Ordering::Relaxed);
+                }
+                done.push((k, r));
+            }
+            done
+        })
+        .collect();
+    let mut slots: Vec<Option<Result<T, StudyError>>> = (0..count).map(|_| None).collect();
+    for (k, r) in batches.into_iter().flatten() {
+        slots[k] = Some(r);
+    }
+    // Items are taken in `k` order and every one taken is finished, so an item not run comes
+    // after one that failed: in `k` order the first error is met before any gap.
+    let mut out = Vec::with_capacity(count);
+    for r in slots {
+        match r {
+            Some(r) => out.push(r?),
+            None => {
+                return Err(StudyError::Invalid(
+                    "an item of a parallel study was not run".into(),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// Eigenvalues `s` of `model` at its current coefficients, sorted by frequency: the one solve
 /// every sweep, map and onset search runs per point.
 pub(crate) fn point_values<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, StudyError> {
     Ok(crate::modes::eigenvalues_of(model)?)
+}
+
+#[cfg(test)]
+mod par_each_tests {
+    use super::*;
+    use crate::{brakes, RuntimeModel};
+
+    /// Results come back in item order on any thread count, and of several failing items the
+    /// one with the smallest index is reported.
+    #[test]
+    fn results_in_order_and_the_first_error() {
+        let model = RuntimeModel::new(&brakes::calibrated()).unwrap();
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let all = pool
+                .install(|| {
+                    par_each(&model, 50, |m, k| {
+                        m.set_coefficient("mu", k as f64 * 0.01)?;
+                        Ok(m.coefficients()
+                            .iter()
+                            .find(|c| c.name == "mu")
+                            .unwrap()
+                            .value)
+                    })
+                })
+                .unwrap();
+            let expected: Vec<f64> = (0..50).map(|k| k as f64 * 0.01).collect();
+            assert_eq!(all, expected, "{threads} threads");
+            let failing = pool.install(|| {
+                par_each(&model, 50, |_, k| match k {
+                    7 | 30 => Err(StudyError::Invalid(format!("item {k}"))),
+                    _ => Ok(k),
+                })
+            });
+            match failing {
+                Err(StudyError::Invalid(e)) => assert_eq!(e, "item 7", "{threads} threads"),
+                other => panic!("{threads} threads: {other:?}"),
+            }
+            assert_eq!(
+                pool.install(|| par_each(&model, 0, |_, k| Ok(k))).unwrap(),
+                vec![]
+            );
+        }
+    }
 }

@@ -1,11 +1,9 @@
 //! Stability map: the largest growth rate on a grid of two runtime coefficients.
 
 use super::sweep::{tick, Progress};
-use super::{point_values, StudyError};
+use super::{par_each, point_values, StudyError};
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable};
-use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The result of [`stability_map`]; cell `(i, j)` is `a = a_values[i]`, `b = b_values[j]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,36 +121,7 @@ pub fn stability_map_with<M: Model + Clone>(
     };
     let cells = a_values.len() * nb;
     let solved: Vec<Cell> = if options.parallel {
-        // One model clone per worker (not per rayon split), each taking the next cell as it is
-        // free: the cells cost about the same, so this balances and clones least.
-        let workers = rayon::current_num_threads().clamp(1, cells);
-        let next = AtomicUsize::new(0);
-        let batches: Vec<Vec<(usize, Cell)>> = (0..workers)
-            .into_par_iter()
-            .map(|_| {
-                let mut m = model.clone();
-                let mut done = Vec::new();
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    if k >= cells {
-                        return Ok(done);
-                    }
-                    match cell(&mut m, k) {
-                        Ok(c) => done.push((k, c)),
-                        Err(e) => {
-                            // The others stop at their next cell.
-                            next.store(cells, Ordering::Relaxed);
-                            return Err(e);
-                        }
-                    }
-                }
-            })
-            .collect::<Result<_, StudyError>>()?;
-        let mut solved = vec![(0.0, 0.0, 0); cells];
-        for (k, c) in batches.into_iter().flatten() {
-            solved[k] = c;
-        }
-        solved
+        par_each(model, cells, cell)?
     } else {
         let mut m = model.clone();
         (0..cells)

@@ -60,13 +60,12 @@
 //!   frequencies, `4 sigma^2` after the merge);
 //! - an event of an undamped (neutral) mode: bisection on [`is_unstable`] itself.
 
-use super::{point_values, StudyError};
+use super::{par_each, point_values, StudyError};
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable, DiscWave};
 use crate::modes::{by_frequency, nearest_assignment, solve_model, Want};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use rayon::prelude::*;
 use std::fmt;
 use std::sync::Arc;
 
@@ -480,13 +479,9 @@ pub fn sweep<M: Model + Clone>(
     let mut serial = model.clone();
     let mut solve_chunk = |chunk: &[f64]| -> Result<Vec<Snapshot>, StudyError> {
         if options.parallel {
-            chunk
-                .par_iter()
-                .map_init(
-                    || model.clone(),
-                    |m, &v| solve_point(m, name, v, vectors, progress),
-                )
-                .collect()
+            par_each(model, chunk.len(), |m, k| {
+                solve_point(m, name, chunk[k], vectors, progress)
+            })
         } else {
             chunk
                 .iter()
@@ -1434,9 +1429,7 @@ fn events_and_waves<M: Model + Clone>(
         }
     };
     let done: Vec<Done> = if options.parallel {
-        jobs.par_iter()
-            .map_init(|| model.clone(), run)
-            .collect::<Result<_, _>>()?
+        par_each(model, jobs.len(), |m, k| run(m, &jobs[k]))?
     } else {
         let mut m = model.clone();
         jobs.iter()
