@@ -1,7 +1,7 @@
 //! The `squeal` command line: argument parsing, dispatch, output and exit codes.
 //!
 //! The shared layer: [`error`] (one error type, one exit-code policy), [`output`] (the output
-//! flags, one JSON and one CSV writer), [`format`] (one round-off rule), [`brake`] (loading,
+//! flags, one JSON and one CSV writer), [`mod@format`] (one round-off rule), [`brake`] (loading,
 //! solving, the trust check), [`grid`] (coefficient grids), [`plot`], [`table`], [`progress`].
 //! Each subcommand module uses only these, never another subcommand.
 //!

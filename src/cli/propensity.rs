@@ -57,10 +57,12 @@ pub struct PropensityArgs {
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
 
-    /// Scatter of a coefficient: NAME=DIST(ARGS)[LO,HI], DIST one of normal(mean,sd),
-    /// lognormal(median,sd_log), uniform(lo,hi), triangular(lo,mode,hi); the optional [LO,HI]
-    /// truncates. Repeat for several coefficients.
+    /// Scatter of a coefficient, `NAME=DIST(ARGS)` with an optional truncation (the help text
+    /// says how).
     #[arg(
+        help = "Scatter of a coefficient: NAME=DIST(ARGS)[LO,HI], DIST one of normal(mean,sd), \
+                lognormal(median,sd_log), uniform(lo,hi), triangular(lo,mode,hi); the optional \
+                [LO,HI] truncates. Repeat for several coefficients",
         long = "vary",
         value_name = "NAME=DIST(ARGS)",
         allow_hyphen_values = true

@@ -1,5 +1,5 @@
 //! The generic runtime assembler: a [`Model`] built from a [`Spec`] at run time by quadrature,
-//! summed by the shared engine ([`super::engine`]) that generated models call too.
+//! summed by the shared engine (`assembly::engine`) that generated models call too.
 
 use super::engine::{rebuild_spec, Baked};
 use super::groups::{GroupedTables, Groups};

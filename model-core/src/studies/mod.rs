@@ -1,4 +1,4 @@
-//! Studies that explain squeal, on any [`Model`](crate::Model) (generated or runtime). Each
+//! Studies that explain squeal, on any [`Model`] (generated or runtime). Each
 //! returns plain data; printing and plotting are the caller's business.
 //!
 //! - [`sweep`](mod@sweep): a runtime coefficient swept with mode tracking (root locus, paper Fig. 6),

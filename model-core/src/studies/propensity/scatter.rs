@@ -523,7 +523,7 @@ impl Sampler {
     }
 
     /// A Monte Carlo draw with rand_distr (rejection for a truncation; after
-    /// [`REJECTION_TRIES`] misses, the inverse CDF of one more uniform, so the loop is bounded).
+    /// `REJECTION_TRIES` misses, the inverse CDF of one more uniform, so the loop is bounded).
     pub fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
         for _ in 0..REJECTION_TRIES {
             let x = match &self.pair {
