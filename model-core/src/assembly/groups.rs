@@ -126,9 +126,9 @@ impl GroupedTables {
         let mut touched: Vec<usize> = Vec::new();
         for ((part, slots), terms) in keys.into_iter().zip(members) {
             // Each entry's sum runs over the group's terms in plan order, starting from the first
-            // term's value (so a lone `-0.0` stays `-0.0`).
-            // Columns and rows touched: min..=max (none while `bounds.0 > bounds.1`).
+            // term's value (so a lone `-0.0` stays `-0.0`). Columns and rows touched: min..=max.
             let mut bounds = (usize::MAX, 0, usize::MAX, 0);
+            touched.clear();
             for &k in &terms {
                 let t = &baked.terms[k];
                 block_entries(&tables, t, n, |c, r, v| {
@@ -138,6 +138,7 @@ impl GroupedTables {
                     } else {
                         held[at] = true;
                         sum[at] = v;
+                        touched.push(at);
                         bounds = (
                             bounds.0.min(c),
                             bounds.1.max(c),
@@ -147,15 +148,25 @@ impl GroupedTables {
                     }
                 });
             }
-            // The touched entries in column-major order (`at = col * n + row`), read off the
-            // flags within the touched rectangle: cheaper than sorting them.
-            touched.clear();
-            for c in bounds.0..=bounds.1 {
-                for r in bounds.2..=bounds.3 {
-                    if held[c * n + r] {
-                        touched.push(c * n + r);
+            // The touched entries in column-major order (`at = col * n + row`): read off the
+            // flags within the touched rectangle where it is mostly full (cheaper than sorting,
+            // the usual case of a few dense blocks), sorted where it is sparse (a spring
+            // coupling far-apart dofs of a large model must not cost a scan of the matrix).
+            let area = (bounds.1 + 1)
+                .checked_sub(bounds.0)
+                .zip((bounds.3 + 1).checked_sub(bounds.2))
+                .map(|(c, r)| c * r);
+            if area.is_some_and(|area| area <= 8 * touched.len()) {
+                touched.clear();
+                for c in bounds.0..=bounds.1 {
+                    for r in bounds.2..=bounds.3 {
+                        if held[c * n + r] {
+                            touched.push(c * n + r);
+                        }
                     }
                 }
+            } else {
+                touched.sort_unstable();
             }
             let seen = match seen_by_part.iter().position(|(p, _)| *p == part) {
                 Some(i) => &mut seen_by_part[i].1,
