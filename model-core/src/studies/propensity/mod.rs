@@ -292,8 +292,9 @@ pub fn propensity<M: Model + Clone>(
         let hi = (next + chunk).min(end);
         // Each worker takes the next sample as it is free (samples differ in cost, and the
         // cores of a shared machine in speed), until the chunk is done or the stop flag is
-        // set: the samples taken are always `next..next + taken`, every one finished, and they
-        // are tallied in sample order.
+        // set. (Not `studies::par_each`: that clones the model per call, and these workers keep
+        // theirs across chunks; a brake given as matrices is expensive to clone.) The samples
+        // taken are always `next..next + taken`, every one finished, tallied in sample order.
         let counter = AtomicU64::new(next);
         let results: Vec<Vec<(u64, SampleResult)>> = workers
             .par_iter_mut()
