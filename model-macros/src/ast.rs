@@ -415,7 +415,7 @@ fn parse_num(input: ParseStream) -> syn::Result<Num> {
             )
         })?;
         lit.to_tokens(&mut tokens);
-        if let Some(q) = crate::units::unit_after(input, &lit, &mut tokens)? {
+        if let Some(q) = crate::quantity::unit_after(input, &lit, &mut tokens)? {
             let (si, unit) = match q {
                 Ok((v, d)) => (v, Ok(d)),
                 Err(m) => (f64::NAN, Err(m)),

@@ -8,6 +8,7 @@ mod emit;
 mod errors;
 mod fields;
 mod lower;
+mod quantity;
 mod units;
 mod variant;
 
