@@ -186,22 +186,7 @@ impl Parse for Item {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let kw = input.call(Ident::parse_any)?;
         let item = match kw.to_string().as_str() {
-            "params" => {
-                let content;
-                braced!(content in input);
-                let mut params = Vec::new();
-                while !content.is_empty() {
-                    let name: Ident = content.parse()?;
-                    content.parse::<Token![=]>()?;
-                    let value = parse_num(&content)?;
-                    params.push(ParamDecl { name, value });
-                    if content.is_empty() {
-                        break;
-                    }
-                    content.parse::<Token![,]>()?;
-                }
-                Item::Params(params)
-            }
+            "params" => Item::Params(parse_params(input)?),
             "disc" | "pad" | "rigid" => {
                 let name: Ident = input.parse()?;
                 let fields = parse_fields(input)?;
@@ -223,52 +208,8 @@ impl Parse for Item {
                     fields,
                 })
             }
-            "spring" | "springs" => {
-                let a: Ident = input.parse()?;
-                let at_a = parse_at(input)?;
-                if !(input.peek(Token![-]) && input.peek2(Token![-])) {
-                    return Err(input.error("expected `--` between the two bodies of a spring"));
-                }
-                input.parse::<Token![-]>()?;
-                input.parse::<Token![-]>()?;
-                let b: Ident = input.parse()?;
-                let at_b = parse_at(input)?;
-                if at_a.is_none() && at_b.is_none() {
-                    return Err(input.error(
-                        "expected `at x` or `at [x1, x2, ...]`: the spring positions, m",
-                    ));
-                }
-                let kw2 = input.call(Ident::parse_any)?;
-                if kw2 != "stiffness" {
-                    return Err(syn::Error::new(
-                        kw2.span(),
-                        format!("expected `stiffness`, got `{kw2}`"),
-                    ));
-                }
-                let stiffness = parse_val(input)?;
-                let damping = if input.peek(Ident) {
-                    let kw3 = input.call(Ident::parse_any)?;
-                    if kw3 != "damping" {
-                        return Err(syn::Error::new(
-                            kw3.span(),
-                            format!("expected `damping` or `;`, got `{kw3}`"),
-                        ));
-                    }
-                    Some(parse_val(input)?)
-                } else {
-                    None
-                };
-                input.parse::<Token![;]>()?;
-                return Ok(Item::Spring(Box::new(SpringDecl {
-                    keyword: kw,
-                    a,
-                    at_a,
-                    b,
-                    at_b,
-                    stiffness,
-                    damping,
-                })));
-            }
+            // A spring ends with its own `;`.
+            "spring" | "springs" => return Ok(Item::Spring(Box::new(parse_spring(kw, input)?))),
             "damping" => {
                 let fields = parse_fields(input)?;
                 Item::Damping(DampingDecl {
@@ -291,6 +232,70 @@ impl Parse for Item {
         }
         Ok(item)
     }
+}
+
+/// `{ name = number, ... }` after `params`.
+fn parse_params(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
+    let content;
+    braced!(content in input);
+    let mut params = Vec::new();
+    while !content.is_empty() {
+        let name: Ident = content.parse()?;
+        content.parse::<Token![=]>()?;
+        let value = parse_num(&content)?;
+        params.push(ParamDecl { name, value });
+        if content.is_empty() {
+            break;
+        }
+        content.parse::<Token![,]>()?;
+    }
+    Ok(params)
+}
+
+/// `A [at X] -- B [at Y] stiffness K [damping C];` after the `spring` keyword `kw`.
+fn parse_spring(kw: Ident, input: ParseStream) -> syn::Result<SpringDecl> {
+    let a: Ident = input.parse()?;
+    let at_a = parse_at(input)?;
+    if !(input.peek(Token![-]) && input.peek2(Token![-])) {
+        return Err(input.error("expected `--` between the two bodies of a spring"));
+    }
+    input.parse::<Token![-]>()?;
+    input.parse::<Token![-]>()?;
+    let b: Ident = input.parse()?;
+    let at_b = parse_at(input)?;
+    if at_a.is_none() && at_b.is_none() {
+        return Err(input.error("expected `at x` or `at [x1, x2, ...]`: the spring positions, m"));
+    }
+    let kw2 = input.call(Ident::parse_any)?;
+    if kw2 != "stiffness" {
+        return Err(syn::Error::new(
+            kw2.span(),
+            format!("expected `stiffness`, got `{kw2}`"),
+        ));
+    }
+    let stiffness = parse_val(input)?;
+    let damping = if input.peek(Ident) {
+        let kw3 = input.call(Ident::parse_any)?;
+        if kw3 != "damping" {
+            return Err(syn::Error::new(
+                kw3.span(),
+                format!("expected `damping` or `;`, got `{kw3}`"),
+            ));
+        }
+        Some(parse_val(input)?)
+    } else {
+        None
+    };
+    input.parse::<Token![;]>()?;
+    Ok(SpringDecl {
+        keyword: kw,
+        a,
+        at_a,
+        b,
+        at_b,
+        stiffness,
+        damping,
+    })
 }
 
 /// `at VALUE`, if present.

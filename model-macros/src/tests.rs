@@ -154,3 +154,71 @@ fn a_negative_damping_is_an_error_on_its_token() {
     assert_eq!(errors.len(), 1, "{errors:?}");
     assert!(errors[0].starts_with("damping.alpha: must be >= 0, got -1"));
 }
+
+/// The lowered declaration of `src` and the problems validation finds in it.
+fn lowered_problems(src: &str) -> (crate::lower::Lowered, Vec<model_core::check::Problem>) {
+    let decl: crate::ast::ModelDecl = syn::parse_str(src).expect("parses");
+    let mut errors = crate::errors::Errors::default();
+    let lowered = match &decl.base {
+        None => crate::lower::lower(&decl, &mut errors),
+        Some(base) => {
+            let based = crate::variant::lower(&decl, base, &mut errors);
+            based.expect("the variant merges").lowered
+        }
+    };
+    let problems = model_core::check::check(&lowered.spec)
+        .expect_err("invalid")
+        .0;
+    (lowered, problems)
+}
+
+/// Spans are keyed by the typed site, so that a problem lands on its own entry's tokens even
+/// where two entries render the same path (two bodies of one name), and on one element of a
+/// spring array.
+#[test]
+fn each_problem_lands_on_the_tokens_of_its_own_site() {
+    let src = RIG.to_string()
+        + "rigid finger { mass: 12.0 }\n rigid finger { mass: -10.0 }\n"
+        + "spring outer -- finger at [-0.05, 0.05] stiffness [4.0e9, -1.0];";
+    let (lowered, problems) = lowered_problems(&src);
+    let located: Vec<(String, String)> = problems
+        .iter()
+        .map(|p| (p.path.clone(), lowered.spans.locate(p.site).to_string()))
+        .collect();
+    let expected = [
+        ("bodies[3].name", "finger"),
+        ("bodies.finger.mass", "- 10.0"),
+        ("springs[0].stiffness[1]", "- 1.0"),
+    ];
+    let expected: Vec<(String, String)> = expected
+        .iter()
+        .map(|(p, t)| (p.to_string(), t.to_string()))
+        .collect();
+    assert_eq!(located, expected);
+}
+
+/// On the variant road an overridden parameter's value is its own site too: the note on a bad
+/// value that came through it points at the override.
+#[test]
+fn a_variant_parameter_override_is_located() {
+    use model_core::check::Site;
+    use model_core::CoefficientId;
+    let src = "pub struct V: from \"../examples/heavy_vehicle.toml\";\nparams { mu = -0.5 }";
+    let (lowered, problems) = lowered_problems(src);
+    assert!(
+        problems
+            .iter()
+            .any(|p| p.message.contains("(parameter `mu`)")),
+        "{problems:?}"
+    );
+    let mu = lowered.spec.params.iter().position(|p| p.name == "mu");
+    let site = Site::Coefficient(CoefficientId::Param(mu.expect("the base declares mu")));
+    assert_eq!(lowered.spans.locate(site).to_string(), "- 0.5");
+    let errors = errors_of(src);
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.starts_with("params.mu: declared here")),
+        "{errors:?}"
+    );
+}

@@ -7,7 +7,7 @@
 //! The unit tokens themselves are read during parsing ([`crate::quantity`]); this stage checks
 //! the finished AST.
 
-use crate::ast::{Item, ModelDecl, Val};
+use crate::ast::{BodyDecl, Item, LiningDecl, ModelDecl, ParamDecl, SpringDecl, Val};
 use crate::errors::Errors;
 use model_core::units::{self, field_kind, FieldKind, ParamDimensions, Section};
 use quote::ToTokens;
@@ -22,74 +22,23 @@ pub fn check(decl: &ModelDecl, errors: &mut Errors) -> bool {
         errors,
         ok: true,
     };
+    // Every parameter's own unit first: a use before the declaration still meets it.
     for item in &decl.items {
         if let Item::Params(ps) = item {
-            for p in ps {
-                let path = format!("params.{}", p.name);
-                match &p.value.unit {
-                    Some(Ok(d)) => c.params.declare(&p.name.to_string(), *d, &path),
-                    Some(Err(m)) => c.error(&p.value.tokens, format!("{path}: {m}")),
-                    None => {}
-                }
-            }
+            c.params(ps);
         }
     }
     let (mut lining, mut spring) = (0, 0);
     for item in &decl.items {
         match item {
             Item::Params(_) => {}
-            Item::Body(b) => {
-                let Some(section) = Section::of_body(&b.kind.to_string()) else {
-                    continue;
-                };
-                for f in &b.fields {
-                    let name = f.name.to_string();
-                    // A rigid body's `pitch` and `inertia` are the TOML `pitch` table's fields.
-                    let (kind, path) = match (section, name.as_str()) {
-                        (Section::Rigid, "pitch") => (
-                            field_kind(Section::Pitch, "length"),
-                            format!("bodies.{}.pitch.length", b.name),
-                        ),
-                        (Section::Rigid, "inertia") => (
-                            field_kind(Section::Pitch, "inertia"),
-                            format!("bodies.{}.pitch.inertia", b.name),
-                        ),
-                        _ => (
-                            field_kind(section, &name),
-                            format!("bodies.{}.{name}", b.name),
-                        ),
-                    };
-                    match kind {
-                        Some(kind) => c.value(&path, kind, &f.value),
-                        None => c.no_unit(&path, section, &name, &f.value),
-                    }
-                }
-            }
+            Item::Body(b) => c.body(b),
             Item::Lining(l) => {
-                for f in &l.fields {
-                    let name = f.name.to_string();
-                    let path = format!("linings[{lining}].{name}");
-                    match field_kind(Section::Lining, &name) {
-                        Some(kind) => c.value(&path, kind, &f.value),
-                        None => c.no_unit(&path, Section::Lining, &name, &f.value),
-                    }
-                }
+                c.lining(l, lining);
                 lining += 1;
             }
             Item::Spring(s) => {
-                let at = |field: &str| format!("springs[{spring}].{field}");
-                // Positions after `b` are `at_b` only when `a` has its own.
-                let b_field = if s.at_a.is_some() { "at_b" } else { "at" };
-                for (v, field, kind) in [
-                    (s.at_a.as_ref(), "at", FieldKind::Length),
-                    (s.at_b.as_ref(), b_field, FieldKind::Length),
-                    (Some(&s.stiffness), "stiffness", FieldKind::SpringStiffness),
-                    (s.damping.as_ref(), "damping", FieldKind::Dashpot),
-                ] {
-                    if let Some(v) = v {
-                        c.value(&at(field), kind, v);
-                    }
-                }
+                c.spring(s, spring);
                 spring += 1;
             }
             Item::Damping(d) => {
@@ -112,6 +61,75 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
+    /// The parameters' own units.
+    fn params(&mut self, ps: &[ParamDecl]) {
+        for p in ps {
+            let path = format!("params.{}", p.name);
+            match &p.value.unit {
+                Some(Ok(d)) => self.params.declare(&p.name.to_string(), *d, &path),
+                Some(Err(m)) => self.error(&p.value.tokens, format!("{path}: {m}")),
+                None => {}
+            }
+        }
+    }
+
+    fn body(&mut self, b: &BodyDecl) {
+        let Some(section) = Section::of_body(&b.kind.to_string()) else {
+            return;
+        };
+        for f in &b.fields {
+            let name = f.name.to_string();
+            // A rigid body's `pitch` and `inertia` are the TOML `pitch` table's fields.
+            let (kind, path) = match (section, name.as_str()) {
+                (Section::Rigid, "pitch") => (
+                    field_kind(Section::Pitch, "length"),
+                    format!("bodies.{}.pitch.length", b.name),
+                ),
+                (Section::Rigid, "inertia") => (
+                    field_kind(Section::Pitch, "inertia"),
+                    format!("bodies.{}.pitch.inertia", b.name),
+                ),
+                _ => (
+                    field_kind(section, &name),
+                    format!("bodies.{}.{name}", b.name),
+                ),
+            };
+            match kind {
+                Some(kind) => self.value(&path, kind, &f.value),
+                None => self.no_unit(&path, section, &name, &f.value),
+            }
+        }
+    }
+
+    /// Lining statement `i`.
+    fn lining(&mut self, l: &LiningDecl, i: usize) {
+        for f in &l.fields {
+            let name = f.name.to_string();
+            let path = format!("linings[{i}].{name}");
+            match field_kind(Section::Lining, &name) {
+                Some(kind) => self.value(&path, kind, &f.value),
+                None => self.no_unit(&path, Section::Lining, &name, &f.value),
+            }
+        }
+    }
+
+    /// Spring statement `i`.
+    fn spring(&mut self, s: &SpringDecl, i: usize) {
+        let at = |field: &str| format!("springs[{i}].{field}");
+        // Positions after `b` are `at_b` only when `a` has its own.
+        let b_field = if s.at_a.is_some() { "at_b" } else { "at" };
+        for (v, field, kind) in [
+            (s.at_a.as_ref(), "at", FieldKind::Length),
+            (s.at_b.as_ref(), b_field, FieldKind::Length),
+            (Some(&s.stiffness), "stiffness", FieldKind::SpringStiffness),
+            (s.damping.as_ref(), "damping", FieldKind::Dashpot),
+        ] {
+            if let Some(v) = v {
+                self.value(&at(field), kind, v);
+            }
+        }
+    }
+
     fn error(&mut self, tokens: &dyn ToTokens, message: String) {
         self.errors.push(syn::Error::new_spanned(tokens, message));
         self.ok = false;

@@ -23,9 +23,9 @@
 //! does not have, is an error on its token with a did-you-mean; a statement only changes the
 //! fields it gives.
 
-use crate::ast::{Item, ModelDecl, Val};
+use crate::ast::{BodyDecl, DampingDecl, Item, LiningDecl, ModelDecl, ParamDecl, SpringDecl, Val};
 use crate::errors::Errors;
-use crate::lower::{self, Lowered};
+use crate::lower::{self, Lowered, Statement};
 use model_core::variant;
 use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
@@ -82,126 +82,133 @@ fn overrides(decl: &ModelDecl) -> Vec<Override> {
     let mut out = Vec::new();
     for item in &decl.items {
         match item {
-            Item::Params(ps) => {
-                for p in ps {
-                    let name = toml::Value::String(p.name.to_string());
-                    out.push(Override {
-                        list: "params",
-                        identity: table(&[("name", name)]),
-                        at: p.name.to_token_stream(),
-                        fields: vec![(
-                            "value".into(),
-                            toml::Value::Float(p.value.value),
-                            p.value.tokens.clone(),
-                        )],
-                    });
-                }
-            }
-            Item::Body(b) => {
-                let rigid = b.kind == "rigid";
-                let mut fields = vec![(
-                    "kind".to_string(),
-                    toml::Value::String(b.kind.to_string()),
-                    b.kind.to_token_stream(),
-                )];
-                for f in &b.fields {
-                    let name = f.name.to_string();
-                    let tokens = f.name.to_token_stream();
-                    // A rigid body's `pitch` and `inertia` live in the TOML `pitch` table.
-                    let (key, value) = match (rigid, name.as_str()) {
-                        (true, "pitch") => (
-                            "pitch".into(),
-                            table(&[("length", to_toml(&f.value))]).into(),
-                        ),
-                        (true, "inertia") => (
-                            "pitch".into(),
-                            table(&[("inertia", to_toml(&f.value))]).into(),
-                        ),
-                        _ => (name, to_toml(&f.value)),
-                    };
-                    fields.push((key, value, tokens));
-                }
-                out.push(Override {
-                    list: "bodies",
-                    identity: table(&[("name", toml::Value::String(b.name.to_string()))]),
-                    at: b.name.to_token_stream(),
-                    fields,
-                });
-            }
-            Item::Lining(l) => {
-                let mut identity = table(&[
-                    ("disc", toml::Value::String(l.disc.to_string())),
-                    ("pad", toml::Value::String(l.pad.to_string())),
-                ]);
-                let mut fields = Vec::new();
-                for f in &l.fields {
-                    if f.name == "span" {
-                        identity.insert("span".into(), to_toml(&f.value));
-                    } else {
-                        fields.push((
-                            f.name.to_string(),
-                            to_toml(&f.value),
-                            f.name.to_token_stream(),
-                        ));
-                    }
-                }
-                let (d, p) = (&l.disc, &l.pad);
-                out.push(Override {
-                    list: "linings",
-                    identity,
-                    at: quote!(#d ~ #p),
-                    fields,
-                });
-            }
-            Item::Spring(s) => {
-                let (a, b) = (&s.a, &s.b);
-                let mut identity = table(&[
-                    ("a", toml::Value::String(a.to_string())),
-                    ("b", toml::Value::String(b.to_string())),
-                ]);
-                let mut fields = Vec::new();
-                match (&s.at_a, &s.at_b) {
-                    (Some(x), Some(y)) => {
-                        identity.insert("at".into(), as_list(x));
-                        fields.push(("at_b".into(), as_list(y), y.tokens()));
-                    }
-                    (Some(x), None) | (None, Some(x)) => {
-                        identity.insert("at".into(), as_list(x));
-                    }
-                    (None, None) => {}
-                }
-                fields.push((
-                    "stiffness".into(),
-                    as_list(&s.stiffness),
-                    s.stiffness.tokens(),
-                ));
-                if let Some(c) = &s.damping {
-                    fields.push(("damping".into(), as_list(c), c.tokens()));
-                }
-                out.push(Override {
-                    list: "springs",
-                    identity,
-                    at: quote!(#a -- #b),
-                    fields,
-                });
-            }
-            Item::Damping(d) => {
-                for f in &d.fields {
-                    out.push(Override {
-                        list: "damping",
-                        identity: toml::Table::new(),
-                        at: d.keyword.to_token_stream(),
-                        fields: vec![(
-                            f.name.to_string(),
-                            to_toml(&f.value),
-                            f.name.to_token_stream(),
-                        )],
-                    });
-                }
-            }
+            Item::Params(ps) => out.extend(ps.iter().map(param)),
+            Item::Body(b) => out.push(body(b)),
+            Item::Lining(l) => out.push(lining(l)),
+            Item::Spring(s) => out.push(spring(s)),
+            Item::Damping(d) => out.extend(damping(d)),
         }
     }
     out
+}
+
+fn param(p: &ParamDecl) -> Override {
+    let name = toml::Value::String(p.name.to_string());
+    Override {
+        list: "params",
+        identity: table(&[("name", name)]),
+        at: p.name.to_token_stream(),
+        fields: vec![(
+            "value".into(),
+            toml::Value::Float(p.value.value),
+            p.value.tokens.clone(),
+        )],
+    }
+}
+
+fn body(b: &BodyDecl) -> Override {
+    let rigid = b.kind == "rigid";
+    let mut fields = vec![(
+        "kind".to_string(),
+        toml::Value::String(b.kind.to_string()),
+        b.kind.to_token_stream(),
+    )];
+    for f in &b.fields {
+        let name = f.name.to_string();
+        let tokens = f.name.to_token_stream();
+        // A rigid body's `pitch` and `inertia` live in the TOML `pitch` table.
+        let (key, value) = match (rigid, name.as_str()) {
+            (true, "pitch") => (
+                "pitch".into(),
+                table(&[("length", to_toml(&f.value))]).into(),
+            ),
+            (true, "inertia") => (
+                "pitch".into(),
+                table(&[("inertia", to_toml(&f.value))]).into(),
+            ),
+            _ => (name, to_toml(&f.value)),
+        };
+        fields.push((key, value, tokens));
+    }
+    Override {
+        list: "bodies",
+        identity: table(&[("name", toml::Value::String(b.name.to_string()))]),
+        at: b.name.to_token_stream(),
+        fields,
+    }
+}
+
+fn lining(l: &LiningDecl) -> Override {
+    let mut identity = table(&[
+        ("disc", toml::Value::String(l.disc.to_string())),
+        ("pad", toml::Value::String(l.pad.to_string())),
+    ]);
+    let mut fields = Vec::new();
+    for f in &l.fields {
+        if f.name == "span" {
+            identity.insert("span".into(), to_toml(&f.value));
+        } else {
+            fields.push((
+                f.name.to_string(),
+                to_toml(&f.value),
+                f.name.to_token_stream(),
+            ));
+        }
+    }
+    let (d, p) = (&l.disc, &l.pad);
+    Override {
+        list: "linings",
+        identity,
+        at: quote!(#d ~ #p),
+        fields,
+    }
+}
+
+fn spring(s: &SpringDecl) -> Override {
+    let (a, b) = (&s.a, &s.b);
+    let mut identity = table(&[
+        ("a", toml::Value::String(a.to_string())),
+        ("b", toml::Value::String(b.to_string())),
+    ]);
+    let mut fields = Vec::new();
+    match (&s.at_a, &s.at_b) {
+        (Some(x), Some(y)) => {
+            identity.insert("at".into(), as_list(x));
+            fields.push(("at_b".into(), as_list(y), y.tokens()));
+        }
+        (Some(x), None) | (None, Some(x)) => {
+            identity.insert("at".into(), as_list(x));
+        }
+        (None, None) => {}
+    }
+    fields.push((
+        "stiffness".into(),
+        as_list(&s.stiffness),
+        s.stiffness.tokens(),
+    ));
+    if let Some(c) = &s.damping {
+        fields.push(("damping".into(), as_list(c), c.tokens()));
+    }
+    Override {
+        list: "springs",
+        identity,
+        at: quote!(#a -- #b),
+        fields,
+    }
+}
+
+/// One override per damping field (the table has no identity to match).
+fn damping(d: &DampingDecl) -> impl Iterator<Item = Override> + '_ {
+    d.fields.iter().map(|f| Override {
+        list: "damping",
+        identity: toml::Table::new(),
+        at: d.keyword.to_token_stream(),
+        fields: vec![(
+            f.name.to_string(),
+            to_toml(&f.value),
+            f.name.to_token_stream(),
+        )],
+    })
 }
 
 /// The overlay document of one entry (with the given fields).
@@ -231,6 +238,45 @@ fn message(problem: &str) -> String {
 /// Lowers `decl` onto the base file `base`: the base read and merged at compile time, each
 /// statement an override checked on its tokens. `None` when an error was reported.
 pub fn lower(decl: &ModelDecl, base: &LitStr, errors: &mut Errors) -> Option<Based> {
+    let (mut doc, files) = read_base(base, errors)?;
+    let origins = apply(decl, &mut doc, errors)?;
+    let mut spec: model_core::Spec = match toml::Value::Table(doc.clone()).try_into() {
+        Ok(s) => s,
+        Err(e) => {
+            let e: toml::de::Error = e;
+            errors.push(syn::Error::new(
+                base.span(),
+                format!("the merged spec is not valid: {e}"),
+            ));
+            return None;
+        }
+    };
+    // The plain road's lowering of the struct line (name, doc, attributes), then the merged
+    // spec; sites of overridden fields point at their tokens, everything else at the name.
+    let head = ModelDecl {
+        attrs: decl.attrs.clone(),
+        vis: decl.vis.clone(),
+        name: decl.name.clone(),
+        base: None,
+        items: Vec::new(),
+    };
+    let mut lowered = lower::lower(&head, errors);
+    spec.name = decl.name.to_string();
+    if !lowered.spec.doc.is_empty() {
+        spec.doc.clone_from(&lowered.spec.doc);
+    }
+    for (list, identity, field, tokens) in origins {
+        if let Some(site) = statement_of(&doc, list, &identity).and_then(|s| s.site(&field)) {
+            lowered.spans.insert(site, tokens);
+        }
+    }
+    lowered.spec = spec;
+    Some(Based { lowered, files })
+}
+
+/// The base file (relative to the crate's manifest directory) with its own bases resolved and
+/// its units converted, and the files it was read from; `None` when an error was reported.
+fn read_base(base: &LitStr, errors: &mut Errors) -> Option<(toml::Table, Vec<PathBuf>)> {
     let at_base = |m: String| syn::Error::new(base.span(), m);
     let Ok(dir) = std::env::var("CARGO_MANIFEST_DIR") else {
         errors.push(at_base(
@@ -252,16 +298,24 @@ pub fn lower(decl: &ModelDecl, base: &LitStr, errors: &mut Errors) -> Option<Bas
         errors.push(at_base(format!("{}: {}", path.display(), all.join("; "))));
         return None;
     }
-    let toml::Value::Table(mut doc) = value else {
+    let toml::Value::Table(doc) = value else {
         return None;
     };
+    Some((doc, resolved.files))
+}
+
+/// Where an overridden field's value came from: (list, identity, field, tokens).
+type Origin = (&'static str, toml::Table, String, TokenStream);
+
+/// Merges every statement of `decl` onto `doc`; the origin of each field merged, or `None` when
+/// a statement named something the base lacks (each such problem an error on its tokens).
+fn apply(decl: &ModelDecl, doc: &mut toml::Table, errors: &mut Errors) -> Option<Vec<Origin>> {
     let mut ok = true;
-    // (list, identity, field, tokens): where each overridden field's value came from.
-    let mut spans = Vec::new();
+    let mut origins = Vec::new();
     for o in overrides(decl) {
         // The entry itself first (does the base have it?), then each field on its own token.
         if o.list != "damping" {
-            if let Err(p) = variant::merge(&mut doc, overlay(&o, &[])) {
+            if let Err(p) = variant::merge(doc, overlay(&o, &[])) {
                 for m in p {
                     errors.push(syn::Error::new_spanned(&o.at, message(&m)));
                 }
@@ -270,8 +324,8 @@ pub fn lower(decl: &ModelDecl, base: &LitStr, errors: &mut Errors) -> Option<Bas
             }
         }
         for (k, v, tokens) in &o.fields {
-            match variant::merge(&mut doc, overlay(&o, &[(k.clone(), v.clone())])) {
-                Ok(()) => spans.push((o.list, o.identity.clone(), k.clone(), tokens.clone())),
+            match variant::merge(doc, overlay(&o, &[(k.clone(), v.clone())])) {
+                Ok(()) => origins.push((o.list, o.identity.clone(), k.clone(), tokens.clone())),
                 Err(p) => {
                     for m in p {
                         errors.push(syn::Error::new_spanned(tokens, message(&m)));
@@ -281,61 +335,30 @@ pub fn lower(decl: &ModelDecl, base: &LitStr, errors: &mut Errors) -> Option<Bas
             }
         }
     }
-    if !ok {
-        return None;
-    }
-    let mut spec: model_core::Spec = match toml::Value::Table(doc.clone()).try_into() {
-        Ok(s) => s,
-        Err(e) => {
-            let e: toml::de::Error = e;
-            errors.push(at_base(format!("the merged spec is not valid: {e}")));
-            return None;
-        }
-    };
-    // The plain road's lowering of the struct line (name, doc, attributes), then the merged
-    // spec; paths of overridden fields point at their tokens, everything else at the name.
-    let head = ModelDecl {
-        attrs: decl.attrs.clone(),
-        vis: decl.vis.clone(),
-        name: decl.name.clone(),
-        base: None,
-        items: Vec::new(),
-    };
-    let mut lowered = lower::lower(&head, errors);
-    spec.name = decl.name.to_string();
-    if !lowered.spec.doc.is_empty() {
-        spec.doc.clone_from(&lowered.spec.doc);
-    }
-    for (list, identity, field, tokens) in spans {
-        if let Some(path) = path_of(&doc, list, &identity) {
-            lowered.spans.insert(format!("{path}.{field}"), tokens);
-        }
-    }
-    lowered.spec = spec;
-    Some(Based {
-        lowered,
-        files: resolved.files,
-    })
+    ok.then_some(origins)
 }
 
-/// The field path prefix (`bodies.outer`, `linings[1]`, `springs[6]`, `damping`) of the merged
-/// entry an override matched.
-fn path_of(doc: &toml::Table, list: &str, identity: &toml::Table) -> Option<String> {
-    match list {
-        "damping" => Some("damping".into()),
-        "bodies" | "params" => Some(format!("{list}.{}", identity.get("name")?.as_str()?)),
-        _ => {
-            let items = doc.get(list)?.as_array()?;
-            let i = items.iter().position(|e| {
-                identity.iter().all(|(k, v)| {
-                    e.get(k).is_some_and(|b| {
-                        b == v || b.as_float().zip(v.as_float()).is_some_and(|(x, y)| x == y)
-                    })
-                })
-            })?;
-            Some(format!("{list}[{i}]"))
-        }
+/// The statement of the merged spec an override matched (`bodies.outer` -> body 2).
+fn statement_of(doc: &toml::Table, list: &str, identity: &toml::Table) -> Option<Statement> {
+    if list == "damping" {
+        return Some(Statement::Damping);
     }
+    let items = doc.get(list)?.as_array()?;
+    // Bodies and params match by name (the first of a name, as validation reads them); linings
+    // and springs by every identity field.
+    let i = items.iter().position(|e| {
+        identity.iter().all(|(k, v)| {
+            e.get(k).is_some_and(|b| {
+                b == v || b.as_float().zip(v.as_float()).is_some_and(|(x, y)| x == y)
+            })
+        })
+    })?;
+    Some(match list {
+        "bodies" => Statement::Body(i),
+        "params" => Statement::Param(i),
+        "linings" => Statement::Lining(i),
+        _ => Statement::Spring(i),
+    })
 }
 
 /// `include_bytes!` of every file read, so that cargo rebuilds the crate when one changes.

@@ -6,7 +6,7 @@
 //! rigid motion in its basis (no `k = 0` function), so it is always held. Holding spreads from
 //! ground outwards until nothing changes; what is left is reported.
 
-use super::Problem;
+use super::{Problem, Site};
 use crate::spec::{BodyKind, Spec};
 use std::collections::HashMap;
 
@@ -86,13 +86,11 @@ pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
                 1 => "its translation",
                 _ => "its translation and rotation",
             };
-            problems.push(Problem {
-                path: format!("bodies.{}", b.name),
-                message: format!(
-                    "nothing holds {what} (K0 would be singular): connect `{}` by a lining, or by springs at {} distinct point(s), to ground or to a held body",
-                    b.name, rigid_motions[i]
-                ),
-            });
+            let message = format!(
+                "nothing holds {what} (K0 would be singular): connect `{}` by a lining, or by springs at {} distinct point(s), to ground or to a held body",
+                b.name, rigid_motions[i]
+            );
+            problems.push(Problem::at(spec, Site::BodyNamed(i), message));
         }
     }
 }

@@ -2,11 +2,14 @@
 //!
 //! Each [`Problem`] names the field by a path, the value and the rule broken. Paths are
 //! `params.<name>`, `bodies.<name>.<field>` (or `bodies[<i>].name` for a name problem),
-//! `linings[<i>].<field>` and `springs[<i>].<field>[<j>]`; the macro maps each back to the
-//! token it came from, so a wrong brake does not compile.
+//! `linings[<i>].<field>` and `springs[<i>].<field>[<j>]`, the text of its typed [`Site`]; the
+//! macro maps each site back to the token it came from, so a wrong brake does not compile.
 
 mod held;
 pub(crate) mod rules;
+mod site;
+
+pub use site::{BodyField, LiningField, Site, SpringField};
 
 pub use crate::coefficient::{for_each_value_mut, value_fields, Coefficient};
 pub(crate) use rules::did_you_mean;
@@ -25,10 +28,33 @@ pub const MAX_DOFS: usize = 3000;
 /// One thing wrong with a spec.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Problem {
-    /// Field path, e.g. `bodies.outer.length`.
+    /// Where: the typed key diagnostics are keyed by.
+    pub site: Site,
+    /// Field path, e.g. `bodies.outer.length`: the text form of [`Problem::site`].
     pub path: String,
     /// What is wrong, naming the value and the rule.
     pub message: String,
+}
+
+impl Problem {
+    /// A problem at `site`, its path rendered in `spec`.
+    pub fn at(spec: &Spec, site: Site, message: impl Into<String>) -> Problem {
+        Problem {
+            site,
+            path: site.render(spec),
+            message: message.into(),
+        }
+    }
+
+    /// A problem at a path given as text, its site read back from it ([`Site::parse`]).
+    pub fn new(spec: &Spec, path: impl Into<String>, message: impl Into<String>) -> Problem {
+        let path = path.into();
+        Problem {
+            site: Site::parse(spec, &path),
+            path,
+            message: message.into(),
+        }
+    }
 }
 
 impl fmt::Display for Problem {

@@ -1,6 +1,6 @@
 //! The field-by-field rules of a valid spec.
 
-use super::{Problem, MAX_DOFS, MAX_FUNCTIONS};
+use super::{Problem, Site, MAX_DOFS, MAX_FUNCTIONS};
 use crate::coefficient::{CoefficientId, Field, Owner};
 use crate::spec::{BodyKind, Spec, Value, GROUND};
 use std::collections::HashMap;
@@ -8,14 +8,12 @@ use std::collections::HashMap;
 /// Slack on span checks, so that a spring at a pad's end (`x = l/2`) is inside.
 const SPAN_TOL: f64 = 1e-9;
 
-struct Out<'a>(&'a mut Vec<Problem>);
+/// The problems found so far, and the spec their paths are read against.
+struct Out<'a>(&'a mut Vec<Problem>, &'a Spec);
 
 impl Out<'_> {
     fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
-        self.0.push(Problem {
-            path: path.into(),
-            message: message.into(),
-        });
+        self.0.push(Problem::new(self.1, path, message));
     }
 
     /// A geometric number: finite, and `> 0` when `positive`.
@@ -34,23 +32,23 @@ impl Out<'_> {
     /// A coefficient field: a known parameter or a literal, obeying the field's rule (the
     /// rule table `set_coefficient` applies too).
     fn value(&mut self, cx: &Cx, owner: Owner, field: Field, v: &Value) {
-        let path = CoefficientId::Field { owner, field }.render(cx.spec);
+        let path = Site::Coefficient(CoefficientId::Field { owner, field });
         let (x, via) = match v {
             Value::Num(x) => (*x, String::new()),
             Value::Param(name) => match cx.params.get(name.as_str()) {
                 Some(&i) => (cx.spec.params[i].value, format!(" (parameter `{name}`)")),
                 None => {
                     let names: Vec<&str> = cx.spec.params.iter().map(|p| p.name.as_str()).collect();
-                    self.push(
-                        path,
-                        format!("unknown parameter `{name}`{}", did_you_mean(name, &names)),
-                    );
+                    let message =
+                        format!("unknown parameter `{name}`{}", did_you_mean(name, &names));
+                    self.0.push(Problem::at(cx.spec, path, message));
                     return;
                 }
             },
         };
         if let Some(why) = field.rule().violation(x) {
-            self.push(path, format!("{why}{via}"));
+            self.0
+                .push(Problem::at(cx.spec, path, format!("{why}{via}")));
         }
     }
 }
@@ -133,7 +131,7 @@ fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
 }
 
 pub(super) fn check_all(spec: &Spec, problems: &mut Vec<Problem>) {
-    let mut out = Out(problems);
+    let mut out = Out(problems, spec);
     let cx = Cx::new(spec);
     check_params(&cx, &mut out);
     check_bodies(&cx, &mut out);

@@ -39,7 +39,7 @@ pub fn lit(v: f64) -> TokenStream {
 pub fn emit(lowered: &Lowered, c: &CheckedSpec, fields: &Fields, baked: &Baked) -> TokenStream {
     let name = syn::Ident::new(
         &c.spec().name,
-        crate::ast::first_span(lowered.spans.locate("bodies")),
+        crate::ast::first_span(lowered.spans.locate(model_core::check::Site::Bodies)),
     );
     let structure = structure::emit(lowered, c, fields, &name);
     let tables = tables::emit(c, baked);
