@@ -32,7 +32,7 @@ impl Out<'_> {
     /// A coefficient field: a known parameter or a literal, obeying the field's rule (the
     /// rule table `set_coefficient` applies too).
     fn value(&mut self, cx: &Cx, owner: Owner, field: Field, v: &Value) {
-        let path = Site::Coefficient(CoefficientId::Field { owner, field });
+        let site = Site::Coefficient(CoefficientId::Field { owner, field });
         let (x, via) = match v {
             Value::Num(x) => (*x, String::new()),
             Value::Param(name) => match cx.params.get(name.as_str()) {
@@ -41,14 +41,14 @@ impl Out<'_> {
                     let names: Vec<&str> = cx.spec.params.iter().map(|p| p.name.as_str()).collect();
                     let message =
                         format!("unknown parameter `{name}`{}", did_you_mean(name, &names));
-                    self.0.push(Problem::at(cx.spec, path, message));
+                    self.0.push(Problem::at(cx.spec, site, message));
                     return;
                 }
             },
         };
         if let Some(why) = field.rule().violation(x) {
             self.0
-                .push(Problem::at(cx.spec, path, format!("{why}{via}")));
+                .push(Problem::at(cx.spec, site, format!("{why}{via}")));
         }
     }
 }
