@@ -14,6 +14,7 @@
 
 pub mod assembly;
 pub mod basis;
+pub mod brake;
 pub mod brakes;
 pub mod check;
 pub mod coefficient;
@@ -32,6 +33,8 @@ pub mod variant;
 
 #[cfg(feature = "linalg")]
 pub use assembly::RuntimeModel;
+#[cfg(feature = "linalg")]
+pub use brake::{Brake, LoadError, Source};
 pub use coefficient::{Coefficient, CoefficientError, CoefficientId};
 #[cfg(feature = "linalg")]
 pub use model::{DampingParts, Derivatives, Model, StiffnessParts};

@@ -43,7 +43,6 @@ use nalgebra::DMatrix;
 use nalgebra_sparse::io::load_coo_from_matrix_market_str;
 use serde::Deserialize;
 use std::fmt;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// Largest Matrix Market file read, in bytes (a dense 3,000-dof matrix in text is about 200 MB).
@@ -358,7 +357,7 @@ impl MatrixModel {
     /// manifest's folder); every error names the file and, where it can, the line or entry.
     pub fn load(manifest: impl AsRef<Path>) -> Result<MatrixModel, MatrixModelError> {
         let path = manifest.as_ref();
-        let file = path.display().to_string();
+        let file = crate::brake::shown(path);
         let text = read_limited(path, MAX_MANIFEST_BYTES)?;
         let m: Manifest = toml::from_str(&text).map_err(|e| MatrixModelError::Manifest {
             file: file.clone(),
@@ -439,7 +438,7 @@ impl Source {
         match self {
             Source::File(path) => {
                 let m = read_matrix_market(&path)?;
-                Ok((path.display().to_string(), m))
+                Ok((crate::brake::shown(&path), m))
             }
             Source::Memory(label, m) => Ok((label, m)),
         }
@@ -641,46 +640,25 @@ fn checked_mass(file: &str, mass: DMatrix<f64>) -> Result<DMatrix<f64>, MatrixMo
     Ok(sym)
 }
 
-/// Reads a regular file of at most `limit` bytes as UTF-8 text.
+/// Reads a regular file of at most `limit` bytes as UTF-8 text, by the one reader (a FIFO, a
+/// device or a directory is refused before it is opened; the file joins the input set).
 fn read_limited(path: &Path, limit: u64) -> Result<String, MatrixModelError> {
-    let file = path.display().to_string();
-    let read_err = |e: std::io::Error| MatrixModelError::Read {
-        file: file.clone(),
-        message: e.to_string(),
-    };
-    let meta = std::fs::metadata(path).map_err(read_err)?;
-    if !meta.is_file() {
-        return Err(MatrixModelError::NotRegular { file });
-    }
-    if meta.len() > limit {
-        return Err(MatrixModelError::TooLarge {
+    use crate::brake::reader::{read_text, ReadError};
+    let file = crate::brake::shown(path);
+    read_text(path, limit).map_err(|e| match e {
+        ReadError::NotRegular => MatrixModelError::NotRegular { file },
+        ReadError::TooLarge { size, limit } => MatrixModelError::TooLarge { file, size, limit },
+        other => MatrixModelError::Read {
             file,
-            size: meta.len(),
-            limit,
-        });
-    }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    // `take` bounds the read should the file grow after the size check.
-    std::fs::File::open(path)
-        .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
-        .map_err(read_err)?;
-    if bytes.len() as u64 > limit {
-        return Err(MatrixModelError::TooLarge {
-            file,
-            size: bytes.len() as u64,
-            limit,
-        });
-    }
-    String::from_utf8(bytes).map_err(|e| MatrixModelError::Read {
-        file,
-        message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+            message: other.to_string(),
+        },
     })
 }
 
 /// Reads one Matrix Market file into a dense matrix (symmetric storage expanded, duplicate
 /// entries summed).
 pub fn read_matrix_market(path: &Path) -> Result<DMatrix<f64>, MatrixModelError> {
-    let file = path.display().to_string();
+    let file = crate::brake::shown(path);
     let text = read_limited(path, MAX_MATRIX_FILE_BYTES)?;
     guard(&file, &text)?;
     let coo = load_coo_from_matrix_market_str::<f64>(&text).map_err(|e| {

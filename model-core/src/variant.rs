@@ -32,6 +32,7 @@
 //! loading road: resolve bases, convert units ([`crate::units::normalize_units`]), read a
 //! [`Spec`].
 
+use crate::brake::shown;
 use crate::check::did_you_mean;
 use crate::spec::Spec;
 use crate::units::{self, fields, Section, UnitProblem};
@@ -47,7 +48,7 @@ pub const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
 #[derive(Debug, Error)]
 pub enum VariantError {
     /// A file in the chain could not be read.
-    #[error("cannot read {}: {source}", path.display())]
+    #[error("cannot read {}: {source}", shown(path))]
     Io {
         /// The file.
         path: PathBuf,
@@ -55,7 +56,7 @@ pub enum VariantError {
         source: std::io::Error,
     },
     /// A file in the chain is not TOML.
-    #[error("{} is not valid TOML:\n{message}", path.display())]
+    #[error("{} is not valid TOML:\n{message}", shown(path))]
     Parse {
         /// The file.
         path: PathBuf,
@@ -63,7 +64,7 @@ pub enum VariantError {
         message: String,
     },
     /// `base` is not a string.
-    #[error("{}: `base` must be the name of a TOML file (a string)", path.display())]
+    #[error("{}: `base` must be the name of a TOML file (a string)", shown(path))]
     BadBase {
         /// The file.
         path: PathBuf,
@@ -81,7 +82,7 @@ pub enum VariantError {
         chain: String,
     },
     /// Overrides that name missing entries or fields, or are malformed.
-    #[error("{} does not apply to its base:\n  {}", path.display(), problems.join("\n  "))]
+    #[error("{} does not apply to its base:\n  {}", shown(path), problems.join("\n  "))]
     Override {
         /// The variant file.
         path: PathBuf,
@@ -115,11 +116,8 @@ pub fn resolve(path: &Path) -> Result<Resolved, VariantError> {
         };
         let canon = std::fs::canonicalize(&p).map_err(io)?;
         let names = |from: usize| {
-            let mut names: Vec<String> = chain[from..]
-                .iter()
-                .map(|c| c.1.display().to_string())
-                .collect();
-            names.push(p.display().to_string());
+            let mut names: Vec<String> = chain[from..].iter().map(|c| shown(&c.1)).collect();
+            names.push(shown(&p));
             names.join(" -> ")
         };
         if let Some(i) = chain.iter().position(|c| c.0 == canon) {
@@ -156,25 +154,17 @@ pub fn resolve(path: &Path) -> Result<Resolved, VariantError> {
     })
 }
 
-/// Reads a file of at most [`MAX_FILE_BYTES`] (never more, even if it grows meanwhile).
+/// Reads a file of at most [`MAX_FILE_BYTES`] by the one reader (a FIFO, a device or a
+/// directory is refused before it is opened; the file joins the input set).
 fn read_limited(path: &Path) -> Result<String, VariantError> {
-    use std::io::Read;
-    let io = |source| VariantError::Io {
+    use crate::brake::reader::{read_text, ReadError};
+    read_text(path, MAX_FILE_BYTES).map_err(|e| VariantError::Io {
         path: path.to_path_buf(),
-        source,
-    };
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .map_err(io)?
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(io)?;
-    if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(io(std::io::Error::other(format!(
-            "larger than the limit of {MAX_FILE_BYTES} bytes"
-        ))));
-    }
-    Ok(text)
+        source: match e {
+            ReadError::Io(io) => io,
+            other => std::io::Error::other(other.to_string()),
+        },
+    })
 }
 
 /// The arrays of tables a variant merges entry by entry.
@@ -577,7 +567,7 @@ pub enum LoadError {
     #[error(transparent)]
     Variant(#[from] VariantError),
     /// Quantities with wrong or unknown units.
-    #[error("{} has unit errors:\n  {}", path.display(), problems.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  "))]
+    #[error("{} has unit errors:\n  {}", shown(path), problems.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  "))]
     Units {
         /// The file.
         path: PathBuf,
@@ -585,7 +575,7 @@ pub enum LoadError {
         problems: Vec<UnitProblem>,
     },
     /// The merged, converted document is not a spec.
-    #[error("{} is not a valid brake spec:\n{message}", path.display())]
+    #[error("{} is not a valid brake spec:\n{message}", shown(path))]
     Spec {
         /// The file.
         path: PathBuf,

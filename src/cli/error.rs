@@ -87,6 +87,14 @@ impl From<Problems> for CliError {
     }
 }
 
+/// Writes `text` and a newline to stderr. A stderr that cannot be written (closed, a full disk,
+/// `2>/dev/full`) is ignored, where `eprintln!` would panic: the exit code still tells.
+pub fn eprint_line(text: &str) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{text}").and_then(|()| err.flush());
+}
+
 /// ` (did you mean `x`?)` for the candidate closest to `name` within a third of its length in
 /// edits (at least two), or nothing: for names the CLI itself checks (spec keys, `--body`).
 pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {

@@ -95,7 +95,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(text) => write_stdout(&text),
         Err(e) => {
-            eprintln!("error: {}", e.message);
+            error::eprint_line(&format!("error: {}", e.message));
             ExitCode::from(e.code)
         }
     }
@@ -108,7 +108,7 @@ fn write_stdout(text: &str) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: writing output: {e}");
+            error::eprint_line(&format!("error: writing output: {e}"));
             ExitCode::from(1)
         }
     }

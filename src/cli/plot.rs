@@ -48,7 +48,7 @@ pub fn format_of(path: &Path) -> Result<Format, CliError> {
         Some("png") => Ok(Format::Png),
         _ => Err(CliError::usage(format!(
             "--plot {}: the file name must end in .svg or .png",
-            path.display()
+            model_core::brake::shown(path)
         ))),
     }
 }
@@ -67,19 +67,21 @@ pub fn render(
 ) -> Result<(), CliError> {
     register_font();
     let format = format_of(path)?;
-    let fail = |e: String| CliError::failure(format!("writing plot {}: {e}", path.display()));
-    match format {
+    let shown = model_core::brake::shown(path);
+    let fail = |e: String| CliError::failure(format!("writing plot {shown}: {e}"));
+    // Through a file beside it, renamed into place, never over an input (output::write_file).
+    super::output::write_file(path, |tmp| match format {
         Format::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
+            let root = SVGBackend::new(tmp, size).into_drawing_area();
             draw(&root).map_err(fail)?;
             root.present().map_err(|e| fail(err(e)))
         }
         Format::Png => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
             draw_png(&root).map_err(fail)?;
             root.present().map_err(|e| fail(err(e)))
         }
-    }
+    })
 }
 
 /// A range padded by 5 % on each side (a flat range gets a unit width).
