@@ -1,22 +1,10 @@
 //! End-to-end tests of the `squeal` binary: run it, read what it prints.
 
+mod support;
+use support::*;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
 
 /// `(frequency, nodal diameters)` of every row of the unstable table.
 fn unstable_rows(text: &str) -> Vec<(f64, usize)> {
@@ -36,12 +24,6 @@ fn unstable_rows(text: &str) -> Vec<(f64, usize)> {
             (cells[2].parse().unwrap(), cells[5].parse().unwrap())
         })
         .collect()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = squeal(args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
@@ -560,11 +542,6 @@ fn analyze_lists_each_parameter_with_its_si_unit() {
     assert!(header.contains("k_l = 1.215e10 N/m^2"), "{header}");
     assert!(header.contains("t = 0.0214711 m"), "{header}");
     assert!(header.contains("mu = 0.35,"), "{header}");
-}
-
-mod support {
-    #[path = "nullable.rs"]
-    pub mod nullable;
 }
 
 #[test]

@@ -2,20 +2,12 @@
 //! minimal 2-dof model (held to its closed forms), and every bad file refused with exit 2 and
 //! its name.
 
+mod support;
+use support::*;
+
 use nalgebra::Complex;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn example(file: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -1,24 +1,10 @@
 //! End-to-end tests of `squeal onset`: the minimal 2-dof model of Hoffmann et al. against its
 //! closed forms (docs/model.md section 9.1), the brake's merges, the stability boundary.
 
+mod support;
+use support::*;
+
 use std::process::{Command, Output};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = squeal(args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    serde_json::from_slice(&o.stdout).expect("stdout is one JSON document")
-}
 
 fn example(file: &str) -> String {
     format!(

@@ -1,22 +1,10 @@
 //! End-to-end tests of `squeal propensity`: bad scatter declarations exit 2 naming them, the
 //! output does not depend on the thread count, merged shards equal one run, CSV rows, Ctrl-C.
 
+mod support;
+use support::*;
+
 use std::process::{Command, Output, Stdio};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("squeal-propensity-{name}-{}", std::process::id()));

@@ -1,27 +1,9 @@
 //! End-to-end tests of the study commands: `squeal mechanisms`, `convergence`, `sensitivity`, `map`.
 
+mod support;
+use support::*;
+
 use std::process::{Command, Output};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = squeal(args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
-}
 
 #[test]
 fn mechanisms_kld_drives_the_squeal_kff_does_not() {

@@ -2,15 +2,11 @@
 //! the SI spec they stand for (same modes), and unit or override mistakes are usage errors that
 //! name the field.
 
+mod support;
+use support::*;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
 
 fn text(b: &[u8]) -> String {
     String::from_utf8(b.to_vec()).expect("utf-8")

@@ -97,7 +97,7 @@ pub struct BrakeArgs {
     pub form: Option<Form>,
 
     /// Set a coefficient by name (a parameter such as k_l, or a field path such as
-    /// bodies.outer.length), after --mu and --form; VALUE may carry a unit (`200 mm`).
+    /// bodies.housing.mass), after --mu and --form; VALUE may carry a unit (`3000 g`).
     /// Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = Setting::parse)]
     pub set: Vec<Setting>,

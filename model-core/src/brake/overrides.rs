@@ -1,5 +1,5 @@
 //! Changes to a brake as opened: the friction of every lining, the moment form of every lining,
-//! and any coefficient by name (`k_l = 1e10`, `bodies.outer.length = 200 mm`).
+//! and any coefficient by name (`k_l = 1e10`, `bodies.housing.mass = 3 kg`).
 //!
 //! They apply in that order, after the brake is read: on a spec before it is checked and
 //! assembled (so the result is the same, bit for bit, as a spec file with those values), on a
@@ -202,14 +202,14 @@ mod tests {
 
     #[test]
     fn settings_equal_the_spec_with_those_values() {
-        let set = open(&["k_l=1e10", "mu=0.4", "bodies.outer.length=200 mm"]).unwrap();
+        let set = open(&["k_l=1e10", "mu=0.4", "bodies.housing.mass=3000 g"]).unwrap();
         let mut spec = brakes::calibrated();
         spec.set_param("k_l", 1e10);
         spec.set_param("mu", 0.4);
         for_each_value_mut(&mut spec, |o, f, v| {
             let id = CoefficientId::Field { owner: o, field: f };
-            if id.render(&brakes::calibrated()) == "bodies.outer.length" {
-                *v = Value::Num(0.2);
+            if id.render(&brakes::calibrated()) == "bodies.housing.mass" {
+                *v = Value::Num(3.0);
             }
         });
         assert_eq!(set.declared(), Some(&spec));
@@ -226,10 +226,10 @@ mod tests {
             e.starts_with("k_ll=1: unknown coefficient `k_ll` (did you mean `k_l`?)"),
             "{e}"
         );
-        let e = open(&["bodies.outer.length=2 kg"]).unwrap_err().to_string();
+        let e = open(&["bodies.housing.mass=2 m"]).unwrap_err().to_string();
         assert_eq!(
             e,
-            "bodies.outer.length=2 kg: bodies.outer.length is in m, `2 kg` is in kg"
+            "bodies.housing.mass=2 m: bodies.housing.mass is in kg, `2 m` is in m"
         );
         let e = open(&["mu=abc"]).unwrap_err().to_string();
         assert!(e.starts_with("mu=abc: `abc` is not a number"), "{e}");
