@@ -164,7 +164,12 @@ fn a_full_stderr_or_stdout_is_no_panic() {
         eprintln!("SKIPPED: no /dev/full on this system");
         return;
     }
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
     let run = |args: &[&str], out: bool, err: bool| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_squeal"));
         c.args(args);
@@ -198,7 +203,10 @@ fn control_characters_in_file_names_are_escaped() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("a\\0b\\nc.toml"), "{err}");
-    assert!(!err.contains('\0') && err.trim_end().lines().count() <= 4, "{err:?}");
+    assert!(
+        !err.contains('\0') && err.trim_end().lines().count() <= 4,
+        "{err:?}"
+    );
 }
 
 /// The example spec with parameter `name`'s value line replaced by `value = {value}`.
@@ -234,7 +242,10 @@ fn set_gives_the_modes_of_a_spec_with_those_values_bit_for_bit() {
 #[test]
 fn bad_settings_are_usage_errors_naming_them() {
     let o = squeal(&["analyze", "--set", "k_ll=1e10"]);
-    refused(&o, "--set k_ll=1e10: unknown coefficient `k_ll` (did you mean `k_l`?)");
+    refused(
+        &o,
+        "--set k_ll=1e10: unknown coefficient `k_ll` (did you mean `k_l`?)",
+    );
     let o = squeal(&["analyze", "--set", "k_l=3 mm"]);
     refused(&o, "--set k_l=3 mm: k_l is in N/m^2, `3 mm` is in m");
     let o = squeal(&["analyze", "--set", "k_l"]);
