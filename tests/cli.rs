@@ -4,7 +4,7 @@ mod support;
 use support::*;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
 /// `(frequency, nodal diameters)` of every row of the unstable table.
 fn unstable_rows(text: &str) -> Vec<(f64, usize)> {

@@ -7,7 +7,6 @@ use support::*;
 
 use nalgebra::Complex;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 fn example(file: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))

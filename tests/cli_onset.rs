@@ -4,8 +4,6 @@
 mod support;
 use support::*;
 
-use std::process::{Command, Output};
-
 fn example(file: &str) -> String {
     format!(
         "{}/examples/minimal_2dof/{file}",

@@ -3,8 +3,6 @@
 mod support;
 use support::*;
 
-use std::process::{Command, Output};
-
 #[test]
 fn mechanisms_kld_drives_the_squeal_kff_does_not() {
     let o = squeal(&["mechanisms"]);

@@ -6,7 +6,6 @@ mod support;
 use support::*;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 fn text(b: &[u8]) -> String {
     String::from_utf8(b.to_vec()).expect("utf-8")

@@ -1,5 +1,5 @@
 //! Any brake, opened with one call: a built-in parameter set, a TOML spec file or text, or a
-//! manifest of matrices, with overrides; read, checked and assembled into one [`Model`].
+//! manifest of matrices, with overrides; read, checked and assembled into one [`crate::Model`].
 //!
 //! ```no_run
 //! use model_core::brake::{Brake, Source};
