@@ -261,3 +261,93 @@ fn plain(message: &str) -> String {
     }
     message.to_string()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped example spec (the calibrated brake, no units or base).
+    fn example() -> String {
+        include_str!("../../../examples/heavy_vehicle.toml").to_string()
+    }
+
+    #[test]
+    fn every_problem_is_named_by_its_path() {
+        // The second `functions = 20` is the outer pad's; `thickness` is the disc's.
+        let text = example();
+        let at = text.match_indices("functions = 20").nth(1).unwrap().0;
+        let text = format!("{}functions = 20.5{}", &text[..at], &text[at + 14..]).replacen(
+            "thickness =",
+            "thicknes =",
+            1,
+        );
+        let problems = parse_spec(&text).unwrap_err();
+        let all = problems.join("\n");
+        assert!(
+            all.contains("bodies.outer.functions: expected an integer >= 0, got 20.5"),
+            "{all}"
+        );
+        assert!(
+            all.contains(
+                "bodies.disc.thicknes: unknown field `thicknes` (did you mean `thickness`?)"
+            ),
+            "{all}"
+        );
+        assert!(problems.len() >= 2, "{all}");
+    }
+
+    #[test]
+    fn every_field_of_every_item_is_checked_in_one_read() {
+        // Three type errors in two bodies, an unknown and a missing field in a lining, a bad
+        // Rayleigh factor and a bad parameter: each one named, none hiding another.
+        let text = example()
+            .replacen("functions = 20", "functions = 20.5", 2)
+            .replacen("length = 0.25", "length = \"abc\"", 1)
+            .replacen("mass = 30.32", "mass = true", 1)
+            .replacen("preload = \"n0\"", "preloda = \"n0\"", 1)
+            .replacen("value = 1e5", "value = \"x\"", 1)
+            .replacen(
+                "[[params]]\nname = \"mu\"",
+                "[damping]\nalpha = \"q\"\nbeta = [1]\n\n[[params]]\nname = \"mu\"",
+                1,
+            );
+        let problems = parse_spec(&text).unwrap_err();
+        let all = problems.join("\n");
+        for expected in [
+            "bodies.disc.functions: expected an integer >= 0, got 20.5",
+            "bodies.disc.mass: expected a number or the name of a [[params]] entry",
+            "bodies.outer.functions: expected an integer >= 0, got 20.5",
+            "bodies.outer.length: expected a number, got the string \"abc\"",
+            "linings[0].preloda: unknown field `preloda` (did you mean `preload`?)",
+            "linings[0]: missing field `preload`",
+            "params.n0.value: expected a number, got the string \"x\"",
+            "damping.beta: expected a number or the name",
+        ] {
+            assert!(all.contains(expected), "`{expected}` not in\n{all}");
+        }
+        // `alpha = "q"` is a parameter name: valid TOML, left for the checking stage.
+        assert_eq!(problems.len(), 8, "{all}");
+    }
+
+    #[test]
+    fn bad_kinds_and_values_are_named() {
+        let text = example().replacen("kind = \"pad\"", "kind = \"pda\"", 1);
+        let all = parse_spec(&text).unwrap_err().join("\n");
+        assert!(
+            all.contains("unknown kind `pda` (did you mean `pad`?)"),
+            "{all}"
+        );
+        let text = example().replacen("friction = \"mu\"", "friction = true", 1);
+        let all = parse_spec(&text).unwrap_err().join("\n");
+        assert!(
+            all.contains("linings[0].friction: expected a number or the name"),
+            "{all}"
+        );
+    }
+
+    #[test]
+    fn syntax_errors_keep_their_line() {
+        let all = parse_spec("name = \n").unwrap_err().join("\n");
+        assert!(all.contains("line 1"), "{all}");
+    }
+}
