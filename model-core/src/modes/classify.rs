@@ -27,6 +27,7 @@ pub fn is_unstable(s: Complex64) -> bool {
 
 /// The disc wave in a mode: dominant nodal-diameter count `k` and travelling direction `D`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DiscWave {
     /// `k` with the largest `|A_k|^2 + |B_k|^2`.
     pub nodal_diameters: usize,
@@ -58,7 +59,8 @@ pub fn disc_wave(layout: &Layout, q: &DVector<Complex64>) -> Option<DiscWave> {
     let (k, e, a, b) = best;
     (e > 0.0).then(|| DiscWave {
         nodal_diameters: k,
-        direction: -2.0 * (a * b.conj()).im / e,
+        // `+ 0.0`: a standing wave's `-0.0` prints as `0`.
+        direction: -2.0 * (a * b.conj()).im / e + 0.0,
         share: e / total,
     })
 }

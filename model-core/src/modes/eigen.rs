@@ -123,6 +123,30 @@ pub enum SolveError {
         /// Magnitudes of the inputs.
         magnitudes: Magnitudes,
     },
+    /// A stiffness too far above the bodies' for double precision ([`super::contrast`]).
+    #[error(
+        "{coefficient} = {value:.3e} N/m ({joint}) is {contrast:.1e} times the stiffness EI/L^3 = \
+         {body_stiffness:.1e} N/m of `{body}`, beyond the {:.0e} double precision resolves\n\
+         make that joint rigid (one rigid body instead of two) or use a stiffness below \
+         {limit:.1e} N/m",
+        super::contrast::MAX_CONTRAST
+    )]
+    StiffnessContrast {
+        /// The coefficient's name (a parameter, or a field path).
+        coefficient: String,
+        /// Its value (the spec's, before a lining's length is applied).
+        value: f64,
+        /// What it couples (`piston_a to housing`).
+        joint: String,
+        /// Its stiffness in N/m over the body's `EI / L^3`.
+        contrast: f64,
+        /// The softest flexible body.
+        body: String,
+        /// That body's `EI / L^3`, N/m.
+        body_stiffness: f64,
+        /// The largest stiffness accepted, N/m.
+        limit: f64,
+    },
     /// A mode's residual is too large for its values to be trusted.
     #[error(
         "mode {mode} (s = {s:.6e}, {:.6e} Hz) has residual {residual:.1e} > {:.0e}: \

@@ -11,12 +11,17 @@
 //! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
 //! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`].
 
+pub mod certify;
 pub mod classify;
+pub mod contrast;
 pub mod damped;
 pub mod eigen;
+#[cfg(feature = "serde")]
+mod record;
 pub mod schur;
 pub mod standard;
 
+pub use certify::{ModeClass, Problem};
 pub use classify::{by_frequency, disc_wave, is_unstable, nearest_assignment, s_from_nu, DiscWave};
 pub use damped::{damped_eigenvalues, solve_damped};
 pub use eigen::{eigenvalues, solve, EigenSolution, Magnitudes, SolveError, Want};
@@ -27,19 +32,27 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::fmt;
 
-/// One complex mode `s = sigma + i omega` with its shape.
+/// One complex mode `s = sigma + i omega` with its shape and its certificate: the one record of
+/// a mode (tables, JSON and CSV are views of it).
 #[derive(Clone, Debug)]
 pub struct ComplexMode {
+    /// 1-based position in frequency order among the modes of the solve that found it.
+    pub index: usize,
     /// Eigenvalue `s`, 1/s.
     pub s: Complex64,
     /// `Im s / 2 pi`, Hz.
     pub frequency_hz: f64,
     /// `Re s`, 1/s: positive means a growing vibration.
     pub growth_rate: f64,
-    /// `-Re s / |s|` (negative for a growing mode).
+    /// `-Re s / |s|` (negative for a growing mode; `0`, never `-0`, for a neutral one).
     pub damping_ratio: f64,
-    /// Whether the mode squeals (the thresholds of [`classify::is_unstable`]).
+    /// Whether the mode squeals: `class == ModeClass::Unstable`.
     pub unstable: bool,
+    /// Unstable, stable, or unresolved by [`ComplexMode::error_bound`] ([`ModeClass::of`]).
+    pub class: ModeClass,
+    /// First-order bound on the error of `s`, 1/s ([`certify`]: condition number times backward
+    /// error); infinite when the eigenvalue is defective.
+    pub error_bound: f64,
     /// The disc wave, when the model has a disc.
     pub wave: Option<DiscWave>,
     /// Undamped: `||K q + s^2 M q|| / (||K||_F ||q||)` ([`eigen::residual`]); damped: the
@@ -80,8 +93,12 @@ impl fmt::Display for ComplexMode {
                 w.nodal_diameters, w.direction
             )?;
         }
-        if self.unstable {
-            write!(f, ", UNSTABLE")?;
+        match self.class {
+            ModeClass::Unstable => write!(f, ", UNSTABLE")?,
+            ModeClass::Unresolved => {
+                write!(f, ", UNRESOLVED (error bound {:.1e} 1/s)", self.error_bound)?
+            }
+            ModeClass::Stable => {}
         }
         Ok(())
     }
@@ -98,6 +115,18 @@ impl Modes {
     /// The unstable (squealing) modes, by frequency.
     pub fn unstable(&self) -> impl Iterator<Item = &ComplexMode> {
         self.modes.iter().filter(|m| m.unstable)
+    }
+
+    /// The modes whose growth rate the error bound cannot sign ([`ModeClass::Unresolved`]).
+    pub fn unresolved(&self) -> impl Iterator<Item = &ComplexMode> {
+        self.modes
+            .iter()
+            .filter(|m| m.class == ModeClass::Unresolved)
+    }
+
+    /// Largest error bound of any mode, 1/s.
+    pub fn max_error_bound(&self) -> f64 {
+        self.modes.iter().map(|m| m.error_bound).fold(0.0, f64::max)
     }
 
     /// Largest residual of any mode.
@@ -137,16 +166,26 @@ pub fn wave_name(direction: f64) -> &'static str {
     }
 }
 
-/// Complex modes of a model, with vectors (damped when the model declares damping).
+/// Complex modes of a model, with vectors and error bounds (damped when the model declares
+/// damping); a model whose stiffness contrast double precision cannot resolve is refused
+/// ([`contrast::check`]).
 pub fn complex_modes(model: &dyn Model) -> Result<Modes, SolveError> {
+    contrast::check(model)?;
+    let (m, k, d) = (model.mass(), model.stiffness(), model.damping_parts());
+    let sol = match &d {
+        None => solve(&m, &k, Want::BOTH)?,
+        Some(d) => solve_damped(&m, &k, d, Want::BOTH)?,
+    };
     Ok(classified(
-        solve_model(model, Want::RIGHT)?,
+        sol,
+        &Problem::new(&m, &k, d.as_ref()),
         &model.layout(),
     ))
 }
 
 /// `s` of every mode of a model with the vectors asked for (damped when it declares damping).
 pub fn solve_model<M: Model + ?Sized>(model: &M, want: Want) -> Result<EigenSolution, SolveError> {
+    contrast::check(model)?;
     let (m, k) = (model.mass(), model.stiffness());
     match model.damping_parts() {
         None => solve(&m, &k, want),
@@ -157,6 +196,7 @@ pub fn solve_model<M: Model + ?Sized>(model: &M, want: Want) -> Result<EigenSolu
 /// Eigenvalues `s` of a model (no vectors), sorted by [`by_frequency`]; damped when it declares
 /// damping.
 pub fn eigenvalues_of<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, SolveError> {
+    contrast::check(model)?;
     let (m, k) = (model.mass(), model.stiffness());
     match model.damping_parts() {
         None => eigenvalues(&m, &k),
@@ -183,34 +223,49 @@ pub fn aligned_vectors<M: Model + ?Sized>(
     Ok(out)
 }
 
-/// Complex modes of `s^2 M q + K q = 0` (undamped), with vectors, classified on `layout`.
+/// Complex modes of `s^2 M q + K q = 0` (undamped), with vectors and error bounds, classified
+/// on `layout`.
 pub fn modes_of(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
     layout: &Layout,
 ) -> Result<Modes, SolveError> {
-    Ok(classified(solve(mass, stiffness, Want::RIGHT)?, layout))
+    Ok(classified(
+        solve(mass, stiffness, Want::BOTH)?,
+        &Problem::new(mass, stiffness, None),
+        layout,
+    ))
 }
 
-/// The modes of a solution with right vectors (already sorted by [`by_frequency`]).
-fn classified(sol: EigenSolution, layout: &Layout) -> Modes {
+/// The modes of a solution with right and left vectors (already sorted by [`by_frequency`]),
+/// certified against `problem`.
+fn classified(sol: EigenSolution, problem: &Problem<'_>, layout: &Layout) -> Modes {
     let right = sol.right.unwrap_or_else(|| DMatrix::zeros(0, 0));
+    let bounds = match &sol.left {
+        Some(left) => problem.bounds(&sol.s, &right, left),
+        None => vec![f64::INFINITY; sol.s.len()],
+    };
     let modes = sol
         .s
         .iter()
         .enumerate()
         .map(|(j, &s)| {
             let q = right.column(j).into_owned();
+            let class = ModeClass::of(s, bounds[j]);
             ComplexMode {
+                index: j + 1,
                 s,
                 frequency_hz: classify::frequency_hz(s),
                 growth_rate: s.re,
+                // `+ 0.0` turns the `-0.0` of a neutral mode (`-(+0) / |s|`) into `0`.
                 damping_ratio: if s.norm() > 0.0 {
-                    -s.re / s.norm()
+                    -s.re / s.norm() + 0.0
                 } else {
                     0.0
                 },
-                unstable: is_unstable(s),
+                unstable: class == ModeClass::Unstable,
+                class,
+                error_bound: bounds[j],
                 wave: disc_wave(layout, &q),
                 residual: sol.residuals[j],
                 vector: q,
