@@ -489,7 +489,7 @@ fn analyze_csv_has_the_struct_header_and_one_row_per_mode() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("index,frequency_hz,growth_rate,damping_ratio,unstable,nodal_diameters,direction,wave,residual")
+        Some("index,frequency_hz,growth_rate,damping_ratio,unstable,nodal_diameters,direction,wave,residual,error_bound,class")
     );
     assert_eq!(lines.count(), 66);
     let o = squeal(&["analyze", "--csv", "-u"]);
@@ -609,5 +609,128 @@ fn streamed_json_and_csv_end_quietly_when_the_reader_stops() {
         let o = child.wait_with_output().unwrap();
         assert!(o.status.success(), "{format}: {}", stderr(&o));
         assert!(!stderr(&o).contains("error"), "{format}: {}", stderr(&o));
+    }
+}
+
+/// The numbers in `text` that are a negative zero (`-0.0`, `-0`, `-0e0`, ...), as written.
+fn negative_zeros(text: &str) -> Vec<String> {
+    text.split(|c: char| c.is_whitespace() || ",:[]{}\"".contains(c))
+        .filter(|t| t.starts_with('-') && t.parse::<f64>() == Ok(0.0))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn no_json_or_csv_of_the_built_in_brakes_carries_a_negative_zero() {
+    assert_eq!(
+        negative_zeros("-0.0, 0.0 -0 -1e-3 [-0e0]"),
+        ["-0.0", "-0", "-0e0"]
+    );
+    let minimal = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/minimal_2dof/model.toml"
+    );
+    let damped = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/specs/brakes/heavy_vehicle_damped.toml"
+    );
+    for args in [
+        &["analyze", "--json"][..],
+        &["analyze", "--csv"],
+        &["analyze", "--brake", "appendix-b", "--json"],
+        &["analyze", "--spec", damped, "--json"],
+        &["analyze", "--spec", damped, "--csv"],
+        &["analyze", "--matrices", minimal, "--json"],
+        &["analyze", "--matrices", minimal, "--csv"],
+        &["mechanisms", "--json"],
+        &["sweep", "--steps", "5", "--json"],
+        &["sweep", "--steps", "5", "--csv"],
+        &[
+            "map",
+            "--x",
+            "mu:0:0.7:3",
+            "--y",
+            "k_l:1e10:1.4e10:3",
+            "--json",
+        ],
+        &[
+            "map",
+            "--x",
+            "mu:0:0.7:3",
+            "--y",
+            "k_l:1e10:1.4e10:3",
+            "--csv",
+        ],
+    ] {
+        let o = squeal(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let zeros = negative_zeros(&stdout(&o));
+        assert!(zeros.is_empty(), "{args:?}: {} negative zeros", zeros.len());
+    }
+}
+
+#[test]
+fn every_mode_carries_its_error_bound_and_class() {
+    let doc = json(&["analyze", "--json"]);
+    assert_eq!(doc["model"]["unresolved_count"], 0);
+    for m in doc["modes"].as_array().unwrap() {
+        let bound = m["error_bound"]
+            .as_f64()
+            .expect("a finite bound on the brake");
+        let s = m["s"]["re"]
+            .as_f64()
+            .unwrap()
+            .hypot(m["s"]["im"].as_f64().unwrap());
+        assert!(bound > 0.0 && bound < 1e-9 * s, "{m}");
+        let class = m["class"].as_str().unwrap();
+        assert_eq!(m["unstable"] == true, class == "unstable", "{m}");
+        assert!(class == "unstable" || class == "stable", "{m}");
+    }
+}
+
+#[test]
+fn a_rigid_spring_is_refused_by_name_with_a_rigid_joint_suggested() {
+    let o = squeal(&["spec"]);
+    let text = stdout(&o).replacen("value = 3e9", "value = 1e30", 1);
+    assert!(
+        text.contains("1e30"),
+        "k_p6 is a parameter of the built-in spec"
+    );
+    let path = temp_file("rigid_k_p6.toml", &text);
+    for command in ["analyze", "sweep"] {
+        let o = squeal(&[command, "--spec", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(1), "{command}: {}", stdout(&o));
+        let err = stderr(&o);
+        assert!(err.contains("k_p6 = 1.000e30 N/m"), "{err}");
+        assert!(err.contains("rigid"), "{err}");
+        assert!(err.lines().count() <= 4, "{err}");
+        assert!(err.lines().all(|l| l.chars().count() <= 160), "{err}");
+        assert!(o.stdout.is_empty(), "{command}");
+    }
+}
+
+#[test]
+fn close_frequencies_print_apart_and_magnitudes_in_significant_digits() {
+    let minimal = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/minimal_2dof/model.toml"
+    );
+    let o = squeal(&["analyze", "--matrices", minimal]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains(" 0.1592 ") && text.contains(" 0.1949 "),
+        "{text}"
+    );
+    assert!(!text.contains("0.0e0"), "{text}");
+    let o = squeal(&["shapes", "--mode", "6452"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let peaks = text.split("mode shape):").nth(1).expect("the peak list");
+    for line in peaks.lines().filter(|l| !l.trim().is_empty()) {
+        let cell = line.split_whitespace().nth(1).unwrap();
+        assert!(!cell.contains('e'), "{line}");
+        let digits = cell.trim_start_matches(['0', '.']).replace('.', "");
+        assert_eq!(digits.len(), 4, "{line}");
     }
 }

@@ -5,14 +5,13 @@ use super::brake::{
 };
 use super::error::CliError;
 use super::format;
-use super::json::{modes_json, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
+use super::json::{csv_of, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
 use clap::Args;
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
-use model_core::modes::{wave_name, ComplexMode, Modes};
+use model_core::modes::{wave_name, ComplexMode, ModeClass};
 use model_core::Model;
-use serde::Serialize;
 
 /// Options of `squeal analyze`.
 #[derive(Args, Clone, Debug)]
@@ -43,58 +42,36 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     let solved = args.brake.solve()?;
     match out.mode {
         Mode::Json => output::json(&report(&solved)),
-        Mode::Csv => output::csv(
-            numbered(&solved.modes)
-                .filter(|(_, m)| m.unstable || !args.unstable_only)
-                .map(|(i, m)| ModeRow::new(i, m)),
-            &[],
+        Mode::Csv => csv_of(
+            solved
+                .modes
+                .modes
+                .iter()
+                .filter(|m| m.unstable || !args.unstable_only),
+            &CSV_KEYS,
         ),
         Mode::Text => Ok(render(&solved, args.unstable_only)),
     }
 }
 
-/// One CSV row of `squeal analyze --csv` (empty cells where the mode does not move the disc).
-#[derive(Debug, Default, Serialize)]
-pub struct ModeRow {
-    /// 1-based index in frequency order.
-    pub index: usize,
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// Growth rate `Re s`, 1/s.
-    pub growth_rate: f64,
-    /// `-Re s / |s|`.
-    pub damping_ratio: f64,
-    /// Whether the mode squeals.
-    pub unstable: bool,
-    /// Dominant nodal-diameter count of the disc wave.
-    pub nodal_diameters: Option<usize>,
-    /// Travelling direction `D` of that wave.
-    pub direction: Option<f64>,
-    /// `forward`, `backward` or `standing`.
-    pub wave: Option<&'static str>,
-    /// Relative residual.
-    pub residual: f64,
-}
-
-impl ModeRow {
-    /// The row of mode `index` (1-based).
-    pub fn new(index: usize, m: &ComplexMode) -> ModeRow {
-        ModeRow {
-            index,
-            frequency_hz: m.frequency_hz,
-            growth_rate: m.growth_rate,
-            damping_ratio: m.damping_ratio,
-            unstable: m.unstable,
-            nodal_diameters: m.nodal_diameters(),
-            direction: m.direction(),
-            wave: m.direction().map(wave_name),
-            residual: m.residual,
-        }
-    }
-}
+/// The columns of `squeal analyze --csv`: keys of the mode record's serialised form (empty cells
+/// where a mode does not move the disc, or its bound is infinite).
+pub const CSV_KEYS: [&str; 11] = [
+    "index",
+    "frequency_hz",
+    "growth_rate",
+    "damping_ratio",
+    "unstable",
+    "nodal_diameters",
+    "direction",
+    "wave",
+    "residual",
+    "error_bound",
+    "class",
+];
 
 /// The JSON document of an analysis.
-pub fn report(a: &Solved) -> Report {
+pub fn report(a: &Solved) -> Report<'_> {
     Report {
         schema_version: SCHEMA_VERSION,
         model: ModelSummary {
@@ -106,17 +83,18 @@ pub fn report(a: &Solved) -> Report {
             params: params(&a.brake, &a.model),
             params_units: params_units(&a.brake, &a.model),
             unstable_count: a.modes.unstable().count(),
+            unresolved_count: a.modes.unresolved().count(),
             max_residual: a.modes.max_residual(),
             unstable_threshold: Thresholds::default(),
         },
-        modes: modes_json(&a.modes),
+        modes: &a.modes,
     }
 }
 
 /// The header line and the tables.
 pub fn render(a: &Solved, unstable_only: bool) -> String {
-    let unstable: Vec<(usize, &ComplexMode)> =
-        numbered(&a.modes).filter(|m| m.1.unstable).collect();
+    let unstable: Vec<&ComplexMode> = a.modes.unstable().collect();
+    let unresolved: Vec<&ComplexMode> = a.modes.unresolved().collect();
     let mut out = format!(
         "{}: {} dofs, mu = {}",
         a.brake.title(),
@@ -132,33 +110,46 @@ pub fn render(a: &Solved, unstable_only: bool) -> String {
         out.push_str(&format!("parameters (SI): {coefficients}\n"));
     }
     out.push_str(&format!(
-        "{} modes, {} unstable; largest residual {}\n\n",
+        "{} modes, {} unstable, {} unresolved; largest residual {}, largest error bound {} 1/s\n\n",
         a.modes.modes.len(),
         unstable.len(),
-        format::sci(a.modes.max_residual(), 1, false)
+        unresolved.len(),
+        format::sci(a.modes.max_residual(), 1, false),
+        format::sci(a.modes.max_error_bound(), 1, false)
     ));
     if unstable.is_empty() {
         out.push_str("No unstable modes: nothing squeals.\n");
     } else {
         out.push_str(&format!(
-            "Unstable modes (growth rate > {UNSTABLE_GROWTH:e} 1/s and > {UNSTABLE_RELATIVE:e} |s|):\n"
+            "Unstable modes (growth rate > {UNSTABLE_GROWTH:e} 1/s, > {UNSTABLE_RELATIVE:e} |s| and > its error bound):\n"
         ));
         out.push_str(&table(unstable.into_iter()).render(2));
     }
+    if !unresolved.is_empty() {
+        out.push_str(
+            "\nUnresolved modes (error bound >= |growth rate|: double precision cannot tell \
+             whether they grow):\n",
+        );
+        out.push_str(&table(unresolved.into_iter()).render(2));
+    }
     if !unstable_only {
-        out.push_str("\nAll modes by frequency (* unstable):\n");
-        out.push_str(&table(numbered(&a.modes)).render(2));
+        out.push_str("\nAll modes by frequency (* unstable, ? unresolved):\n");
+        out.push_str(&table(a.modes.modes.iter()).render(2));
     }
     out
 }
 
-/// Modes with their 1-based index in frequency order.
-fn numbered(modes: &Modes) -> impl Iterator<Item = (usize, &ComplexMode)> {
-    modes.modes.iter().enumerate().map(|(i, m)| (i + 1, m))
+/// The marker of a mode's class in the tables.
+fn marker(m: &ComplexMode) -> &'static str {
+    match m.class {
+        ModeClass::Unstable => "*",
+        ModeClass::Unresolved => "?",
+        ModeClass::Stable => "",
+    }
 }
 
 /// The mode table.
-fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
+fn table<'a>(modes: impl Iterator<Item = &'a ComplexMode>) -> Table {
     let mut t = Table::new(&[
         ("", "", Align::Left),
         ("#", "", Align::Right),
@@ -169,8 +160,9 @@ fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
         ("D", "", Align::Right),
         ("wave", "", Align::Left),
         ("residual", "", Align::Right),
+        ("error bound", "1/s", Align::Right),
     ]);
-    for (i, m) in modes {
+    for m in modes {
         let neutral = format::is_round_off(m.growth_rate, m.s.norm());
         let (nd, dir, wave) = match m.wave {
             Some(w) => (
@@ -181,8 +173,8 @@ fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
             None => ("-".into(), "-".into(), "-".into()),
         };
         t.row(vec![
-            if m.unstable { "*" } else { "" }.into(),
-            i.to_string(),
+            marker(m).into(),
+            m.index.to_string(),
             format::hz(m.frequency_hz),
             format::mode_growth(m),
             if neutral {
@@ -194,6 +186,7 @@ fn table<'a>(modes: impl Iterator<Item = (usize, &'a ComplexMode)>) -> Table {
             dir,
             wave,
             format::sci(m.residual, 1, false),
+            format::sci(m.error_bound, 1, false),
         ]);
     }
     t

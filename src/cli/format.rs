@@ -1,11 +1,12 @@
 //! How the CLI prints numbers: one round-off rule for every table and plot label.
 //!
-//! The rule: a number is printed with a fixed count of decimals chosen per quantity (frequency
-//! 0.1 Hz, growth rate 0.001 1/s, ...), and anything that prints as zero prints as `0`-style
-//! digits without a sign (never `-0.0`). A growth rate the mode classification treats as
-//! round-off (|Re s| within the instability thresholds) prints as `0`. Coefficient values print
-//! with up to nine decimals so that grid round-off (`0.30000000000000004`) disappears, in
-//! exponent form outside 1e-3 ..= 1e5.
+//! The rule: a number is printed with the digits its quantity needs (a frequency with at least
+//! four significant digits and one decimal, a growth rate with 0.001 1/s, a magnitude with four
+//! significant digits, ...), and anything that prints as zero prints as `0`-style digits without
+//! a sign (never `-0.0`); an exact zero in exponent form is `0`, not `0.0e0`. A growth rate the
+//! mode classification treats as round-off (|Re s| within the instability thresholds) prints as
+//! `0`. Coefficient values print with up to nine decimals so that grid round-off
+//! (`0.30000000000000004`) disappears, in exponent form outside 1e-3 ..= 1e5.
 
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::modes::ComplexMode;
@@ -20,9 +21,12 @@ pub fn signed(v: f64, decimals: usize) -> String {
     unsigned_zero(format!("{v:+.decimals$}"))
 }
 
-/// `v` in exponent form with `decimals` decimals (`1.2e-3`), with a sign when `sign`.
+/// `v` in exponent form with `decimals` decimals (`1.2e-3`), with a sign when `sign`; an exact
+/// zero is `0`.
 pub fn sci(v: f64, decimals: usize, sign: bool) -> String {
-    if sign {
+    if v == 0.0 {
+        "0".into()
+    } else if sign {
         unsigned_zero(format!("{v:+.decimals$e}"))
     } else {
         unsigned_zero(format!("{v:.decimals$e}"))
@@ -60,9 +64,31 @@ pub fn mode_growth(m: &ComplexMode) -> String {
     growth(m.growth_rate, m.s.norm())
 }
 
-/// A frequency in Hz with one decimal.
+/// A frequency in Hz with at least four significant digits and at least one decimal
+/// (`6452.3`, `57.30`, `0.1592`): two modes at 0.159 and 0.195 Hz never print alike.
 pub fn hz(f: f64) -> String {
-    fixed(f, 1)
+    if !f.is_finite() || f == 0.0 {
+        return fixed(f, 1);
+    }
+    let magnitude = f.abs().log10().floor() as i32;
+    fixed(f, (3 - magnitude).clamp(1, 17) as usize)
+}
+
+/// A magnitude with `digits` significant digits (`1.125`, `0.5657`), in exponent form
+/// (`2.500e-6`) outside 1e-3 ..= 1e5; zero is `0`.
+pub fn sig(v: f64, digits: usize) -> String {
+    let digits = digits.max(1);
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&v.abs()) {
+        return sci(v, digits - 1, false);
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    fixed(v, (digits as i32 - 1 - magnitude).max(0) as usize)
 }
 
 /// A coefficient value: up to nine decimals, exponent form outside 1e-3 ..= 1e5.
@@ -92,8 +118,26 @@ mod tests {
         assert_eq!(signed(-0.0001, 2), "0.00");
         assert_eq!(signed(0.5, 2), "+0.50");
         assert_eq!(signed(-0.5, 1), "-0.5");
-        assert_eq!(sci(-0.0, 1, true), "0.0e0");
+        assert_eq!(sci(-0.0, 1, true), "0");
+        assert_eq!(sci(-1e-300 * 1e-300, 1, true), "0");
         assert_eq!(sci(-2.5e-9, 1, true), "-2.5e-9");
+    }
+
+    #[test]
+    fn frequencies_keep_four_significant_digits() {
+        assert_eq!(hz(0.159_15), "0.1592");
+        assert_eq!(hz(0.194_97), "0.1950");
+        assert_eq!(hz(57.296), "57.30");
+        assert_eq!(hz(6452.34), "6452.3");
+        assert_eq!(hz(11243.2), "11243.2");
+        assert_eq!(hz(0.0), "0.0");
+        assert_eq!(hz(-0.0), "0.0");
+        assert_eq!(sci(0.0, 1, false), "0");
+        assert_eq!(sig(1.125, 4), "1.125");
+        assert_eq!(sig(0.565_685, 4), "0.5657");
+        assert_eq!(sig(2.5e-6, 4), "2.500e-6");
+        assert_eq!(sig(0.0, 4), "0");
+        assert_eq!(sig(12345.0, 4), "12345");
     }
 
     #[test]

@@ -1,8 +1,11 @@
-//! The JSON views shared by the commands: a mode (`squeal analyze --json`, `mechanisms --json`),
-//! a complex number, the analysis report (field by field in the README).
+//! The JSON views shared by the commands: a complex number, the analysis report (field by field
+//! in the README), and the CSV of records. A mode is not declared here: its JSON is the
+//! serialised `model_core::modes::ComplexMode` (model-core's `serde` feature), its CSV a
+//! selection of those keys ([`csv_of`]).
 
+use super::error::CliError;
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
-use model_core::modes::{wave_name, ComplexMode, Modes};
+use model_core::modes::Modes;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
 
@@ -11,13 +14,13 @@ pub const SCHEMA_VERSION: u32 = 1;
 
 /// The whole document: the model summary and every mode.
 #[derive(Debug, Serialize)]
-pub struct Report {
+pub struct Report<'a> {
     /// Layout version, [`SCHEMA_VERSION`].
     pub schema_version: u32,
     /// What was analysed.
     pub model: ModelSummary,
-    /// Every mode, by increasing frequency.
-    pub modes: Vec<ModeJson>,
+    /// Every mode, by increasing frequency (the mode record's own keys).
+    pub modes: &'a Modes,
 }
 
 /// What was analysed and a digest of the result.
@@ -40,6 +43,8 @@ pub struct ModelSummary {
     pub params_units: BTreeMap<String, Option<String>>,
     /// Number of unstable modes.
     pub unstable_count: usize,
+    /// Number of modes whose growth rate the error bound cannot sign.
+    pub unresolved_count: usize,
     /// Largest relative residual of any mode.
     pub max_residual: f64,
     /// The growth-rate thresholds above which a mode counts as unstable.
@@ -73,63 +78,27 @@ pub struct Complex {
     pub im: f64,
 }
 
-/// One mode.
-#[derive(Debug, Serialize)]
-pub struct ModeJson {
-    /// 1-based position in frequency order (the `#` column of the table).
-    pub index: usize,
-    /// Eigenvalue `s = sigma + i omega`, 1/s.
-    pub s: Complex,
-    /// `Im s / 2 pi`, Hz.
-    pub frequency_hz: f64,
-    /// `Re s`, 1/s; positive grows.
-    pub growth_rate: f64,
-    /// `-Re s / |s|`; negative for a growing mode.
-    pub damping_ratio: f64,
-    /// Whether the mode squeals.
-    pub unstable: bool,
-    /// Dominant disc nodal-diameter count, `null` when the mode does not move the disc.
-    pub nodal_diameters: Option<usize>,
-    /// Travelling direction `D` of that disc wave, -1 ..= +1.
-    pub direction: Option<f64>,
-    /// `forward`, `backward` or `standing` (|D| <= 0.5).
-    pub wave: Option<&'static str>,
-    /// Share of the disc's modal amplitude in the dominant nodal-diameter count, 0 ..= 1.
-    pub disc_share: Option<f64>,
-    /// Relative residual `||K q + s^2 M q|| / (||K|| ||q||)`.
-    pub residual: f64,
-}
-
-impl ModeJson {
-    /// The JSON view of mode number `index` (1-based).
-    pub fn new(index: usize, m: &ComplexMode) -> ModeJson {
-        ModeJson {
-            index,
-            s: Complex {
-                re: m.s.re,
-                im: m.s.im,
-            },
-            frequency_hz: m.frequency_hz,
-            growth_rate: m.growth_rate,
-            damping_ratio: m.damping_ratio,
-            unstable: m.unstable,
-            nodal_diameters: m.nodal_diameters(),
-            direction: m.direction(),
-            wave: m.direction().map(wave_name),
-            disc_share: m.wave.map(|w| w.share),
-            residual: m.residual,
-        }
+/// The CSV of `records`: a header of `keys`, then per record the values of those keys of its
+/// serialised form (the record's own declaration, e.g. `model_core::modes::ComplexMode`'s), an
+/// empty cell for `null`. The cells are the bytes the `csv` crate writes for the same numbers.
+pub fn csv_of<'a, T: Serialize + 'a>(
+    records: impl IntoIterator<Item = &'a T>,
+    keys: &[&str],
+) -> Result<String, CliError> {
+    let failure = |e: &dyn std::fmt::Display| CliError::failure(format!("writing CSV: {e}"));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(keys).map_err(|e| failure(&e))?;
+    for r in records {
+        let value = serde_json::to_value(r).map_err(|e| failure(&e))?;
+        let cells = keys.iter().map(|k| match value.get(k) {
+            None | Some(serde_json::Value::Null) => String::new(),
+            Some(serde_json::Value::String(s)) => s.clone(),
+            Some(v) => v.to_string(),
+        });
+        w.write_record(cells).map_err(|e| failure(&e))?;
     }
-}
-
-/// Every mode of `modes` in JSON form.
-pub fn modes_json(modes: &Modes) -> Vec<ModeJson> {
-    modes
-        .modes
-        .iter()
-        .enumerate()
-        .map(|(i, m)| ModeJson::new(i + 1, m))
-        .collect()
+    let bytes = w.into_inner().map_err(|e| failure(&e))?;
+    String::from_utf8(bytes).map_err(|e| failure(&e))
 }
 
 /// A JSON array serialised from an iterator made when it is written: a long array of a view

@@ -3,7 +3,7 @@
 use super::brake::{mu_text, trusted, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::json::{ModeJson, SCHEMA_VERSION};
+use super::json::SCHEMA_VERSION;
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
 use clap::Args;
@@ -226,11 +226,11 @@ pub struct MechanismsJson {
     /// The brake, as `name (source)`.
     pub model: String,
     /// Unstable modes with all terms.
-    pub full: Vec<ModeJson>,
+    pub full: Vec<ComplexMode>,
     /// Unstable modes with `K_FF` removed.
-    pub without_follower_force: Vec<ModeJson>,
+    pub without_follower_force: Vec<ComplexMode>,
     /// Unstable modes with `K_LD` removed.
-    pub without_lining_deformation: Vec<ModeJson>,
+    pub without_lining_deformation: Vec<ComplexMode>,
     /// Frobenius norm of `K0`.
     pub norm_k0: f64,
     /// Frobenius norm of `K_FF`.
@@ -244,14 +244,8 @@ pub struct MechanismsJson {
 }
 
 /// Unstable modes with their 1-based index in their own model.
-fn unstable_json(modes: &Modes) -> Vec<ModeJson> {
-    modes
-        .modes
-        .iter()
-        .enumerate()
-        .filter(|(_, m)| m.unstable)
-        .map(|(i, m)| ModeJson::new(i + 1, m))
-        .collect()
+fn unstable_json(modes: &Modes) -> Vec<ComplexMode> {
+    modes.modes.iter().filter(|m| m.unstable).cloned().collect()
 }
 
 impl MechanismsJson {

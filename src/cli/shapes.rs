@@ -6,7 +6,7 @@ use super::format;
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded};
 use clap::Args;
-use model_core::modes::wave_name;
+use model_core::modes::{wave_name, ModeClass};
 use model_core::studies::{deflection_shapes, trust, DeflectionShape};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -84,7 +84,14 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
         index + 1,
         format::hz(mode.frequency_hz),
         format::mode_growth(mode),
-        if mode.unstable { ", UNSTABLE" } else { "" }
+        match mode.class {
+            ModeClass::Unstable => ", UNSTABLE".to_string(),
+            ModeClass::Unresolved => format!(
+                ", UNRESOLVED (error bound {} 1/s)",
+                format::sci(mode.error_bound, 1, false)
+            ),
+            ModeClass::Stable => String::new(),
+        }
     );
     if let Some(w) = mode.wave {
         let _ = write!(
@@ -143,7 +150,7 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
     );
     for b in &shape.bodies {
         let peak = b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()));
-        let _ = writeln!(text, "  {:<10} {}", b.body, format::sci(peak, 3, false));
+        let _ = writeln!(text, "  {:<10} {}", b.body, format::sig(peak, 4));
     }
     if let Some((path, _)) = &out.plot {
         let _ = writeln!(text, "\nShapes written to {}", path.display());

@@ -69,10 +69,10 @@ pub fn check_spec(spec: &Spec) -> Result<(), SolveError> {
     };
     for (owner, field, v) in value_fields(spec) {
         // The stiffness in N/m and what it couples.
-        let (k, joint) = match (owner, field) {
+        let (k, joint, unit) = match (owner, field) {
             (Owner::Spring { spring, .. }, Field::Stiffness) => {
                 let s = &spec.springs[spring];
-                (value(&v), format!("{} to {}", s.a, s.b))
+                (value(&v), format!("{} to {}", s.a, s.b), "N/m")
             }
             (Owner::Lining(i), Field::Stiffness) => {
                 let l = &spec.linings[i];
@@ -83,6 +83,7 @@ pub fn check_spec(spec: &Spec) -> Result<(), SolveError> {
                 (
                     value(&v).zip(covered).map(|(k, c)| k * c),
                     format!("lining {} to {}", l.disc, l.pad),
+                    "N/m^2",
                 )
             }
             (Owner::Body(i), Field::Foundation) => {
@@ -90,6 +91,7 @@ pub fn check_spec(spec: &Spec) -> Result<(), SolveError> {
                 (
                     value(&v).zip(length(&b.name)).map(|(k, c)| k * c),
                     format!("{} to ground", b.name),
+                    "N/m^2",
                 )
             }
             _ => continue,
@@ -104,6 +106,7 @@ pub fn check_spec(spec: &Spec) -> Result<(), SolveError> {
             return Err(SolveError::StiffnessContrast {
                 coefficient,
                 value: value(&v).unwrap_or(k),
+                unit,
                 joint,
                 contrast,
                 body,

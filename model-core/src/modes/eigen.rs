@@ -125,10 +125,9 @@ pub enum SolveError {
     },
     /// A stiffness too far above the bodies' for double precision ([`super::contrast`]).
     #[error(
-        "{coefficient} = {value:.3e} N/m ({joint}) is {contrast:.1e} times the stiffness EI/L^3 = \
-         {body_stiffness:.1e} N/m of `{body}`, beyond the {:.0e} double precision resolves\n\
-         make that joint rigid (one rigid body instead of two) or use a stiffness below \
-         {limit:.1e} N/m",
+        "{coefficient} = {value:.3e} {unit} ({joint}) is {contrast:.1e} times `{body}`'s EI/L^3 \
+         ({body_stiffness:.1e} N/m),\nbeyond the {:.0e} double precision resolves: make that \
+         joint rigid (one rigid body instead of two) or keep it below {limit:.1e} N/m",
         super::contrast::MAX_CONTRAST
     )]
     StiffnessContrast {
@@ -136,6 +135,8 @@ pub enum SolveError {
         coefficient: String,
         /// Its value (the spec's, before a lining's length is applied).
         value: f64,
+        /// Its unit: `N/m` (a spring) or `N/m^2` (per length: a lining, the foundation).
+        unit: &'static str,
         /// What it couples (`piston_a to housing`).
         joint: String,
         /// Its stiffness in N/m over the body's `EI / L^3`.
