@@ -50,7 +50,8 @@ impl ModeClass {
     /// `|Re s|` of a mode the thresholds would call unstable, or of a mode whose growth rate
     /// is above the thresholds' round-off band but could be of either sign.
     pub fn of(s: Complex64, bound: f64) -> ModeClass {
-        let undecided = !(bound < s.re.abs());
+        // A NaN bound decides nothing.
+        let undecided = bound.is_nan() || bound >= s.re.abs();
         if super::classify::is_unstable(s) {
             if undecided {
                 ModeClass::Unresolved
