@@ -29,3 +29,65 @@ fn removing_kff_keeps_the_unstable_set_removing_kld_leaves_none() {
     assert!(split.entries.count > 0 && split.entries.max < 1.0);
     assert!(split.entries.mean < split.entries.max);
 }
+
+/// The modes `analyze` reports (`complex_modes`) against the split's "all terms", mode by mode.
+fn all_terms_is_analyze(model: &dyn model_core::Model, what: &str) -> usize {
+    let analyze = model_core::modes::complex_modes(model).unwrap();
+    let split = mechanism_split(model).unwrap();
+    assert_eq!(split.full.modes.len(), analyze.modes.len(), "{what}");
+    for (a, b) in split.full.modes.iter().zip(&analyze.modes) {
+        assert_eq!(a.s, b.s, "{what}: the split solved another problem");
+        assert_eq!(a.unstable, b.unstable, "{what}");
+    }
+    analyze.unstable().count()
+}
+
+/// Every damped example: "all terms" is the damped solve of `analyze`, not the undamped one.
+#[test]
+fn all_terms_equals_analyze_on_every_damped_example() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // The 2-dof manifests: at mu = 0.4 the first-mode damping leaves one mode unstable, which
+    // the undamped split called stable (issue: "analyze finds 1 and mechanisms 0").
+    for name in ["first", "even", "uneven"] {
+        let path = root.join(format!("examples/minimal_2dof/model_damped_{name}.toml"));
+        let mut m = model_core::matrix_model::MatrixModel::load(&path).unwrap();
+        for mu in [0.0, 0.2, 0.4, 0.6] {
+            use model_core::Model as _;
+            m.set_coefficient("mu", mu).unwrap();
+            let n = all_terms_is_analyze(&m, &format!("{name} at mu = {mu}"));
+            if name == "first" && mu == 0.4 {
+                assert_eq!(n, 1);
+            }
+        }
+    }
+    // The specs crate's damped variant, read from its TOML difference.
+    let spec = model_core::variant::load_spec(&root.join("specs/brakes/heavy_vehicle_damped.toml"))
+        .unwrap();
+    all_terms_is_analyze(&RuntimeModel::new(&spec).unwrap(), "heavy_vehicle_damped");
+    // Modal damping 0.01 on disc and pads: damping quietens four of the five undamped modes
+    // (analyze finds 1; the undamped split said 5).
+    let mut spec = brakes::calibrated();
+    for b in &mut spec.bodies {
+        use model_core::spec::{BodyKind, Value};
+        match &mut b.kind {
+            BodyKind::Disc(d) => d.damping_ratio = Some(Value::Num(0.01)),
+            BodyKind::Pad(p) => p.damping_ratio = Some(Value::Num(0.01)),
+            BodyKind::Rigid(_) => {}
+        }
+    }
+    let n = all_terms_is_analyze(&RuntimeModel::new(&spec).unwrap(), "zeta = 0.01");
+    assert_eq!(n, 1);
+}
+
+/// Entries near 1e154 overflow `sum x^2`; the scaled sum keeps the norm finite and right.
+#[test]
+fn frobenius_norm_does_not_overflow() {
+    use model_core::studies::mechanism::frobenius;
+    let m = nalgebra::DMatrix::<f64>::from_element(3, 3, 1e160);
+    assert!(m.norm().is_infinite());
+    let f = frobenius(&m);
+    assert!((f / 3e160 - 1.0).abs() < 1e-15, "{f}");
+    let small = nalgebra::DMatrix::from_row_slice(2, 2, &[3.0, 0.0, 0.0, 4.0]);
+    assert_eq!(frobenius(&small), 5.0);
+    assert_eq!(frobenius(&nalgebra::DMatrix::<f64>::zeros(2, 2)), 0.0);
+}

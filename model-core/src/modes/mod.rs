@@ -192,6 +192,24 @@ pub fn modes_of(
     Ok(classified(solve(mass, stiffness, Want::RIGHT)?, layout))
 }
 
+/// Complex modes of `s^2 M q + s C q + (K + i K_imag) q = 0` with the damping of `damping`
+/// (undamped, [`modes_of`], when `None`): the solve of [`complex_modes`] on matrices a study
+/// changed (the mechanism split removes stiffness parts, never the damping).
+pub fn modes_of_damped(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    damping: Option<&crate::model::DampingParts>,
+    layout: &Layout,
+) -> Result<Modes, SolveError> {
+    match damping {
+        None => modes_of(mass, stiffness, layout),
+        Some(d) => Ok(classified(
+            solve_damped(mass, stiffness, d, Want::RIGHT)?,
+            layout,
+        )),
+    }
+}
+
 /// The modes of a solution with right vectors (already sorted by [`by_frequency`]).
 fn classified(sol: EigenSolution, layout: &Layout) -> Modes {
     let right = sol.right.unwrap_or_else(|| DMatrix::zeros(0, 0));

@@ -3,7 +3,7 @@
 
 use super::StudyError;
 use crate::model::Model;
-use crate::modes::{modes_of, Modes};
+use crate::modes::{modes_of_damped, Modes};
 use nalgebra::DMatrix;
 
 /// Entrywise comparison of `K_FF` with `K_LD` over the entries where both are non-zero.
@@ -55,19 +55,23 @@ pub struct MechanismSplit {
 /// assert!((split.norm_ratio / 1.18625e-4 - 1.0).abs() < 1e-3); // docs/model.md section 7, eq. 15
 /// assert_eq!(split.without_lining_deformation.unstable().count(), 0);
 /// ```
-pub fn mechanism_split<M: Model>(model: &M) -> Result<MechanismSplit, StudyError> {
+pub fn mechanism_split<M: Model + ?Sized>(model: &M) -> Result<MechanismSplit, StudyError> {
     let mass = model.mass();
     let p = model.stiffness_parts();
     let layout = model.layout();
-    let full = modes_of(&mass, &p.total(), &layout)?;
-    let without_follower_force = modes_of(&mass, &(&p.k0 + &p.kld), &layout)?;
-    let without_lining_deformation = modes_of(&mass, &(&p.k0 + &p.kff), &layout)?;
-    let (norm_ff, norm_ld) = (p.kff.norm(), p.kld.norm());
+    // The damping stays in all three solves: it is the model's, not a friction mechanism, and
+    // "all terms" must be the modes `analyze` finds (the solve of `complex_modes`).
+    let damping = model.damping_parts();
+    let solve = |k: &DMatrix<f64>| modes_of_damped(&mass, k, damping.as_ref(), &layout);
+    let full = solve(&p.total())?;
+    let without_follower_force = solve(&(&p.k0 + &p.kld))?;
+    let without_lining_deformation = solve(&(&p.k0 + &p.kff))?;
+    let (norm_ff, norm_ld) = (frobenius(&p.kff), frobenius(&p.kld));
     Ok(MechanismSplit {
         full,
         without_follower_force,
         without_lining_deformation,
-        norm_k0: p.k0.norm(),
+        norm_k0: frobenius(&p.k0),
         norm_ff,
         norm_ld,
         norm_ratio: if norm_ld > 0.0 {
@@ -77,6 +81,16 @@ pub fn mechanism_split<M: Model>(model: &M) -> Result<MechanismSplit, StudyError
         },
         entries: entry_ratios(&p.kff, &p.kld),
     })
+}
+
+/// The Frobenius norm, summed over entries scaled by the largest one so that entries near
+/// `1e154` (whose squares overflow) still give a finite norm (up to `sqrt(n^2)` times `f64::MAX`).
+pub fn frobenius(m: &DMatrix<f64>) -> f64 {
+    let scale = m.amax();
+    if scale == 0.0 || !scale.is_finite() {
+        return m.norm();
+    }
+    scale * m.iter().map(|x| (x / scale).powi(2)).sum::<f64>().sqrt()
 }
 
 /// Entrywise `|ff| / |ld|` statistics over the entries where both are non-zero.
