@@ -172,11 +172,37 @@ impl Rule {
             Rule::Positive if x <= 0.0 => Some(format!("must be > 0, got {x}")),
             _ => None,
         }
+        .or_else(|| magnitude(self, x))
     }
 
     /// The stricter of two rules (a parameter used by several fields obeys all of them).
     pub fn and(self, other: Rule) -> Rule {
         self.max(other)
+    }
+}
+
+/// Largest magnitude of any coefficient, and smallest of a positive one. Assembly multiplies a
+/// coefficient by shape-function integrals and by other coefficients (`EI` by `1/L^3`, `k` by
+/// `phi^2`, `mu` by `k_l`), and the solve forms `M^-1/2 K M^-1/2` and squares of its entries:
+/// with every factor within `[1e-150, 1e150]`, a product of two stays within `[1e-300, 1e300]`,
+/// finite and normal (`f64` spans about `2.2e-308` to `1.8e308`). Beyond these a value is no
+/// physical brake, and its error would name a matrix row rather than the input.
+pub const MAGNITUDE_LIMIT: f64 = 1e150;
+/// Smallest value of a positive coefficient, the inverse of [`MAGNITUDE_LIMIT`].
+pub const MAGNITUDE_MIN: f64 = 1e-150;
+
+/// Why `x` is beyond [`MAGNITUDE_LIMIT`] (any rule) or below [`MAGNITUDE_MIN`] (a positive rule).
+fn magnitude(rule: Rule, x: f64) -> Option<String> {
+    if x.abs() > MAGNITUDE_LIMIT {
+        Some(format!(
+            "must be at most {MAGNITUDE_LIMIT:e} in magnitude (matrix products would overflow), got {x:e}"
+        ))
+    } else if rule == Rule::Positive && x < MAGNITUDE_MIN {
+        Some(format!(
+            "must be at least {MAGNITUDE_MIN:e} (matrix products would underflow), got {x:e}"
+        ))
+    } else {
+        None
     }
 }
 

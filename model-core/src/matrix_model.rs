@@ -29,11 +29,14 @@
 //! # damping = "C_mu.mtx"       # optional
 //! ```
 //!
-//! Files are read by `nalgebra-sparse`'s Matrix Market reader; before it, a guard pass over the
-//! lines rejects what that reader would panic on (indices or sizes that overflow) and names the
-//! line of every non-finite value, which the reader accepts (`inf`, `NaN`, `1e999`) without a
-//! line number. Symmetric-storage files expand to both triangles; duplicate coordinate entries
+//! Files are read by `nalgebra-sparse`'s Matrix Market reader; before it, a pass over the
+//! lines (module `market`) rejects what that reader would panic on (indices or sizes that overflow)
+//! and names the 1-based line of every other error, non-finite values included (the reader
+//! accepts `inf`, `NaN`, `1e999`, and words its own errors for a parser, not a user); an
+//! `integer` field reads as real values. Symmetric-storage files expand to both triangles; duplicate coordinate entries
 //! are summed, as FE exports expect.
+
+mod market;
 
 use crate::check::MAX_DOFS;
 use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId, Rule};
@@ -120,6 +123,16 @@ pub enum MatrixModelError {
         /// The value.
         value: f64,
     },
+    /// A coefficient value its rule refuses (`mu` below 0).
+    #[error("{file}: coefficient `{name}`: {why}")]
+    BadValue {
+        /// The manifest.
+        file: String,
+        /// The coefficient.
+        name: String,
+        /// The rule's reason.
+        why: String,
+    },
     /// More parts than [`MAX_PARTS`].
     #[error("{file}: {count} parts, more than the limit of {limit}")]
     TooManyParts {
@@ -138,12 +151,14 @@ pub enum MatrixModelError {
         /// Its coefficient.
         name: String,
     },
-    /// The Matrix Market reader rejected the file.
-    #[error("{file}: not a valid Matrix Market file: {message}")]
+    /// The file breaks the Matrix Market format (one line, 1-based `line` when known).
+    #[error("{file}{}: not a valid Matrix Market file: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     MatrixMarket {
         /// The file.
         file: String,
-        /// The reader's message.
+        /// 1-based line, when known.
+        line: Option<usize>,
+        /// What is wrong, on one line.
         message: String,
     },
     /// A size line or an index that is not a number or is too large to hold.
@@ -491,8 +506,25 @@ fn check_names<'a>(
                 value,
             });
         }
+        if let Some(why) = part_rule(name).violation(value) {
+            return Err(MatrixModelError::BadValue {
+                file: file.into(),
+                name: name.clone(),
+                why,
+            });
+        }
     }
     Ok(())
+}
+
+/// The rule of a part's coefficient: `mu` is a friction coefficient (`>= 0`, as on a beam
+/// brake and as `--mu` documents), any other name only finite.
+pub fn part_rule(name: &str) -> Rule {
+    if name == "mu" {
+        Rule::Friction
+    } else {
+        Rule::Finite
+    }
 }
 
 /// Checks the parts' names, then takes each matrix in turn (mass first: the others must have
@@ -682,141 +714,15 @@ fn read_limited(path: &Path, limit: u64) -> Result<String, MatrixModelError> {
 pub fn read_matrix_market(path: &Path) -> Result<DMatrix<f64>, MatrixModelError> {
     let file = path.display().to_string();
     let text = read_limited(path, MAX_MATRIX_FILE_BYTES)?;
-    guard(&file, &text)?;
-    let coo = load_coo_from_matrix_market_str::<f64>(&text).map_err(|e| {
-        MatrixModelError::MatrixMarket {
-            file: file.clone(),
-            message: e.message().trim().to_string(),
-        }
-    })?;
+    let text = market::prepare(&file, &text)?;
+    let coo = load_coo_from_matrix_market_str::<f64>(&text)
+        .map_err(|e| market::reader_error(&file, e.message()))?;
     let (rows, cols) = (coo.nrows(), coo.ncols());
     let mut m = DMatrix::zeros(rows, cols);
     for (i, j, &x) in coo.triplet_iter() {
         m[(i, j)] += x;
     }
     Ok(m)
-}
-
-/// Storage of a Matrix Market file, as far as the guard needs it.
-#[derive(Clone, Copy, PartialEq)]
-enum Storage {
-    General,
-    Symmetric,
-    Skew,
-}
-
-/// What the reader would panic on or report without a line: a size line that overflows or
-/// exceeds [`MAX_DOFS`], an index of more than nine digits (the reader multiplies row by
-/// column in `usize`), an empty matrix, and (reported with their line) indices outside the
-/// matrix and non-finite values.
-/// Anything else malformed is left to the reader, whose message names the line and column.
-fn guard(file: &str, text: &str) -> Result<(), MatrixModelError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
-    let Some((_, header)) = lines.by_ref().find(|(_, l)| !l.is_empty()) else {
-        return Ok(()); // the reader reports the missing header
-    };
-    let words: Vec<String> = header
-        .split_whitespace()
-        .map(|w| w.to_ascii_lowercase())
-        .collect();
-    if words.len() < 5 || words[0] != "%%matrixmarket" {
-        return Ok(());
-    }
-    let array = words[2] == "array";
-    let storage = match words[4].as_str() {
-        "symmetric" | "hermitian" => Storage::Symmetric,
-        "skew-symmetric" => Storage::Skew,
-        _ => Storage::General,
-    };
-    let mut data = lines.filter(|(_, l)| !l.is_empty() && !l.starts_with('%'));
-    let Some((size_line, size)) = data.next() else {
-        return Ok(());
-    };
-    let mut dims = Vec::new();
-    for w in size.split_whitespace() {
-        if !w.bytes().all(|b| b.is_ascii_digit()) {
-            return Ok(()); // not a size line: the reader says so
-        }
-        dims.push(w.parse::<usize>().map_err(|_| MatrixModelError::BadLine {
-            file: file.into(),
-            line: size_line,
-            message: format!("size `{w}` is too large"),
-        })?);
-    }
-    let (rows, cols) = match dims.as_slice() {
-        [r, c] | [r, c, _] => (*r, *c),
-        _ => return Ok(()),
-    };
-    if rows > MAX_DOFS || cols > MAX_DOFS {
-        return Err(MatrixModelError::TooManyDofs {
-            file: file.into(),
-            rows,
-            cols,
-            limit: MAX_DOFS,
-        });
-    }
-    if rows == 0 || cols == 0 {
-        return Err(MatrixModelError::Empty {
-            file: file.into(),
-            rows,
-            cols,
-        });
-    }
-    // Column-major position of the next array entry, as the format orders them.
-    let (mut r, mut c) = (if storage == Storage::Skew { 1 } else { 0 }, 0usize);
-    for (line, l) in data {
-        let words: Vec<&str> = l.split_whitespace().collect();
-        let (row, col, value) = if array {
-            let Some(v) = words.first() else { continue };
-            let at = (r + 1, c + 1);
-            r += 1;
-            if r >= rows {
-                c += 1;
-                r = match storage {
-                    Storage::General => 0,
-                    Storage::Symmetric => c,
-                    Storage::Skew => c + 1,
-                };
-            }
-            (at.0, at.1, *v)
-        } else {
-            if words.len() < 3 {
-                continue; // pattern entries or malformed lines: the reader's business
-            }
-            let index = |w: &str| -> Result<usize, MatrixModelError> {
-                let digits = w.trim_start_matches('0');
-                if w.bytes().all(|b| b.is_ascii_digit()) && digits.len() > 9 {
-                    return Err(MatrixModelError::BadLine {
-                        file: file.into(),
-                        line,
-                        message: format!("index `{w}` is out of range"),
-                    });
-                }
-                Ok(w.parse().unwrap_or(0))
-            };
-            let (i, j) = (index(words[0])?, index(words[1])?);
-            if i > rows || j > cols {
-                return Err(MatrixModelError::BadLine {
-                    file: file.into(),
-                    line,
-                    message: format!("entry ({i}, {j}) is outside the {rows} x {cols} matrix"),
-                });
-            }
-            (i, j, words[2])
-        };
-        if let Ok(x) = value.parse::<f64>() {
-            if !x.is_finite() {
-                return Err(MatrixModelError::NonFinite {
-                    file: file.into(),
-                    line: Some(line),
-                    row,
-                    col,
-                    value: x,
-                });
-            }
-        }
-    }
-    Ok(())
 }
 
 impl MatrixModel {
@@ -923,7 +829,7 @@ impl Model for MatrixModel {
                 id: CoefficientId::Param(i),
                 name: p.coefficient.clone(),
                 value: p.value,
-                rule: Rule::Finite,
+                rule: part_rule(&p.coefficient),
             })
             .collect()
     }
@@ -932,7 +838,7 @@ impl Model for MatrixModel {
         // The shared lookup: unknown names get a did-you-mean, non-finite values are refused.
         let i = find_checked(
             self.parts.iter().map(|p| p.coefficient.as_str()),
-            |_| Rule::Finite,
+            |i| part_rule(&self.parts[i].coefficient),
             name,
             value,
         )?;

@@ -326,29 +326,107 @@ fn lookup(sym: &str) -> Option<Unit> {
 
 /// The error for an unknown symbol, with the most useful hint.
 fn unknown(sym: &str) -> UnitError {
-    let hint = if let Some((_, why)) = NOT_UNITS.iter().find(|(s, _)| *s == sym) {
-        format!(" ({why})")
-    } else if let Some(split) = (1..sym.len())
+    UnitError::UnknownUnit {
+        unit: sym.to_string(),
+        hint: hint(sym, None),
+    }
+}
+
+/// SI prefixes that are not accepted here, with their names (for `dm`, `hPa`, `TPa`).
+const OTHER_PREFIXES: [(char, &str); 8] = [
+    ('d', "deci"),
+    ('h', "hecto"),
+    ('p', "pico"),
+    ('f', "femto"),
+    ('a', "atto"),
+    ('T', "tera"),
+    ('P', "peta"),
+    ('E', "exa"),
+];
+
+/// Full-width ASCII forms (U+FF01 to U+FF5E, and the ideographic space) as ASCII: the part of
+/// NFKC that an East Asian input method produces in unit symbols (`ｍｍ` for `mm`).
+fn ascii_width(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '\u{FF01}'..='\u{FF5E}' => char::from_u32(c as u32 - 0xFEE0).unwrap_or(c),
+            '\u{3000}' => ' ',
+            c => c,
+        })
+        .collect()
+}
+
+/// The hint for an unknown symbol: a symbol written another way, a product run together, an
+/// unsupported prefix, or the one nearest symbol (of the `expected` dimension when the caller
+/// knows it); nothing when no candidate is close or several are equally close.
+fn hint(sym: &str, expected: Option<Dimension>) -> String {
+    let narrow = ascii_width(sym);
+    if narrow != sym {
+        return match lookup(&narrow) {
+            Some(_) => format!(" (full-width characters; write `{narrow}`)"),
+            None => format!(" (full-width characters; `{narrow}` is not a unit either)"),
+        };
+    }
+    if let Some((_, why)) = NOT_UNITS.iter().find(|(s, _)| *s == sym) {
+        return format!(" ({why})");
+    }
+    if let Some(split) = (1..sym.len())
         .filter(|&i| sym.is_char_boundary(i))
         .find(|&i| RUN_TOGETHER.contains(&&sym[..i]) && lookup(&sym[i..]).is_some())
     {
         // `Nm` for `N m`: a product run together. Only after the symbols such products start
         // with, so that a typo like `mmm` suggests `mm`, not `m mm`.
-        format!(" (did you mean `{} {}`?)", &sym[..split], &sym[split..])
-    } else {
-        let all = symbols();
-        // Case slips first (`hz`, `KN`), then the nearest symbol within two edits.
-        match all.iter().find(|c| c.to_lowercase() == sym.to_lowercase()) {
-            Some(c) => format!(" (did you mean `{c}`?)"),
-            None => {
-                let refs: Vec<&str> = all.iter().map(String::as_str).collect();
-                did_you_mean(sym, &refs)
-            }
+        return format!(" (did you mean `{} {}`?)", &sym[..split], &sym[split..]);
+    }
+    let mut chars = sym.chars();
+    if let (Some(p), rest) = (chars.next(), chars.as_str()) {
+        let base = BASE_UNITS.iter().any(|(b, ..)| *b == rest);
+        if let Some((_, name)) = OTHER_PREFIXES
+            .iter()
+            .find(|(q, _)| *q == p)
+            .filter(|_| base)
+        {
+            return format!(
+                " (the prefix `{p}` ({name}) is not used here; prefixes are n, u or µ, m, c, k, M, G)"
+            );
         }
-    };
-    UnitError::UnknownUnit {
-        unit: sym.to_string(),
-        hint,
+    }
+    let fits = |c: &str| expected.is_none_or(|d| lookup(c).is_some_and(|u| u.dimension == d));
+    let all: Vec<String> = symbols().into_iter().filter(|c| fits(c)).collect();
+    // Case slips first (`hz`, `KN`), then the nearest symbol within two edits, if only one is.
+    if let Some(c) = all.iter().find(|c| c.to_lowercase() == sym.to_lowercase()) {
+        return format!(" (did you mean `{c}`?)");
+    }
+    let scored: Vec<(usize, &str)> = all
+        .iter()
+        .map(|c| (crate::check::rules::edit_distance(sym, c), c.as_str()))
+        .filter(|(d, c)| *d <= 2.max(sym.len() / 3) && *d < c.chars().count().max(1))
+        .collect();
+    let best = scored.iter().map(|(d, _)| *d).min();
+    let nearest: Vec<&str> = scored
+        .iter()
+        .filter(|(d, _)| Some(*d) == best)
+        .map(|(_, c)| *c)
+        .collect();
+    match nearest.as_slice() {
+        [only] => did_you_mean(sym, &[only]),
+        _ => String::new(),
+    }
+}
+
+/// [`parse`] for a field of dimension `expected`: an unknown unit written alone is matched
+/// against the units of that dimension only (`dm` in a length field suggests no force).
+pub fn parse_as(text: &str, expected: Dimension) -> Result<Quantity, UnitError> {
+    match parse(text) {
+        Err(UnitError::UnknownUnit { unit, .. })
+            if text.trim().strip_suffix(unit.as_str()).is_some_and(|num| {
+                number_prefix(num.trim_end()).is_some_and(|(_, end)| end == num.trim_end().len())
+            }) =>
+        {
+            let hint = hint(&unit, Some(expected));
+            Err(UnitError::UnknownUnit { unit, hint })
+        }
+        other => other,
     }
 }
 
@@ -908,7 +986,7 @@ impl Normalizer {
                     self.value(&format!("{path}[{i}]"), kind, item);
                 }
             }
-            toml::Value::String(s) if is_quantity(s) => match parse(s) {
+            toml::Value::String(s) if is_quantity(s) => match parse_as(s, kind.dimension()) {
                 Ok(q) => {
                     if let Some(d) = q.dimension {
                         if let Err(m) = kind.check(d) {

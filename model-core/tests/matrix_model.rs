@@ -473,9 +473,13 @@ fn set_coefficient_validates() {
         0.3,
         "refusals change nothing"
     );
-    // Negative friction is a finite value: a matrix part's coefficient has no sign rule.
-    model.set_coefficient("mu", -0.2).expect("finite");
-    assert_eq!(model.stiffness()[(0, 1)], K12 + 0.2 * KN);
+    // `mu` is a friction coefficient on a matrix model too (>= 0, as `--mu` documents).
+    assert!(
+        model.set_coefficient("mu", -0.2).is_err(),
+        "negative mu accepted"
+    );
+    model.set_coefficient("mu", 0.2).expect("mu >= 0");
+    assert_eq!(model.stiffness()[(0, 1)], K12 - 0.2 * KN);
 }
 
 #[test]

@@ -17,6 +17,8 @@ mod foundation_brake;
 mod foundation_closed_forms;
 #[path = "groups.rs"]
 mod groups;
+#[path = "input_bounds.rs"]
+mod input_bounds;
 #[path = "matrix_model.rs"]
 mod matrix_model;
 #[path = "modes_damped.rs"]

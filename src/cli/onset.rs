@@ -59,8 +59,17 @@ pub struct OnsetArgs {
     pub ratios: Vec<f64>,
 }
 
+/// Most `--ratios` of `--paradox` (each is three sweeps of the whole range).
+pub const MAX_RATIOS: usize = 64;
+
 /// Runs `squeal onset` and returns what goes to stdout.
 pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
+    if args.ratios.len() > MAX_RATIOS {
+        return Err(CliError::usage(format!(
+            "--ratios: {} values, more than the limit of {MAX_RATIOS}",
+            args.ratios.len()
+        )));
+    }
     let values = args.range.values("no range to search")?;
     if args.output.plot.is_some() && args.vs.is_none() && !args.paradox {
         return Err(CliError::usage(

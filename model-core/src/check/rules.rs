@@ -8,6 +8,15 @@ use std::collections::HashMap;
 /// Slack on span checks, so that a spring at a pad's end (`x = l/2`) is inside.
 const SPAN_TOL: f64 = 1e-9;
 
+/// Largest magnitude of a length or position, m, and smallest of a positive length. Shape
+/// functions bring lengths in up to the fourth power (`EI / L^3`, a pitch inertia `m L^2`);
+/// within `[1e-30, 1e30]` such a power stays within `[1e-120, 1e120]`, so that times a
+/// coefficient (within [`crate::coefficient::MAGNITUDE_LIMIT`]) it is finite and normal.
+const GEOMETRY_LIMIT: f64 = 1e30;
+/// Smallest positive length, m (the inverse of [`GEOMETRY_LIMIT`], written out so that
+/// messages print `1e-30`).
+const GEOMETRY_MIN: f64 = 1e-30;
+
 /// The problems found so far, and the spec their paths are read against.
 struct Out<'a>(&'a mut Vec<Problem>, &'a Spec);
 
@@ -23,6 +32,14 @@ impl Out<'_> {
             false
         } else if positive && x <= 0.0 {
             self.push(path, format!("must be > 0, got {x}"));
+            false
+        } else if x.abs() > GEOMETRY_LIMIT {
+            let why = format!("must be at most {GEOMETRY_LIMIT:e} m in magnitude, got {x:e}");
+            self.push(path, why);
+            false
+        } else if positive && x < GEOMETRY_MIN {
+            let why = format!("must be at least {GEOMETRY_MIN:e} m, got {x:e}");
+            self.push(path, why);
             false
         } else {
             true

@@ -1003,10 +1003,18 @@ impl Sums {
 
     /// `ds/dp = -num / den`, `modes x coefficients` (infinite where `den = 0`).
     fn finish(&self, s: &[Complex64]) -> DMatrix<Complex64> {
-        // One reciprocal per mode (a test for zero, not a modulus: no hypot per entry).
+        // One reciprocal per mode (a test for zero, not a modulus: no hypot per entry), scaled
+        // by the larger part: `|d|^2` underflows to 0 below about 1e-154 (a 1-dof model with
+        // `M = 1e-300` has such a denominator), and `0 * inf` printed NaN.
         let inverse: Vec<Option<Complex64>> = self.den[..s.len()]
             .iter()
-            .map(|d| (d.re != 0.0 || d.im != 0.0).then(|| d.conj() / d.norm_sqr()))
+            .map(|d| {
+                let scale = d.re.abs().max(d.im.abs());
+                (scale != 0.0).then(|| {
+                    let u = d / scale;
+                    u.conj() / (u.norm_sqr() * scale)
+                })
+            })
             .collect();
         DMatrix::from_fn(s.len(), self.coefficients, |j, p| match inverse[j] {
             Some(inv) => -self.num[p * self.stride + j] * inv,

@@ -627,3 +627,44 @@ fn with_units_is_the_reverse_of_normalize() {
     let si: crate::spec::Spec = toml::from_str(SI).unwrap();
     assert_eq!(format!("{back:?}"), format!("{si:?}"));
 }
+
+/// Full-width symbols are named as such, an unsupported prefix is named, and the did-you-mean
+/// keeps to the field's dimension or stays silent when several symbols are as near.
+#[test]
+fn unknown_unit_hints_are_not_astray() {
+    let e = err("3 ｍｍ");
+    assert!(e.contains("full-width") && e.contains("`mm`"), "{e}");
+    assert!(!e.contains("µN"), "{e}");
+    let e = err("3 dm");
+    assert!(e.contains("deci") && !e.contains("Gm"), "{e}");
+    let e = parse_as("3 dm", Dimension::LENGTH).unwrap_err().to_string();
+    assert!(e.contains("deci") && !e.contains("Gm"), "{e}");
+    // `mNm`: `mN` and `mm` are one edit away; a length field means `mm`, without a field
+    // nothing is suggested.
+    let e = parse_as("3 mNm", Dimension::LENGTH)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("did you mean `mm`"), "{e}");
+    assert!(!err("3 mNm").contains("did you mean"), "{}", err("3 mNm"));
+    let e = parse_as("3 Hzz", Dimension::FREQUENCY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("did you mean `Hz`"), "{e}");
+    assert!(!err("3 xyzzy").contains("did you mean"));
+    // A unit in a compound expression keeps the general hint.
+    assert!(parse_as("3 N/hz", Dimension::new(1, 0, -1))
+        .unwrap_err()
+        .to_string()
+        .contains("`Hz`"));
+}
+
+/// A spec field in full-width characters is reported with the field and the hint.
+#[test]
+fn a_full_width_unit_in_a_spec_names_the_field() {
+    let p = problems("[[bodies]]\nname = \"disc\"\nkind = \"disc\"\nlength = \"250 ｍｍ\"\n");
+    assert!(
+        p.iter()
+            .any(|m| m.contains("bodies.disc.length") && m.contains("write `mm`")),
+        "{p:?}"
+    );
+}
