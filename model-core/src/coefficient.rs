@@ -451,7 +451,7 @@ pub enum CoefficientError {
     Unknown {
         /// The name asked for.
         name: String,
-        /// Comma-separated known names.
+        /// The known names in short: the parameters, and how many field paths.
         known: String,
         /// ` (did you mean `x`?)` or empty.
         suggestion: String,
@@ -473,8 +473,34 @@ pub fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> 
     let names: Vec<&str> = known.collect();
     CoefficientError::Unknown {
         name: name.to_string(),
-        known: names.join(", "),
+        known: known_summary(&names),
         suggestion: crate::check::did_you_mean(name, &names),
+    }
+}
+
+/// Most names an unknown-coefficient message lists.
+const LISTED: usize = 12;
+
+/// The named parameters (up to [`LISTED`]) and how many field paths and other names remain:
+/// `mu, n0, k_l, t, k_p6 and 44 field paths`. The whole list (49 names on the paper's brake) on
+/// one line was longer than a terminal.
+fn known_summary(names: &[&str]) -> String {
+    let is_path = |n: &&str| n.contains('.') || n.contains('[');
+    let params: Vec<&str> = names.iter().copied().filter(|n| !is_path(n)).collect();
+    let paths = names.iter().filter(|n| is_path(n)).count();
+    let mut parts: Vec<String> = params.iter().take(LISTED).map(|p| p.to_string()).collect();
+    if params.len() > LISTED {
+        parts.push(format!("{} more", params.len() - LISTED));
+    }
+    match paths {
+        0 => {}
+        1 => parts.push("1 field path".into()),
+        n => parts.push(format!("{n} field paths")),
+    }
+    match parts.len() {
+        0 => "none".into(),
+        1 => parts.remove(0),
+        n => format!("{} and {}", parts[..n - 1].join(", "), parts[n - 1]),
     }
 }
 

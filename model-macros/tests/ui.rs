@@ -10,7 +10,25 @@
 
 #[test]
 fn wrong_brakes_do_not_compile() {
+    quiet_nested_cargo();
     let t = trybuild::TestCases::new();
     t.compile_fail("tests/ui/*.rs");
     t.compile_fail("tests/ui_units/*.rs");
+}
+
+/// trybuild has no setting of its own for this, so the environment it passes on does it:
+/// - `CARGO_TERM_QUIET`: its nested cargo streams its stderr into the test run: a `Compiling`
+///   line per dependency, and a warning for each `[profile.dev.package.X]` of the workspace
+///   (trybuild copies the profiles) whose package the nested project does not build. Quiet
+///   cargo prints neither, and still prints errors.
+/// - `NO_COLOR` when stderr is not a terminal: trybuild colours its own lines whenever `TERM`
+///   allows, so a log file got raw ANSI codes.
+///
+/// One test in this binary, so no other thread reads the environment meanwhile.
+fn quiet_nested_cargo() {
+    use std::io::IsTerminal as _;
+    std::env::set_var("CARGO_TERM_QUIET", "true");
+    if !std::io::stderr().is_terminal() {
+        std::env::set_var("NO_COLOR", "1");
+    }
 }

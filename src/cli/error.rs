@@ -77,7 +77,13 @@ impl From<SolveError> for CliError {
 
 impl From<CoefficientError> for CliError {
     fn from(e: CoefficientError) -> CliError {
-        CliError::usage(e.to_string())
+        match e {
+            // The message lists only the parameters; the command lists every name.
+            CoefficientError::Unknown { .. } => {
+                CliError::usage(format!("{e}; `squeal coefficients` lists every one"))
+            }
+            e => CliError::usage(e.to_string()),
+        }
     }
 }
 

@@ -10,6 +10,7 @@
 
 pub mod analyze;
 pub mod brake;
+pub mod coefficients;
 pub mod convergence;
 pub mod error;
 pub mod format;
@@ -44,6 +45,7 @@ use std::process::ExitCode;
     squeal mechanisms                   K_LD drives the squeal, K_FF does not (section 3.3)\n  \
     squeal convergence --counts 14,20,30   the unstable modes against disc functions\n  \
     squeal sensitivity --mode 6487      which coefficient to change to quieten that mode\n  \
+    squeal coefficients                 the names --param takes, with units, values and rules\n  \
     squeal map --plot map.svg           largest growth over mu x k_p6 as a heat map\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
@@ -75,6 +77,8 @@ pub enum Command {
     Onset(onset::OnsetArgs),
     /// How likely the brake squeals when coefficients scatter: by mode family and band, which input matters.
     Propensity(propensity::PropensityArgs),
+    /// Every runtime coefficient (what --param, --vs and --vary take), grouped, with units and rules.
+    Coefficients(coefficients::CoefficientsArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -91,6 +95,7 @@ pub fn main() -> ExitCode {
         Command::Map(args) => map::run(args),
         Command::Onset(args) => onset::run(args),
         Command::Propensity(args) => propensity::run(args),
+        Command::Coefficients(args) => coefficients::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),
