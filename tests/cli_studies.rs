@@ -291,3 +291,118 @@ fn map_refuses_invalid_coefficient_values_before_solving() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("-0.2"), "{}", stderr(&o));
 }
+
+/// The mechanism split solves with the damping, as `analyze` does: on the 2-dof example damped
+/// in its first mode, at mu = 0.4, both find one unstable mode (the undamped split found none).
+#[test]
+fn mechanisms_all_terms_equals_analyze_with_damping() {
+    let m = "examples/minimal_2dof/model_damped_first.toml";
+    let a = json(&["analyze", "--matrices", m, "--mu", "0.4", "--json"]);
+    let s = json(&["mechanisms", "--matrices", m, "--mu", "0.4", "--json"]);
+    let unstable = a["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["unstable"] == true)
+        .count();
+    assert_eq!(unstable, 1, "{a}");
+    assert_eq!(s["full"].as_array().unwrap().len(), unstable, "{s}");
+    let text = stdout(&squeal(&["mechanisms", "--matrices", m, "--mu", "0.4"]));
+    assert!(text.contains("Unstable modes: 1 with all terms"), "{text}");
+}
+
+/// Every line of an error: at most 4 lines of at most 160 characters.
+fn short(e: &str) {
+    assert!(e.lines().count() <= 4, "{e}");
+    assert!(e.lines().all(|l| l.chars().count() <= 160), "{e}");
+}
+
+/// A misspelt coefficient gets the did-you-mean and the pointer to `squeal coefficients`,
+/// which lists every name grouped, with units, values and rules.
+#[test]
+fn coefficients_are_listed_and_an_unknown_one_points_there() {
+    let o = squeal(&["sweep", "--param", "kp6", "--steps", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("did you mean `k_p6`?") && e.contains("squeal coefficients"),
+        "{e}"
+    );
+    short(&e);
+    let o = squeal(&["coefficients"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = stdout(&o);
+    for want in [
+        "49 runtime coefficients",
+        "Parameters:",
+        "Body `disc` (disc):",
+        "bodies.disc.ei",
+        "N m^2",
+        "finite and > 0",
+        "used by linings[0].friction, linings[1].friction",
+        "Spring 4: `outer` to `ground`, 1 position:",
+    ] {
+        assert!(t.contains(want), "`{want}` not in:\n{t}");
+    }
+    // The value shown is the model's: `--mu` changes it.
+    let t = stdout(&squeal(&["coefficients", "--mu", "0.5"]));
+    assert!(
+        t.lines()
+            .any(|l| l.trim_start().starts_with("mu ") && l.contains("0.5")),
+        "{t}"
+    );
+    let t = stdout(&squeal(&[
+        "coefficients",
+        "--matrices",
+        "examples/minimal_2dof/model.toml",
+    ]));
+    assert!(
+        t.contains("Coefficients of the matrix parts") && t.contains("mu"),
+        "{t}"
+    );
+}
+
+/// Bounds and rules of issue 18, reliability 10: each refused with the flag or field named.
+#[test]
+fn bounds_and_rules_are_refused_with_the_input_named() {
+    let ratios = vec!["0.001"; 65].join(",");
+    let o = squeal(&["onset", "--paradox", "--ratios", &ratios]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--ratios") && stderr(&o).contains("64"),
+        "{}",
+        stderr(&o)
+    );
+    short(&stderr(&o));
+    let m = "examples/minimal_2dof/model.toml";
+    let o = squeal(&["analyze", "--matrices", m, "--mu", "-0.3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains(">= 0"), "{}", stderr(&o));
+}
+
+/// A 1-dof model with `M = K = 1e-300`: the sensitivity's denominator `2 s M` squares below
+/// the smallest double; the table shows numbers, not NaN.
+#[test]
+fn sensitivity_of_a_tiny_mass_is_not_nan() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("tiny_mass");
+    std::fs::create_dir_all(&dir).unwrap();
+    let one = |x: &str| format!("%%MatrixMarket matrix coordinate real general\n1 1 1\n1 1 {x}\n");
+    std::fs::write(dir.join("M.mtx"), one("1e-300")).unwrap();
+    std::fs::write(dir.join("K.mtx"), one("1e-300")).unwrap();
+    std::fs::write(dir.join("Kmu.mtx"), one("1e-300")).unwrap();
+    let manifest = dir.join("m.toml");
+    std::fs::write(
+        &manifest,
+        "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n[[parts]]\ncoefficient = \"mu\"\nvalue = 0.3\nstiffness = \"Kmu.mtx\"\n",
+    )
+    .unwrap();
+    let o = squeal(&[
+        "sensitivity",
+        "--matrices",
+        manifest.to_str().unwrap(),
+        "--mode",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("NaN"), "{}", stdout(&o));
+}

@@ -60,6 +60,9 @@ pub fn run(args: &CoefficientsArgs) -> Result<String, CliError> {
             ]);
         }
         out.push_str(&t.render(2));
+        if !out.ends_with('\n') {
+            out.push('\n');
+        }
     }
     Ok(out)
 }
