@@ -447,11 +447,14 @@ impl Coefficient {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CoefficientError {
     /// No coefficient has that name.
-    #[error("unknown coefficient `{name}`{suggestion}; known: {known}")]
+    #[error(
+        "unknown coefficient `{name}`{suggestion}; known: {}",
+        known_summary(known)
+    )]
     Unknown {
         /// The name asked for.
         name: String,
-        /// The known names in short: the parameters, and how many field paths.
+        /// Comma-separated known names (the message shows the parameters and counts the paths).
         known: String,
         /// ` (did you mean `x`?)` or empty.
         suggestion: String,
@@ -473,7 +476,7 @@ pub fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> 
     let names: Vec<&str> = known.collect();
     CoefficientError::Unknown {
         name: name.to_string(),
-        known: known_summary(&names),
+        known: names.join(", "),
         suggestion: crate::check::did_you_mean(name, &names),
     }
 }
@@ -484,7 +487,8 @@ const LISTED: usize = 12;
 /// The named parameters (up to [`LISTED`]) and how many field paths and other names remain:
 /// `mu, n0, k_l, t, k_p6 and 44 field paths`. The whole list (49 names on the paper's brake) on
 /// one line was longer than a terminal.
-fn known_summary(names: &[&str]) -> String {
+fn known_summary(known: &str) -> String {
+    let names: Vec<&str> = known.split(", ").filter(|n| !n.is_empty()).collect();
     let is_path = |n: &&str| n.contains('.') || n.contains('[');
     let params: Vec<&str> = names.iter().copied().filter(|n| !is_path(n)).collect();
     let paths = names.iter().filter(|n| is_path(n)).count();
