@@ -227,17 +227,17 @@ fn matrix_market_errors_name_the_line() {
         ),
         (
             "pattern",
-            format!("%%MatrixMarket matrix coordinate pattern general\n2 2 1\n1 1\n"),
+            "%%MatrixMarket matrix coordinate pattern general\n2 2 1\n1 1\n".to_string(),
             vec!["line 1", "pattern"],
         ),
         (
             "complex",
-            format!("%%MatrixMarket matrix coordinate complex hermitian\n1 1 1\n1 1 1 0\n"),
+            "%%MatrixMarket matrix coordinate complex hermitian\n1 1 1\n1 1 1 0\n".to_string(),
             vec!["line 1", "complex"],
         ),
         (
             "format",
-            format!("%%MatrixMarket matrix bogus real general\n1 1 1\n1 1 1\n"),
+            "%%MatrixMarket matrix bogus real general\n1 1 1\n1 1 1\n".to_string(),
             vec!["line 1", "`bogus`"],
         ),
         ("no_header", "1 2 3\n".to_string(), vec!["line 1", "header"]),
