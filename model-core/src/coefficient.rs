@@ -172,11 +172,37 @@ impl Rule {
             Rule::Positive if x <= 0.0 => Some(format!("must be > 0, got {x}")),
             _ => None,
         }
+        .or_else(|| magnitude(self, x))
     }
 
     /// The stricter of two rules (a parameter used by several fields obeys all of them).
     pub fn and(self, other: Rule) -> Rule {
         self.max(other)
+    }
+}
+
+/// Largest magnitude of any coefficient, and smallest of a positive one. Assembly multiplies a
+/// coefficient by shape-function integrals and by other coefficients (`EI` by `1/L^3`, `k` by
+/// `phi^2`, `mu` by `k_l`), and the solve forms `M^-1/2 K M^-1/2` and squares of its entries:
+/// with every factor within `[1e-150, 1e150]`, a product of two stays within `[1e-300, 1e300]`,
+/// finite and normal (`f64` spans about `2.2e-308` to `1.8e308`). Beyond these a value is no
+/// physical brake, and its error would name a matrix row rather than the input.
+pub const MAGNITUDE_LIMIT: f64 = 1e150;
+/// Smallest value of a positive coefficient, the inverse of [`MAGNITUDE_LIMIT`].
+pub const MAGNITUDE_MIN: f64 = 1e-150;
+
+/// Why `x` is beyond [`MAGNITUDE_LIMIT`] (any rule) or below [`MAGNITUDE_MIN`] (a positive rule).
+fn magnitude(rule: Rule, x: f64) -> Option<String> {
+    if x.abs() > MAGNITUDE_LIMIT {
+        Some(format!(
+            "must be at most {MAGNITUDE_LIMIT:e} in magnitude (matrix products would overflow), got {x:e}"
+        ))
+    } else if rule == Rule::Positive && x < MAGNITUDE_MIN {
+        Some(format!(
+            "must be at least {MAGNITUDE_MIN:e} (matrix products would underflow), got {x:e}"
+        ))
+    } else {
+        None
     }
 }
 
@@ -421,11 +447,14 @@ impl Coefficient {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CoefficientError {
     /// No coefficient has that name.
-    #[error("unknown coefficient `{name}`{suggestion}; known: {known}")]
+    #[error(
+        "unknown coefficient `{name}`{suggestion}; known: {}",
+        known_summary(known)
+    )]
     Unknown {
         /// The name asked for.
         name: String,
-        /// Comma-separated known names.
+        /// Comma-separated known names (the message shows the parameters and counts the paths).
         known: String,
         /// ` (did you mean `x`?)` or empty.
         suggestion: String,
@@ -449,6 +478,33 @@ pub fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> 
         name: name.to_string(),
         known: names.join(", "),
         suggestion: crate::check::did_you_mean(name, &names),
+    }
+}
+
+/// Most names an unknown-coefficient message lists.
+const LISTED: usize = 12;
+
+/// The named parameters (up to [`LISTED`]) and how many field paths and other names remain:
+/// `mu, n0, k_l, t, k_p6 and 44 field paths`. The whole list (49 names on the paper's brake) on
+/// one line was longer than a terminal.
+fn known_summary(known: &str) -> String {
+    let names: Vec<&str> = known.split(", ").filter(|n| !n.is_empty()).collect();
+    let is_path = |n: &&str| n.contains('.') || n.contains('[');
+    let params: Vec<&str> = names.iter().copied().filter(|n| !is_path(n)).collect();
+    let paths = names.iter().filter(|n| is_path(n)).count();
+    let mut parts: Vec<String> = params.iter().take(LISTED).map(|p| p.to_string()).collect();
+    if params.len() > LISTED {
+        parts.push(format!("{} more", params.len() - LISTED));
+    }
+    match paths {
+        0 => {}
+        1 => parts.push("1 field path".into()),
+        n => parts.push(format!("{n} field paths")),
+    }
+    match parts.len() {
+        0 => "none".into(),
+        1 => parts.remove(0),
+        n => format!("{} and {}", parts[..n - 1].join(", "), parts[n - 1]),
     }
 }
 

@@ -237,6 +237,25 @@ pub fn modes_of(
     ))
 }
 
+/// Complex modes of `s^2 M q + s C q + (K + i K_imag) q = 0` with the damping of `damping`
+/// (undamped, [`modes_of`], when `None`): the solve of [`complex_modes`] on matrices a study
+/// changed (the mechanism split removes stiffness parts, never the damping).
+pub fn modes_of_damped(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    damping: Option<&crate::model::DampingParts>,
+    layout: &Layout,
+) -> Result<Modes, SolveError> {
+    match damping {
+        None => modes_of(mass, stiffness, layout),
+        Some(d) => Ok(classified(
+            solve_damped(mass, stiffness, d, Want::BOTH)?,
+            &Problem::new(mass, stiffness, Some(d)),
+            layout,
+        )),
+    }
+}
+
 /// The modes of a solution with right and left vectors (already sorted by [`by_frequency`]),
 /// certified against `problem`.
 fn classified(sol: EigenSolution, problem: &Problem<'_>, layout: &Layout) -> Modes {
