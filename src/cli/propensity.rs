@@ -249,6 +249,14 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
         if let Some(w) = csv.as_mut() {
             let mut row = vec![r.index.to_string()];
             row.extend(r.inputs.iter().map(|v| v.to_string()));
+            if r.untrusted.is_some() {
+                // No result to print: the cells of the outcome stay empty.
+                row.extend(std::iter::repeat_n(String::new(), 6));
+                return w.record(&row).map_err(|e| {
+                    STOP.store(true, Ordering::Relaxed);
+                    format!("writing CSV: {e}")
+                });
+            }
             row.push(r.squeals.to_string());
             row.push(r.unstable_modes.to_string());
             row.push(r.max_growth.to_string());
@@ -286,6 +294,9 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
         Err(StudyError::Invalid(m)) if m.contains("Broken pipe") => return Ok(String::new()),
         Err(e) => return Err(CliError::from(e).within(&title)),
     };
+    if let Err(e) = run.tally.check_trust() {
+        return Err(untrusted_failure(&e, run.first_untrusted.as_ref(), &scatter).within(&title));
+    }
     if args.shard.is_some() {
         return super::output::json(&ShardFile {
             kind: "squeal-propensity-shard".into(),
@@ -296,6 +307,33 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
         });
     }
     report(args, &output, &header, &run.tally, run.stopped)
+}
+
+/// The failure (exit 1) of a run with too many untrusted samples: how many, and the first one
+/// with its inputs and the solver's reason (which names the matrices' magnitudes).
+fn untrusted_failure(share: &str, first: Option<&SampleRecord>, scatter: &[Scatter]) -> CliError {
+    let mut message = format!("{share}.");
+    if let Some(r) = first {
+        let inputs: Vec<String> = scatter
+            .iter()
+            .zip(&r.inputs)
+            .map(|(s, &v)| format!("{} = {}", s.coefficient, format::value(v)))
+            .collect();
+        let why = r.untrusted.as_deref().unwrap_or_default();
+        // The solver's magnitudes go on a line of their own (messages stay under 160 columns).
+        let why = why.replacen(
+            "; non-zero entry magnitudes",
+            "\n  non-zero entry magnitudes",
+            1,
+        );
+        let _ = write!(
+            message,
+            "\nFirst: sample {} ({}): {why}",
+            r.index,
+            inputs.join(", ")
+        );
+    }
+    CliError::failure(message)
 }
 
 /// The criterion flags.
@@ -386,6 +424,7 @@ fn merge(args: &PropensityArgs, output: &super::output::Output) -> Result<String
                 path.display()
             )));
         }
+        check_shard(&shard).map_err(|e| CliError::usage(format!("{}: {e}", path.display())))?;
         stopped |= shard.stopped;
         let mut same = shard.run.clone();
         match &header {
@@ -411,6 +450,14 @@ fn merge(args: &PropensityArgs, output: &super::output::Output) -> Result<String
         return Err(CliError::usage("--merge: no shard files"));
     };
     header.options.range = [0, header.options.samples];
+    // Each shard passed its check and the ranges are disjoint, so this holds; it is cheap, and
+    // what is reported must be a tally a run can give.
+    tally
+        .check(header.options.range, header.options.sobol_samples)
+        .map_err(|e| CliError::usage(format!("the merged shards: {e}")))?;
+    tally
+        .check_trust()
+        .map_err(|e| CliError::failure(format!("{}: the merged shards: {e}.", header.model)))?;
     let complete = tally.ranges == vec![[0, header.options.samples]];
     if !complete {
         eprintln!(
@@ -426,6 +473,64 @@ fn merge(args: &PropensityArgs, output: &super::output::Output) -> Result<String
         );
     }
     report(args, output, &header, &tally, stopped || !complete)
+}
+
+/// Whether a shard is one a run can write: its options a slice of its run, its inputs the run's
+/// scatter, its counts consistent ([`Tally::check`]), and all of its slice counted unless it
+/// says it stopped. The error names the field.
+fn check_shard(shard: &ShardFile) -> Result<(), String> {
+    let o = &shard.run.options;
+    if !(1..=MAX_SAMPLES).contains(&o.samples) {
+        return Err(format!(
+            "run.options.samples = {}: must be from 1 to {MAX_SAMPLES}",
+            o.samples
+        ));
+    }
+    let [a, b] = o.range;
+    if a > b || b > o.samples {
+        return Err(format!(
+            "run.options.range = {a}..{b} is not a slice of run.options.samples = {}",
+            o.samples
+        ));
+    }
+    if o.sobol_samples > o.samples {
+        return Err(format!(
+            "run.options.sobol_samples = {} exceeds run.options.samples = {}",
+            o.sobol_samples, o.samples
+        ));
+    }
+    match o.criterion {
+        Criterion::MinGrowth(g) if !g.is_finite() => {
+            return Err("run.options.criterion: min-growth is not a finite number".into())
+        }
+        Criterion::MaxDampingRatio(z) if !(z.is_finite() && (-1.0..=1.0).contains(&z)) => {
+            return Err("run.options.criterion: max-damping-ratio is not in [-1, 1]".into())
+        }
+        _ => {}
+    }
+    let names: Vec<&str> = shard
+        .run
+        .scatter
+        .iter()
+        .map(|s| s.coefficient.as_str())
+        .collect();
+    if names.is_empty() || shard.tally.inputs != names {
+        return Err(format!(
+            "tally.inputs ({}) are not the coefficients of run.scatter ({})",
+            shard.tally.inputs.join(", "),
+            names.join(", ")
+        ));
+    }
+    shard.tally.check(o.range, o.sobol_samples)?;
+    let counted = shard.tally.samples + shard.tally.untrusted;
+    if !shard.stopped && counted != b - a {
+        return Err(format!(
+            "tally.samples + tally.untrusted = {counted}, not the {} samples of run.options.range \
+             {a}..{b}, and stopped = false",
+            b - a
+        ));
+    }
+    Ok(())
 }
 
 /// The report: text, JSON, and the plot.
@@ -513,6 +618,9 @@ pub struct Summary {
     pub run: RunHeader,
     /// Samples summarised.
     pub samples: u64,
+    /// Samples left out of the summary because their solve failed or a mode's residual exceeds
+    /// the trust limit (at most 1 % of all, or the command fails).
+    pub untrusted: u64,
     /// Whether sampling stopped early (Ctrl-C, or merged shards that miss samples).
     pub stopped: bool,
     /// The criterion in words.
@@ -557,6 +665,7 @@ impl Summary {
         Summary {
             run: header.clone(),
             samples: tally.samples,
+            untrusted: tally.untrusted,
             stopped,
             criterion: criterion_text(header.options.criterion),
             squeal: tally.probability(),
@@ -603,8 +712,13 @@ impl Summary {
 
     /// The one-line result.
     pub fn headline(&self) -> String {
+        let untrusted = match self.untrusted {
+            0 => String::new(),
+            1 => "; 1 more sample left out (its solve cannot be trusted)".to_string(),
+            n => format!("; {n} more samples left out (their solve cannot be trusted)"),
+        };
         format!(
-            "{}: squeals in {} of {} samples: P = {:.4} (95 % Wilson interval {:.4} .. {:.4}){}",
+            "{}: squeals in {} of {} samples: P = {:.4} (95 % Wilson interval {:.4} .. {:.4}){untrusted}{}",
             self.run.model,
             self.squeal.count,
             self.samples,
@@ -614,7 +728,7 @@ impl Summary {
             if self.stopped {
                 format!(
                     "; stopped after {} of {} samples",
-                    self.samples,
+                    self.samples + self.untrusted,
                     self.run.options.range[1] - self.run.options.range[0]
                 )
             } else {
@@ -694,7 +808,7 @@ fn text(s: &Summary) -> String {
         let _ = writeln!(
             out,
             "\nSTOPPED: the summary covers the {} samples done of {}.",
-            s.samples,
+            s.samples + s.untrusted,
             o.range[1] - o.range[0]
         );
     }

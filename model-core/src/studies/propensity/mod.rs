@@ -1,12 +1,14 @@
 //! Squeal propensity: how likely a brake squeals when its coefficients scatter, in which mode
 //! family and third-octave band, and which scatter matters.
 //!
-//! Each sample sets the varied coefficients, solves for the eigenvalues only
-//! ([`crate::modes::eigenvalues_of`], damped when the model declares damping) and, for the modes
-//! that squeal, finds each one's disc wave from its vector by inverse iteration ([`vectors`]: one
-//! Hessenberg reduction per squealing sample, `O(n^2)` per mode; samples that do not squeal
-//! never compute a vector). Samples are processed in index order in chunks, spread
-//! over the rayon pool, and folded into a [`Tally`] of integer counts: memory does not grow with
+//! Each sample sets the varied coefficients, solves for the eigenvalues and checks every mode's
+//! residual against the trust limit every other command applies ([`Vectors::solve`], damped
+//! when the model declares damping). A sample whose solve fails or cannot be trusted is counted
+//! as untrusted ([`Tally::untrusted`]) and adds nothing else; a run with more than
+//! [`tally::MAX_UNTRUSTED_PERCENT`] % of them has no result ([`Tally::check_trust`]). For the
+//! modes that squeal it finds each one's disc wave from its vector by inverse iteration
+//! ([`vectors`]: one Hessenberg reduction per squealing sample, `O(n^2)` per mode). Samples are
+//! processed in index order in chunks, spread over the rayon pool, and folded into a [`Tally`] of integer counts: memory does not grow with
 //! the number of samples, and the result is the same, bit for bit, for any thread count, and
 //! for shards merged with [`Tally::merge`].
 //!
@@ -19,6 +21,7 @@
 //! merge exactly. They cost `d + 1` extra solves per Sobol sample (`d` inputs), hence the
 //! separate, smaller sample count.
 
+mod consistency;
 pub mod design;
 pub mod scatter;
 pub mod tally;
@@ -34,7 +37,6 @@ pub use vectors::Vectors;
 use super::StudyError;
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
-use crate::modes::eigenvalues_of;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -124,6 +126,9 @@ pub struct SampleRecord {
     pub nodal_diameters: Option<usize>,
     /// Its wave: `forward`, `backward` or `standing` (same condition).
     pub wave: Option<&'static str>,
+    /// Why the sample's solve cannot be trusted (then it counts in [`Tally::untrusted`] only,
+    /// and the fields above say nothing: `squeals` false, growth and frequency NaN).
+    pub untrusted: Option<String>,
 }
 
 /// Callbacks of a run: progress, stop request, and each sample in index order.
@@ -141,8 +146,12 @@ pub struct Control<'a> {
 pub struct Propensity {
     /// The summary (mergeable).
     pub tally: Tally,
-    /// Whether the run stopped early (then `tally.samples` says how many were done).
+    /// Whether the run stopped early, on request or because more than
+    /// [`tally::MAX_UNTRUSTED_PERCENT`] % of its samples cannot be trusted whatever the rest
+    /// gives (then the tally says how many were done).
     pub stopped: bool,
+    /// The first sample whose solve cannot be trusted, with the reason.
+    pub first_untrusted: Option<SampleRecord>,
 }
 
 /// Samples per worker per chunk: the progress and the records are reported after each chunk,
@@ -178,15 +187,17 @@ pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result
             )));
         }
         let (lo, hi) = scatter::support(s);
-        for x in [lo, hi] {
+        let rule = known
+            .iter()
+            .find(|c| c.name == s.coefficient)
+            .map(|c| c.rule);
+        let allowed = |v: f64| model.clone().set_coefficient(&s.coefficient, v).is_ok();
+        for end in [lo, hi] {
             // An infinite end stands for "arbitrarily large": the largest finite number.
-            let x = x.clamp(-f64::MAX, f64::MAX);
+            let x = end.clamp(-f64::MAX, f64::MAX);
             let mut probe = model.clone();
             if let Err(e) = probe.set_coefficient(&s.coefficient, x) {
-                return Err(bad(format!(
-                    "{} can give {x:e}, which the coefficient does not allow ({e}); truncate it, e.g. [LO,HI]",
-                    s.distribution
-                )));
+                return Err(bad(scatter::refusal(s, end, rule, &e, &allowed)));
             }
         }
     }
@@ -284,8 +295,11 @@ pub fn propensity<M: Model + Clone>(
     let chunk = CHUNK_PER_WORKER * threads as u64;
     let mut next = start;
     let mut stopped = false;
+    let mut first_untrusted = None;
     while next < end {
-        if control.stop.load(Ordering::Relaxed) {
+        // Once the untrusted samples exceed the share of the whole slice, the run fails
+        // whatever the rest gives: stop instead of solving them.
+        if control.stop.load(Ordering::Relaxed) || tally.untrusted_exceed(end - start) {
             stopped = true;
             break;
         }
@@ -319,11 +333,18 @@ pub fn propensity<M: Model + Clone>(
             let (record, contribution) = r?;
             tally.add(&contribution);
             (control.on_sample)(&record).map_err(invalid)?;
+            if record.untrusted.is_some() && first_untrusted.is_none() {
+                first_untrusted = Some(record);
+            }
         }
         next += taken;
         (control.progress)(next - start);
     }
-    Ok(Propensity { tally, stopped })
+    Ok(Propensity {
+        tally,
+        stopped,
+        first_untrusted,
+    })
 }
 
 /// Everything a worker reads.
@@ -349,12 +370,15 @@ impl<M: Model> Worker<M> {
         Ok(())
     }
 
-    /// The squeal indicator at `x` (values only).
-    fn squeals(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<bool, StudyError> {
+    /// The squeal indicator at `x` (the same trusted solve as the base sample's), or why the
+    /// solve cannot be trusted.
+    fn squeals(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<Result<bool, String>, StudyError> {
         self.set(plan, x)?;
         let c = plan.options.criterion;
-        let s = eigenvalues_of(&self.model).map_err(|e| solve_error(plan, x, e))?;
-        Ok(s.iter().any(|&s| c.squeals(s)))
+        Ok(match Vectors::solve(&self.model) {
+            Ok((s, _)) => Ok(s.iter().any(|&s| c.squeals(s))),
+            Err(e) => Err(e.to_string()),
+        })
     }
 
     fn sample(
@@ -391,8 +415,10 @@ impl<M: Model> Worker<M> {
         };
         let (xa, units) = draw(&mut rng, 0);
         self.set(plan, &xa)?;
-        let (point, vectors) =
-            Vectors::solve(&self.model).map_err(|e| solve_error(plan, &xa, e))?;
+        let (point, vectors) = match Vectors::solve(&self.model) {
+            Ok(solved) => solved,
+            Err(e) => return Ok(untrusted(index, xa, e.to_string())),
+        };
         let c = o.criterion;
         let top = point
             .iter()
@@ -434,12 +460,19 @@ impl<M: Model> Worker<M> {
         let squeals = unstable_modes > 0;
         let sobol = if index < o.sobol_samples {
             let (xb, _) = draw(&mut rng, d);
-            let fb = self.squeals(plan, &xb)?;
+            // A pick-freeze solve that cannot be trusted makes the whole sample untrusted.
+            let fb = match self.squeals(plan, &xb)? {
+                Ok(f) => f,
+                Err(why) => return Ok(untrusted(index, xa, why)),
+            };
             let mut fab = Vec::with_capacity(d);
             for j in 0..d {
                 let mut x = xa.clone();
                 x[j] = xb[j];
-                fab.push(self.squeals(plan, &x)?);
+                match self.squeals(plan, &x)? {
+                    Ok(f) => fab.push(f),
+                    Err(why) => return Ok(untrusted(index, xa, why)),
+                }
             }
             Some((fb, fab))
         } else {
@@ -454,6 +487,7 @@ impl<M: Model> Worker<M> {
             frequency_hz: frequency_hz(top),
             nodal_diameters: top_wave.map(|w| w.0),
             wave: top_wave.map(|w| w.1),
+            untrusted: None,
         };
         let contribution = Contribution {
             index,
@@ -464,22 +498,38 @@ impl<M: Model> Worker<M> {
             nodal_diameters: nds,
             bands,
             sobol,
+            untrusted: false,
         };
         Ok((record, contribution))
     }
 }
 
-/// A solve failure, naming the inputs of the sample.
-fn solve_error(plan: &Plan<'_>, x: &[f64], e: crate::modes::SolveError) -> StudyError {
-    StudyError::Invalid(format!(
-        "solving at {}: {e}",
-        plan.names
-            .iter()
-            .zip(x)
-            .map(|(n, v)| format!("{n} = {v}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ))
+/// What an untrusted sample gives: its record saying why, and a contribution that counts it
+/// as untrusted only.
+fn untrusted(index: u64, inputs: Vec<f64>, why: String) -> (SampleRecord, Contribution) {
+    let record = SampleRecord {
+        index,
+        inputs,
+        squeals: false,
+        unstable_modes: 0,
+        max_growth: f64::NAN,
+        frequency_hz: f64::NAN,
+        nodal_diameters: None,
+        wave: None,
+        untrusted: Some(why),
+    };
+    let contribution = Contribution {
+        index,
+        units: Vec::new(),
+        max_growth: f64::NAN,
+        squeals: false,
+        families: Vec::new(),
+        nodal_diameters: Vec::new(),
+        bands: Vec::new(),
+        sobol: None,
+        untrusted: true,
+    };
+    (record, contribution)
 }
 
 /// `forward` (D > 0.5), `backward` (D < -0.5) or `standing`.

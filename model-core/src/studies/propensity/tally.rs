@@ -20,6 +20,15 @@ pub const GROWTH_FLOOR: f64 = 1e-6;
 pub const DECADES: i32 = 12;
 /// Equiprobable strata of each input for the rank correlation.
 pub const INPUT_BINS: u32 = 100;
+/// Largest growth bin (either sign): [`DECADES`] times [`BINS_PER_DECADE`].
+pub const MAX_BIN: i32 = DECADES * BINS_PER_DECADE;
+/// Smallest band index [`band_of`] gives (1e-3 Hz and below).
+pub const BAND_MIN: i32 = -60;
+/// Largest band index [`band_of`] gives (the largest finite frequency, 1.8e308 Hz).
+pub const BAND_MAX: i32 = 3053;
+/// Largest share, in percent, of a run's samples whose solve may fail or exceed the solver's
+/// trust limit on the residual; past it the run has no result (see [`Tally::check_trust`]).
+pub const MAX_UNTRUSTED_PERCENT: u64 = 1;
 
 /// The growth-rate bin of `g`: 0 for `|g| < 1e-6`, else `sign(g) * (1 + floor(100 log10(|g| / 1e-6)))`,
 /// capped at `+-1200`. Bins increase with `g`.
@@ -32,7 +41,7 @@ pub fn growth_bin(g: f64) -> i32 {
         return 0;
     }
     let k = ((a / GROWTH_FLOOR).log10() * BINS_PER_DECADE as f64).floor() as i64 + 1;
-    let k = k.clamp(1, (DECADES * BINS_PER_DECADE) as i64) as i32;
+    let k = k.clamp(1, MAX_BIN as i64) as i32;
     if g > 0.0 {
         k
     } else {
@@ -58,7 +67,8 @@ pub fn bin_range(k: i32) -> (f64, f64) {
 /// The third-octave band (base 10, IEC 61260) a frequency falls in: band `n` is centred on
 /// `1000 * 10^(n/10)` Hz.
 pub fn band_of(hz: f64) -> i32 {
-    (10.0 * (hz.max(1e-3) / 1000.0).log10()).round() as i32
+    let n = (10.0 * (hz.max(1e-3) / 1000.0).log10()).round() as i32;
+    n.clamp(BAND_MIN, BAND_MAX)
 }
 
 /// The nominal centre frequency of band `n` as engineers label it (6300, 8000, 10000, 12500 Hz).
@@ -145,8 +155,12 @@ pub struct Tally {
     pub inputs: Vec<String>,
     /// Sample index ranges `[start, end)` counted, sorted and coalesced.
     pub ranges: Vec<[u64; 2]>,
-    /// Samples counted.
+    /// Samples counted (trusted ones).
     pub samples: u64,
+    /// Samples left out of every other count because their solve failed or a mode's residual
+    /// exceeds the trust limit; the ranges cover them too.
+    #[serde(default)]
+    pub untrusted: u64,
     /// Samples with at least one squealing mode.
     pub squeal: u64,
     /// Samples with a squealing mode of each family (`"8 forward"`; `"-"` without a disc).
@@ -186,13 +200,15 @@ pub struct Contribution {
     pub bands: Vec<i32>,
     /// For a Sobol base sample: `f(B)` and `f(A_B^j)` per input.
     pub sobol: Option<(bool, Vec<bool>)>,
+    /// Whether a solve of the sample failed or cannot be trusted (then only that is counted).
+    pub untrusted: bool,
 }
 
-fn joint_key(stratum: u32, bin: i32) -> i64 {
+pub(crate) fn joint_key(stratum: u32, bin: i32) -> i64 {
     stratum as i64 * 10_000 + bin as i64 + 5_000
 }
 
-fn split_key(key: i64) -> (u32, i32) {
+pub(crate) fn split_key(key: i64) -> (u32, i32) {
     ((key / 10_000) as u32, (key % 10_000 - 5_000) as i32)
 }
 
@@ -214,6 +230,11 @@ impl Tally {
 
     /// Adds one sample.
     pub fn add(&mut self, c: &Contribution) {
+        if c.untrusted {
+            self.untrusted += 1;
+            self.add_range(c.index, c.index + 1);
+            return;
+        }
         self.samples += 1;
         if c.squeals {
             self.squeal += 1;
@@ -270,7 +291,9 @@ impl Tally {
         self.ranges.sort_unstable();
     }
 
-    /// Adds another tally of the same inputs over disjoint samples (a shard).
+    /// Adds another tally of the same inputs over disjoint samples (a shard). Every sum is
+    /// checked: on an error (different inputs, overlapping samples, a count past `u64`) `self`
+    /// is unchanged.
     pub fn merge(&mut self, other: &Tally) -> Result<(), String> {
         if self.inputs != other.inputs {
             return Err(format!(
@@ -278,6 +301,12 @@ impl Tally {
                 self.inputs.join(", "),
                 other.inputs.join(", ")
             ));
+        }
+        if self.joint.len() != other.joint.len()
+            || self.sobol.first.len() != other.sobol.first.len()
+            || self.sobol.total.len() != other.sobol.total.len()
+        {
+            return Err("the shards hold different numbers of joint or Sobol counts".into());
         }
         for r in &other.ranges {
             if let Some(o) = self.ranges.iter().find(|s| s[0] < r[1] && r[0] < s[1]) {
@@ -287,19 +316,53 @@ impl Tally {
                 ));
             }
         }
-        self.samples += other.samples;
-        self.squeal += other.squeal;
-        fn add_map<K: Ord + Clone>(a: &mut BTreeMap<K, u64>, b: &BTreeMap<K, u64>) {
-            for (k, v) in b {
-                *a.entry(k.clone()).or_default() += v;
+        let mut out = self.clone();
+        out.add_counts(other)?;
+        out.ranges.extend_from_slice(&other.ranges);
+        out.ranges.sort_unstable();
+        let mut merged: Vec<[u64; 2]> = Vec::with_capacity(out.ranges.len());
+        for r in out.ranges.drain(..) {
+            match merged.last_mut() {
+                Some(last) if last[1] == r[0] => last[1] = r[1],
+                _ => merged.push(r),
             }
         }
-        add_map(&mut self.families, &other.families);
-        add_map(&mut self.nodal_diameters, &other.nodal_diameters);
-        add_map(&mut self.bands, &other.bands);
-        add_map(&mut self.growth, &other.growth);
+        out.ranges = merged;
+        *self = out;
+        Ok(())
+    }
+
+    /// Adds every count of `other` (same shape), each sum checked.
+    fn add_counts(&mut self, other: &Tally) -> Result<(), String> {
+        fn add(a: &mut u64, b: u64, field: &str) -> Result<(), String> {
+            *a = a
+                .checked_add(b)
+                .ok_or_else(|| format!("{field}: the sum of the shards exceeds 2^64 - 1"))?;
+            Ok(())
+        }
+        fn add_map<K: Ord + Clone>(
+            a: &mut BTreeMap<K, u64>,
+            b: &BTreeMap<K, u64>,
+            field: &str,
+        ) -> Result<(), String> {
+            for (k, &v) in b {
+                add(a.entry(k.clone()).or_default(), v, field)?;
+            }
+            Ok(())
+        }
+        add(&mut self.samples, other.samples, "tally.samples")?;
+        add(&mut self.untrusted, other.untrusted, "tally.untrusted")?;
+        add(&mut self.squeal, other.squeal, "tally.squeal")?;
+        add_map(&mut self.families, &other.families, "tally.families")?;
+        add_map(
+            &mut self.nodal_diameters,
+            &other.nodal_diameters,
+            "tally.nodal_diameters",
+        )?;
+        add_map(&mut self.bands, &other.bands, "tally.bands")?;
+        add_map(&mut self.growth, &other.growth, "tally.growth")?;
         for (a, b) in self.joint.iter_mut().zip(&other.joint) {
-            add_map(a, b);
+            add_map(a, b, "tally.joint")?;
         }
         self.growth_min = match (self.growth_min, other.growth_min) {
             (Some(a), Some(b)) => Some(a.min(b)),
@@ -310,25 +373,17 @@ impl Tally {
             (a, b) => a.or(b),
         };
         let s = &mut self.sobol;
-        s.n += other.sobol.n;
-        s.sum_a += other.sobol.sum_a;
-        s.sum_b += other.sobol.sum_b;
-        for (a, b) in s.first.iter_mut().zip(&other.sobol.first) {
-            *a += b;
+        add(&mut s.n, other.sobol.n, "tally.sobol.n")?;
+        add(&mut s.sum_a, other.sobol.sum_a, "tally.sobol.sum_a")?;
+        add(&mut s.sum_b, other.sobol.sum_b, "tally.sobol.sum_b")?;
+        for (a, &b) in s.first.iter_mut().zip(&other.sobol.first) {
+            *a = a
+                .checked_add(b)
+                .ok_or("tally.sobol.first: the sum of the shards overflows")?;
         }
-        for (a, b) in s.total.iter_mut().zip(&other.sobol.total) {
-            *a += b;
+        for (a, &b) in s.total.iter_mut().zip(&other.sobol.total) {
+            add(a, b, "tally.sobol.total")?;
         }
-        self.ranges.extend_from_slice(&other.ranges);
-        self.ranges.sort_unstable();
-        let mut merged: Vec<[u64; 2]> = Vec::with_capacity(self.ranges.len());
-        for r in self.ranges.drain(..) {
-            match merged.last_mut() {
-                Some(last) if last[1] == r[0] => last[1] = r[1],
-                _ => merged.push(r),
-            }
-        }
-        self.ranges = merged;
         Ok(())
     }
 
@@ -386,12 +441,12 @@ impl Tally {
         let target = q.clamp(0.0, 1.0) * self.samples as f64;
         let mut below = 0u64;
         for (&k, &c) in &self.growth {
-            if (below + c) as f64 >= target {
+            if below.saturating_add(c) as f64 >= target {
                 let (lo, hi) = bin_range(k);
                 let t = ((target - below as f64) / c as f64).clamp(0.0, 1.0);
-                return Some((lo + t * (hi - lo)).clamp(min, max));
+                return Some((lo + t * (hi - lo)).clamp(min, max.max(min)));
             }
-            below += c;
+            below = below.saturating_add(c);
         }
         Some(max)
     }
@@ -407,27 +462,33 @@ impl Tally {
         let mut below = 0u64;
         for (&k, &c) in &self.growth {
             grank.insert(k, below as f64 + (c as f64 + 1.0) / 2.0);
-            below += c;
+            below = below.saturating_add(c);
         }
         self.joint
             .iter()
             .map(|cells| {
                 let mut xcount = BTreeMap::new();
                 for (&key, &c) in cells {
-                    *xcount.entry(split_key(key).0).or_insert(0u64) += c;
+                    let n = xcount.entry(split_key(key).0).or_insert(0u64);
+                    *n = n.saturating_add(c);
                 }
                 let mut xrank = BTreeMap::new();
                 let mut below = 0u64;
                 for (&s, &c) in &xcount {
                     xrank.insert(s, below as f64 + (c as f64 + 1.0) / 2.0);
-                    below += c;
+                    below = below.saturating_add(c);
                 }
                 let mean = (n + 1.0) / 2.0;
                 let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
                 for (&key, &c) in cells {
                     let (s, b) = split_key(key);
-                    let dx = xrank[&s] - mean;
-                    let dy = grank[&b] - mean;
+                    // A tally that passed `check` has every joint bin in the growth marginal;
+                    // one that did not gives no correlation instead of a panic.
+                    let (Some(x), Some(y)) = (xrank.get(&s), grank.get(&b)) else {
+                        return None;
+                    };
+                    let dx = x - mean;
+                    let dy = y - mean;
                     let w = c as f64;
                     sxy += w * dx * dy;
                     sxx += w * dx * dx;
@@ -447,7 +508,7 @@ impl Tally {
         }
         let n = s.n as f64;
         // Variance of the 0/1 indicator from both base matrices.
-        let p = (s.sum_a + s.sum_b) as f64 / (2.0 * n);
+        let p = (s.sum_a as f64 + s.sum_b as f64) / (2.0 * n);
         let var = p * (1.0 - p);
         if var <= 0.0 {
             return None;
@@ -518,6 +579,7 @@ mod tests {
                 nodal_diameters: vec![],
                 bands: vec![],
                 sobol: None,
+                untrusted: false,
             });
         }
         let median = t.growth_quantile(0.5).unwrap();

@@ -11,8 +11,9 @@
 
 use crate::model::{DampingParts, Model};
 use crate::modes::classify::s_from_nu;
-use crate::modes::schur::{real_schur, RealSchur};
-use crate::modes::{eigenvalues_of, MassMetric, SolveError, StandardForm};
+use crate::modes::eigen::{packed_residuals, TRUSTED_RESIDUAL};
+use crate::modes::schur::{real_schur, right_vectors_packed, RealSchur};
+use crate::modes::{solve_damped, Magnitudes, MassMetric, SolveError, StandardForm, Want};
 use faer::linalg::solvers::Solve;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -44,30 +45,41 @@ pub enum Vectors {
 
 impl Vectors {
     /// The eigenvalues `s` of a model (in the solver's order, not sorted) and what gives their
-    /// vectors.
+    /// vectors, once every mode's residual is at most [`TRUSTED_RESIDUAL`] (the check every
+    /// other command makes); otherwise the solver's [`SolveError::Inaccurate`].
+    ///
+    /// Undamped, the residuals come from all right vectors of the Schur form already computed
+    /// (a back-substitution and two products, about a fifth of the Schur form's cost); damped,
+    /// from the vector solve of the first-order form.
     pub fn solve<M: Model + ?Sized>(model: &M) -> Result<(Vec<Complex64>, Vectors), SolveError> {
+        let (mass, stiffness) = (model.mass(), model.stiffness());
         match model.damping_parts() {
             Some(damping) => {
-                let s = eigenvalues_of(model)?;
+                // `solve_damped` with vectors checks every residual itself.
+                let s = solve_damped(&mass, &stiffness, &damping, Want::RIGHT)?.s;
                 Ok((
                     s,
                     Vectors::Quadratic {
-                        mass: model.mass(),
-                        stiffness: model.stiffness(),
+                        mass,
+                        stiffness,
                         damping,
                     },
                 ))
             }
             None => {
-                let sf = StandardForm::new(&model.mass(), &model.stiffness())?;
+                let sf = StandardForm::new(&mass, &stiffness)?;
                 let schur = real_schur(sf.a, true)?;
-                let s: Vec<Complex64> = schur.eigenvalues().into_iter().map(s_from_nu).collect();
+                let nu = schur.eigenvalues();
+                let s: Vec<Complex64> = nu.iter().copied().map(s_from_nu).collect();
                 if let Some(&value) = s.iter().find(|z| !(z.re.is_finite() && z.im.is_finite())) {
                     return Err(SolveError::NonFiniteEigenvalue {
                         value,
-                        magnitudes: Default::default(),
+                        magnitudes: Magnitudes::of(&[("M", &mass), ("K", &stiffness)]),
                     });
                 }
+                let p = sf.metric.to_dofs_real(right_vectors_packed(&schur));
+                let residuals = packed_residuals(&mass, &stiffness, &nu, &p);
+                check_trusted(&s, &residuals, &[("M", &mass), ("K", &stiffness)])?;
                 Ok((
                     s,
                     Vectors::Schur {
@@ -102,6 +114,31 @@ impl Vectors {
         let norm = v.norm();
         (norm.is_finite() && norm > 0.0).then(|| v / Complex64::new(norm, 0.0))
     }
+}
+
+/// The mode of largest residual (or a NaN one) when it exceeds [`TRUSTED_RESIDUAL`], as the
+/// solver's error (its mode numbered by frequency, as the tables count).
+fn check_trusted(
+    s: &[Complex64],
+    residuals: &[f64],
+    matrices: &[(&'static str, &DMatrix<f64>)],
+) -> Result<(), SolveError> {
+    let worst = (0..residuals.len())
+        .filter(|&j| !(residuals[j] <= TRUSTED_RESIDUAL))
+        .max_by(|&a, &b| residuals[a].total_cmp(&residuals[b]).then(b.cmp(&a)));
+    let Some(j) = worst else {
+        return Ok(());
+    };
+    let mode = s
+        .iter()
+        .filter(|z| crate::modes::by_frequency(z, &s[j]).is_lt())
+        .count();
+    Err(SolveError::Inaccurate {
+        mode,
+        s: s[j],
+        residual: residuals[j],
+        magnitudes: Magnitudes::of(matrices),
+    })
 }
 
 /// Inverse iteration on the upper Hessenberg `h - nu I` (LU with partial pivoting, where only
