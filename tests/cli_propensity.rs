@@ -23,6 +23,28 @@ fn refused(args: &[&str], needles: &[&str]) {
     for n in needles {
         assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
     }
+    assert!(longest_digit_run(&err) < 20, "{args:?}: {err}");
+}
+
+/// The longest run of decimal digits in `text` (the largest double printed in full has 309).
+fn longest_digit_run(text: &str) -> usize {
+    text.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// A short error: at most 4 lines of at most 160 characters, no panic, no long numbers.
+fn short_error(o: &Output) -> String {
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.lines().count() <= 4, "{err}");
+    assert!(err.lines().all(|l| l.chars().count() <= 160), "{err}");
+    assert!(
+        longest_digit_run(&err) < 20 && !err.contains("e308"),
+        "{err}"
+    );
+    err
 }
 
 #[test]
@@ -311,4 +333,223 @@ fn matrix_models_squeal_above_their_closed_form_onsets() {
             "{manifest}: {exact} not in [{lo}, {hi}]"
         );
     }
+}
+
+#[test]
+fn a_normal_friction_is_refused_with_a_truncation_to_type() {
+    // Issue 18: this printed -1.797e308 and the same value as a 309-digit integer.
+    let o = squeal(&[
+        "propensity",
+        "--vary",
+        "mu=normal(0.35,0.05)",
+        "--samples",
+        "10",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = short_error(&o);
+    assert!(
+        err.contains("normal(0.35, 0.05) reaches below 0, which mu does not allow; truncate it")
+            && err.contains("`mu=normal(0.35,0.05)[0,0.55]`"),
+        "{err}"
+    );
+    // The suggestion runs.
+    let o = squeal(&[
+        "propensity",
+        "--vary",
+        "mu=normal(0.35,0.05)[0,0.55]",
+        "--samples",
+        "4",
+        "--sobol-samples",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// A directory holding the minimal 2-dof model with `M = m I` and `K` scaled by `k`.
+fn minimal_model(name: &str, m: &str, k: f64) -> String {
+    let dir = temp_dir(name);
+    let head = "%%MatrixMarket matrix coordinate real general\n";
+    std::fs::write(
+        dir.join("M.mtx"),
+        format!("{head}2 2 2\n1 1 {m}\n2 2 {m}\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("K0.mtx"),
+        format!(
+            "{head}2 2 4\n1 1 {:e}\n1 2 {:e}\n2 1 {:e}\n2 2 {:e}\n",
+            k,
+            0.3 * k,
+            0.3 * k,
+            1.5 * k
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("K_mu.mtx"), format!("{head}2 2 1\n1 2 {:e}\n", -k)).unwrap();
+    std::fs::write(
+        dir.join("model.toml"),
+        "name = \"minimal\"\nmass = \"M.mtx\"\nstiffness = \"K0.mtx\"\n\n[[parts]]\n\
+         coefficient = \"mu\"\nvalue = 0.3\nstiffness = \"K_mu.mtx\"\n",
+    )
+    .unwrap();
+    dir.join("model.toml").to_str().unwrap().to_string()
+}
+
+#[test]
+fn samples_that_cannot_be_trusted_fail_the_run_with_exit_1() {
+    // Issue 18: on M = 1e300 I every other command stops with exit 1 ("residual 1.6e-1 ...
+    // cannot be trusted"); propensity exited 0 with "squeals in 0 of 40".
+    let model = minimal_model("untrusted", "1e300", 1.0);
+    let analyze = squeal(&["analyze", "--matrices", &model]);
+    assert_eq!(analyze.status.code(), Some(1), "{}", stderr(&analyze));
+    let base = [
+        "propensity",
+        "--matrices",
+        &model,
+        "--vary",
+        "mu=uniform(0.1,0.5)",
+    ];
+    for extra in [
+        &["--samples", "40"][..],
+        &["--samples", "40", "--shard", "0/2"],
+    ] {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        let o = squeal(&a);
+        assert_eq!(o.status.code(), Some(1), "{extra:?}: {}", stderr(&o));
+        let err = short_error(&o);
+        let n = if extra.len() == 2 { 40 } else { 20 };
+        assert!(
+            err.contains(&format!("{n} of {n} samples cannot be trusted"))
+                && err.contains("more than the 1 % allowed")
+                && err.contains("First: sample 0 (mu = ")
+                && err.contains("residual"),
+            "{extra:?}: {err}"
+        );
+        assert!(stdout(&o).is_empty(), "{extra:?}: printed a result");
+    }
+    // A solver failure (the scaled stiffness overflows) is exit 1 too, as documented; it was 2.
+    let model = minimal_model("overflow", "1e-300", 1e300);
+    let o = squeal(&[
+        "propensity",
+        "--matrices",
+        &model,
+        "--vary",
+        "mu=uniform(0.1,0.5)",
+        "--samples",
+        "8",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(short_error(&o).contains("overflows"), "{}", stderr(&o));
+    // Trusted samples: the JSON says how many were left out (none).
+    let model = minimal_model("trusted", "1", 1.0);
+    let o = squeal(&[
+        "propensity",
+        "--matrices",
+        &model,
+        "--vary",
+        "mu=uniform(0.1,0.9)",
+        "--samples",
+        "40",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(doc["untrusted"], 0);
+    assert_eq!(doc["samples"], 40);
+}
+
+#[test]
+fn merge_refuses_impossible_shards_naming_the_file_and_the_field() {
+    let dir = temp_dir("hostile");
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/minimal_2dof/model.toml"
+    );
+    let mut shards = Vec::new();
+    for k in ["0/2", "1/2"] {
+        let o = squeal(&[
+            "propensity",
+            "--matrices",
+            example,
+            "--vary",
+            "mu=uniform(0.3,0.9)",
+            "--samples",
+            "40",
+            "--sobol-samples",
+            "10",
+            "--shard",
+            k,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(doc["tally"]["untrusted"], 0);
+        shards.push(doc);
+    }
+    let second = dir.join("shard-1.json");
+    std::fs::write(&second, shards[1].to_string()).unwrap();
+    let merge = |name: &str, doc: &serde_json::Value| {
+        let path = dir.join(name);
+        std::fs::write(&path, doc.to_string()).unwrap();
+        squeal(&[
+            "propensity",
+            "--merge",
+            path.to_str().unwrap(),
+            second.to_str().unwrap(),
+        ])
+    };
+    let o = merge("shard-0.json", &shards[0]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("of 40 samples"), "{}", stdout(&o));
+    let growth_bin = shards[0]["tally"]["growth"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .next()
+        .unwrap()
+        .parse::<i64>()
+        .unwrap();
+    // The issue's mutations, each with the field it names.
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
+        ("tally.squeal = 25", Box::new(|t| t["squeal"] = 25.into())),
+        (
+            "tally.samples",
+            Box::new(|t| t["samples"] = u64::MAX.into()),
+        ),
+        (
+            "tally.families[\"-\"] = 999",
+            Box::new(|t| t["families"]["-"] = 999.into()),
+        ),
+        ("tally.bands", Box::new(|t| t["bands"]["99999"] = 1.into())),
+        // A joint cell in a growth bin the histogram lacks: this panicked.
+        (
+            "tally.joint[0]",
+            Box::new(move |t| {
+                let key = 990_000 + (growth_bin + 1) + 5_000;
+                t["joint"][0][key.to_string()] = 1.into();
+            }),
+        ),
+        (
+            "tally.ranges",
+            Box::new(|t| t["ranges"] = serde_json::json!([[0, 30]])),
+        ),
+    ];
+    for (field, edit) in cases {
+        let mut doc = shards[0].clone();
+        edit(&mut doc["tally"]);
+        let o = merge("bad.json", &doc);
+        assert_eq!(o.status.code(), Some(2), "{field}: {}", stderr(&o));
+        let err = short_error(&o);
+        assert!(
+            err.contains("bad.json") && err.contains(field),
+            "{field}: {err}"
+        );
+    }
+    // A shard that says it ran to its end but counts fewer samples.
+    let mut doc = shards[0].clone();
+    doc["run"]["options"]["range"] = serde_json::json!([0, 21]);
+    let o = merge("short.json", &doc);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(short_error(&o).contains("short.json"), "{}", stderr(&o));
 }

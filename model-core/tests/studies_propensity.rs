@@ -2,12 +2,14 @@
 //! onset, the Wilson interval's 1/sqrt(N) shrinkage, Sobol indices where one input decides,
 //! thread-count independence and the exact merge of shards.
 
+use model_core::matrix_model::{MatrixModel, MatrixPart};
 use model_core::modes::complex_modes;
 use model_core::studies::propensity::{
     parse_vary, propensity, Control, Criterion, Method, Propensity, PropensityOptions,
     SampleRecord, Scatter, Tally,
 };
 use model_core::{brakes, Model, RuntimeModel};
+use nalgebra::DMatrix;
 use std::sync::atomic::AtomicBool;
 
 fn brake() -> RuntimeModel {
@@ -204,12 +206,19 @@ fn merged_shards_equal_one_run() {
         })
         .collect();
     // Any order, and through JSON as the CLI writes the shard files.
+    // Every shard a run writes passes the check a merge makes (issue 18).
+    for (k, t) in shards.iter().enumerate() {
+        let range = options.clone().shard(k as u64, 3).range;
+        t.check(range, options.sobol_samples).unwrap();
+        assert_eq!(t.untrusted, 0);
+    }
     let mut merged: Tally =
         serde_json::from_str(&serde_json::to_string(&shards[2]).unwrap()).unwrap();
     merged.merge(&shards[0]).unwrap();
     merged.merge(&shards[1]).unwrap();
     assert_eq!(merged, whole.tally);
     assert_eq!(merged.ranges, vec![[0, 240]]);
+    merged.check([0, 240], options.sobol_samples).unwrap();
     // The same shard twice is refused.
     assert!(merged.merge(&shards[1]).is_err());
 }
@@ -255,7 +264,36 @@ fn bad_declarations_against_the_model_are_errors() {
         e.contains("scatter[0] (mu)") && e.contains("truncate"),
         "{e}"
     );
-    assert!(run("mu=uniform(-0.1,0.3)").contains("-1e-1"));
+    // The bound crossed and a truncation that fixes it, in the --vary syntax (issue 18).
+    assert!(
+        e.contains("normal(0.35, 0.05) reaches below 0, which mu does not allow")
+            && e.contains("`mu=normal(0.35,0.05)[0,0.55]`"),
+        "{e}"
+    );
+    let e = run("mu=uniform(-0.1,0.3)");
+    assert!(
+        e.contains("reaches below 0") && e.contains("[0,0.3]`"),
+        "{e}"
+    );
+    // An untruncated tail never prints the largest double (-1.797e308, or its 309 digits).
+    for s in [
+        "mu=normal(0.35,0.05)",
+        "mu=normal(-1e300,1e300)",
+        "mu=uniform(-1e300,0.3)",
+        "k_l=normal(1.2e10,1e10)",
+        "k_l=uniform(-1e308,1e10)",
+    ] {
+        let e = run(s);
+        let digits = e
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        assert!(digits < 20 && !e.contains("e308"), "{s}: {e}");
+        assert!(e.len() <= 160, "{s}: {} characters: {e}", e.len());
+    }
+    let e = run("k_l=normal(1.2e10,1e10)");
+    assert!(e.contains("reaches 0 and below"), "{e}");
     // Truncated, the same normal is fine.
     let stop = AtomicBool::new(false);
     let ok = propensity(
@@ -300,4 +338,86 @@ fn a_stop_request_ends_the_run_with_what_was_done() {
     assert!(run.stopped);
     assert!(run.tally.samples >= 10 && run.tally.samples < 100_000);
     assert_eq!(run.tally.ranges, vec![[0, run.tally.samples]]);
+}
+
+/// The minimal 2-dof model of Hoffmann et al. with mass `m` (kg) on both dofs.
+fn minimal(m: f64, k: f64) -> MatrixModel {
+    let k0 = DMatrix::from_row_slice(2, 2, &[k, 0.3 * k, 0.3 * k, 1.5 * k]);
+    let k_mu = DMatrix::from_row_slice(2, 2, &[0.0, -k, 0.0, 0.0]);
+    MatrixModel::new(
+        "minimal",
+        DMatrix::identity(2, 2) * m,
+        k0,
+        None,
+        vec![MatrixPart {
+            coefficient: "mu".into(),
+            value: 0.3,
+            stiffness: Some(k_mu),
+            damping: None,
+        }],
+    )
+    .unwrap()
+}
+
+#[test]
+fn samples_that_cannot_be_trusted_are_counted_not_tallied() {
+    // Issue 18: with M = 1e300 I every other command stops ("residual 1.6e-1 ... cannot be
+    // trusted"); propensity reported "squeals in 0 of 40". Every sample is untrusted now, the
+    // run stops once the share is past its limit whatever the rest gives, and has no result.
+    let scatter = [parse_vary("mu=uniform(0.1,0.9)").unwrap()];
+    let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
+    options.sobol_samples = 0;
+    let stop = AtomicBool::new(false);
+    let run = |model: &MatrixModel, options: &PropensityOptions| {
+        propensity(
+            model,
+            &scatter,
+            options,
+            Control {
+                progress: &|_| {},
+                stop: &stop,
+                on_sample: &mut |_| Ok(()),
+            },
+        )
+        .unwrap()
+    };
+    let bad = run(&minimal(1e300, 1.0), &options);
+    let t = &bad.tally;
+    assert_eq!(t.samples, 0);
+    assert!(
+        t.untrusted > 1000 && t.untrusted < 100_000,
+        "{}",
+        t.untrusted
+    );
+    assert!(bad.stopped);
+    assert!(t.check_trust().is_err());
+    t.check([0, 100_000], 0).unwrap();
+    let first = bad.first_untrusted.expect("the first untrusted sample");
+    assert_eq!(first.index, 0);
+    let why = first.untrusted.unwrap();
+    assert!(
+        why.contains("residual") && why.contains("cannot be trusted"),
+        "{why}"
+    );
+    // A solver failure (the scaled stiffness overflows) is untrusted too, not a usage error.
+    options.samples = 40;
+    options.range = [0, 40];
+    let overflow = run(&minimal(1e-300, 1e300), &options);
+    assert_eq!(overflow.tally.untrusted, 40);
+    assert!(overflow
+        .first_untrusted
+        .unwrap()
+        .untrusted
+        .unwrap()
+        .contains("overflow"));
+    // The same model in SI units: every sample trusted, squealing above mu0 = 0.508333.
+    let good = run(&minimal(1.0, 1.0), &options);
+    assert_eq!((good.tally.samples, good.tally.untrusted), (40, 0));
+    assert!(good.first_untrusted.is_none());
+    assert!(good.tally.check_trust().is_ok());
+    assert!(
+        good.tally.squeal > 10 && good.tally.squeal < 30,
+        "{}",
+        good.tally.squeal
+    );
 }

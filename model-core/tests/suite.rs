@@ -25,6 +25,8 @@ mod modes_damped;
 mod modes_degenerate;
 #[path = "mutation.rs"]
 mod mutation;
+#[path = "propensity_shards.rs"]
+mod propensity_shards;
 #[path = "roads_agree.rs"]
 mod roads_agree;
 #[path = "studies_convergence.rs"]

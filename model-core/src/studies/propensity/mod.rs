@@ -370,13 +370,15 @@ impl<M: Model> Worker<M> {
         Ok(())
     }
 
-    /// The squeal indicator at `x` (the same trusted solve as the base sample's), or why the
-    /// solve cannot be trusted.
+    /// The squeal indicator at `x` (values only), or why the solve failed. The residuals are
+    /// checked on the base samples only: a pick-freeze point has the same distribution as a
+    /// base sample, so the base samples' untrusted share estimates these points' too, and a
+    /// values-only solve costs half of one with vectors.
     fn squeals(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<Result<bool, String>, StudyError> {
         self.set(plan, x)?;
         let c = plan.options.criterion;
-        Ok(match Vectors::solve(&self.model) {
-            Ok((s, _)) => Ok(s.iter().any(|&s| c.squeals(s))),
+        Ok(match crate::modes::eigenvalues_of(&self.model) {
+            Ok(s) => Ok(s.iter().any(|&s| c.squeals(s))),
             Err(e) => Err(e.to_string()),
         })
     }
