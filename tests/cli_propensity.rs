@@ -23,7 +23,7 @@ fn refused(args: &[&str], needles: &[&str]) {
     for n in needles {
         assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
     }
-    assert!(longest_digit_run(&err) < 20, "{args:?}: {err}");
+    assert!(longest_digit_run(&err) <= 20, "{args:?}: {err}");
 }
 
 /// The longest run of decimal digits in `text` (the largest double printed in full has 309).
@@ -34,14 +34,15 @@ fn longest_digit_run(text: &str) -> usize {
         .unwrap_or(0)
 }
 
-/// A short error: at most 4 lines of at most 160 characters, no panic, no long numbers.
+/// A short error: at most 4 lines of at most 160 characters, no panic, no 309-digit numbers.
 fn short_error(o: &Output) -> String {
     let err = stderr(o);
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.lines().count() <= 4, "{err}");
     assert!(err.lines().all(|l| l.chars().count() <= 160), "{err}");
+    // 2^64 - 1 (20 digits) is a count a user may type; the largest double has 309.
     assert!(
-        longest_digit_run(&err) < 20 && !err.contains("e308"),
+        longest_digit_run(&err) <= 20 && !err.contains("e308"),
         "{err}"
     );
     err
@@ -348,7 +349,7 @@ fn a_normal_friction_is_refused_with_a_truncation_to_type() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let err = short_error(&o);
     assert!(
-        err.contains("normal(0.35, 0.05) reaches below 0, which mu does not allow; truncate it")
+        err.contains("normal(0.35, 0.05) reaches below 0, which mu does not allow;\n  truncate it")
             && err.contains("`mu=normal(0.35,0.05)[0,0.55]`"),
         "{err}"
     );
@@ -421,7 +422,7 @@ fn samples_that_cannot_be_trusted_fail_the_run_with_exit_1() {
         let n = if extra.len() == 2 { 40 } else { 20 };
         assert!(
             err.contains(&format!("{n} of {n} samples cannot be trusted"))
-                && err.contains("more than the 1 % allowed")
+                && err.contains("\nmore than the 1 % allowed")
                 && err.contains("First: sample 0 (mu = ")
                 && err.contains("residual"),
             "{extra:?}: {err}"

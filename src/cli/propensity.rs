@@ -73,7 +73,8 @@ pub struct PropensityArgs {
     #[arg(long, value_name = "FILE")]
     pub scatter: Option<PathBuf>,
 
-    /// Number of samples.
+    /// Number of samples; the run fails (exit 1) when more than 1 % of them cannot be trusted
+    /// (a failed solve, or a mode's residual above 1e-8).
     #[arg(long, default_value_t = 10_000)]
     pub samples: u64,
 

@@ -324,7 +324,7 @@ impl Tally {
         if self.untrusted_exceed(all.min(u64::MAX as u128) as u64) {
             return Err(format!(
                 "{} of {all} samples cannot be trusted (a failed solve or a residual above \
-                 {TRUSTED_RESIDUAL:e}), more than the {MAX_UNTRUSTED_PERCENT} % allowed",
+                 {TRUSTED_RESIDUAL:e}),\nmore than the {MAX_UNTRUSTED_PERCENT} % allowed",
                 self.untrusted
             ));
         }

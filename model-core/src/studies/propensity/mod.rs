@@ -8,9 +8,10 @@
 //! [`tally::MAX_UNTRUSTED_PERCENT`] % of them has no result ([`Tally::check_trust`]). For the
 //! modes that squeal it finds each one's disc wave from its vector by inverse iteration
 //! ([`vectors`]: one Hessenberg reduction per squealing sample, `O(n^2)` per mode). Samples are
-//! processed in index order in chunks, spread over the rayon pool, and folded into a [`Tally`] of integer counts: memory does not grow with
-//! the number of samples, and the result is the same, bit for bit, for any thread count, and
-//! for shards merged with [`Tally::merge`].
+//! processed in index order in chunks, spread over the rayon pool, and folded into a [`Tally`]
+//! of integer counts: memory does not grow with the number of samples, and the result is the
+//! same, bit for bit, for any thread count, and for shards merged with [`Tally::merge`]
+//! (which refuses a shard no run can give, see [`Tally::check`]).
 //!
 //! Which input matters: Spearman's rank correlation of each input with the largest growth rate
 //! (from bounded joint counts, see [`Tally::rank_correlations`]) and the Sobol indices of the 0/1

@@ -104,7 +104,8 @@ fn bulk(d: &Distribution) -> (f64, f64) {
 /// Why a scatter cannot be used on its coefficient: its support reaches `end` (an infinite end
 /// for an untruncated tail), which the coefficient refused with `why`; with a truncation that
 /// the coefficient allows at both ends (`allowed` judges a value) when one is near at hand.
-/// No number in it is printed longer than a few digits.
+/// No number in it is printed longer than a few digits; the suggestion is on a second line (the
+/// entry and the brake's name come before the first).
 pub fn refusal(
     s: &Scatter,
     end: f64,
@@ -167,7 +168,7 @@ pub fn refusal(
         format!("{}[LO,HI]", vary_text(s, None))
     };
     format!(
-        "{} {reach}, which {name} does not allow{because}; truncate it, e.g. `{example}`",
+        "{} {reach}, which {name} does not allow{because};\n  truncate it, e.g. `{example}`",
         s.distribution
     )
 }
