@@ -4,7 +4,7 @@
 mod support;
 use support::*;
 
-use std::process::{Command, Stdio};
+use std::process::{Command, Output, Stdio};
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("squeal-propensity-{name}-{}", std::process::id()));

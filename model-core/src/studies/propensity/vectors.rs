@@ -124,7 +124,7 @@ fn check_trusted(
     matrices: &[(&'static str, &DMatrix<f64>)],
 ) -> Result<(), SolveError> {
     let worst = (0..residuals.len())
-        .filter(|&j| !(residuals[j] <= TRUSTED_RESIDUAL))
+        .filter(|&j| residuals[j].is_nan() || residuals[j] > TRUSTED_RESIDUAL)
         .max_by(|&a, &b| residuals[a].total_cmp(&residuals[b]).then(b.cmp(&a)));
     let Some(j) = worst else {
         return Ok(());
