@@ -24,6 +24,7 @@
 
 mod consistency;
 pub mod design;
+pub mod refusal;
 pub mod scatter;
 pub mod tally;
 pub mod vectors;
@@ -198,7 +199,7 @@ pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result
             let x = end.clamp(-f64::MAX, f64::MAX);
             let mut probe = model.clone();
             if let Err(e) = probe.set_coefficient(&s.coefficient, x) {
-                return Err(bad(scatter::refusal(s, end, rule, &e, &allowed)));
+                return Err(bad(refusal::refusal(s, end, rule, &e, &allowed)));
             }
         }
     }
