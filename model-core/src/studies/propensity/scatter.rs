@@ -47,8 +47,12 @@ pub enum Distribution {
     },
 }
 
-/// A number as typed: `0.35`, or `1.215e10` for very large and very small magnitudes.
-fn num(v: f64) -> String {
+/// A number as typed: `0.35`, or `1.215e10` for very large and very small magnitudes; an
+/// infinite end as `-inf`/`inf` (never the 309 digits of the largest double).
+pub fn num(v: f64) -> String {
+    if v.is_infinite() {
+        return if v < 0.0 { "-inf" } else { "inf" }.to_string();
+    }
     if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
         format!("{v:e}")
     } else {
@@ -339,7 +343,7 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
 
 /// The distribution's own rules (no model needed): finite numbers, sd > 0, lo < hi, a
 /// truncation that keeps some probability.
-fn validate(s: &Scatter) -> Result<(), String> {
+pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
     let finite = |name: &str, v: f64| {
         if v.is_finite() {
             Ok(())
