@@ -20,6 +20,7 @@ pub mod map;
 pub mod mechanisms;
 pub mod onset;
 pub mod output;
+pub mod palette;
 pub mod plot;
 pub mod progress;
 pub mod propensity;
@@ -28,6 +29,7 @@ pub mod shapes;
 pub mod spec;
 pub mod sweep;
 pub mod table;
+pub mod ticks;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;

@@ -5,6 +5,7 @@
 //! Vera license, see `assets/fonts/DejaVuSans-LICENSE.txt`). SVGs name the family `sans-serif`.
 
 use super::error::CliError;
+use super::palette::{self, Marker};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -84,6 +85,8 @@ pub fn render(
     })
 }
 
+pub use super::ticks::{linear, linear_with, log, Linear, Log};
+
 /// A range padded by 5 % on each side (a flat range gets a unit width).
 pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     if !(lo.is_finite() && hi.is_finite()) {
@@ -100,19 +103,9 @@ pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
 /// Light grey for modes that stay stable.
 pub const STABLE: RGBColor = RGBColor(185, 185, 185);
 
-/// A distinct, readable colour for the `k`-th highlighted series.
+/// A distinct, readable colour for the `k`-th highlighted series ([`palette`]).
 pub fn colour(k: usize) -> RGBColor {
-    const C: [RGBColor; 8] = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(255, 127, 14),
-        RGBColor(23, 190, 207),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-    ];
-    C[k % C.len()]
+    palette::colour(k)
 }
 
 /// How a legend entry is drawn.
@@ -120,8 +113,14 @@ pub fn colour(k: usize) -> RGBColor {
 pub enum Key {
     /// A line in the series colour.
     Line,
+    /// A line with the series marker on it.
+    LineMarker(Marker),
+    /// The series marker alone (points not joined).
+    Points(Marker),
     /// A filled square (a heat-map colour).
     Swatch,
+    /// No mark: a note line.
+    Note,
 }
 
 /// A legend in its own area beside the charts (never over the data): a title, then one entry a
@@ -138,21 +137,30 @@ pub fn legend<DB: DrawingBackend>(
             .map_err(err)?;
     }
     for (label, colour, key) in entries {
+        let line = |area: &DrawingArea<DB, Shift>| {
+            area.draw(&PathElement::new(
+                [(x, y + 8), (x + 22, y + 8)],
+                colour.stroke_width(3),
+            ))
+            .map_err(err)
+        };
         match key {
-            Key::Line => area
-                .draw(&PathElement::new(
-                    [(x, y + 8), (x + 22, y + 8)],
-                    colour.stroke_width(3),
-                ))
-                .map_err(err)?,
+            Key::Line => line(area)?,
+            Key::LineMarker(m) => {
+                line(area)?;
+                palette::draw_marker_at(area, *m, *colour, (x + 11, y + 8))?;
+            }
+            Key::Points(m) => palette::draw_marker_at(area, *m, *colour, (x + 11, y + 8))?,
             Key::Swatch => area
                 .draw(&Rectangle::new(
                     [(x + 4, y + 1), (x + 18, y + 15)],
                     colour.filled(),
                 ))
                 .map_err(err)?,
+            Key::Note => {}
         }
-        area.draw(&Text::new(label.clone(), (x + 30, y), font.clone()))
+        let at = if *key == Key::Note { x } else { x + 30 };
+        area.draw(&Text::new(label.clone(), (at, y), font.clone()))
             .map_err(err)?;
         y += 20;
     }

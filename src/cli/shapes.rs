@@ -7,7 +7,7 @@ use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded};
 use clap::Args;
 use model_core::modes::{wave_name, ModeClass};
-use model_core::studies::{deflection_shapes, trust, DeflectionShape};
+use model_core::studies::{deflection_shapes, trust, BodyShape, DeflectionShape};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -124,7 +124,7 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
         let title = head.lines().next().unwrap_or_default().to_string();
         plot::render(
             path,
-            (1400, 900),
+            (1400, 1100),
             |root| draw(root, &shape, &title),
             |root| draw(root, &shape, &title),
         )?;
@@ -158,7 +158,13 @@ pub fn run(args: &ShapesArgs) -> Result<String, CliError> {
     Ok(text)
 }
 
-/// Two panels: the whole disc, and the pads with the disc under them, stacked by side.
+/// Largest |w| of a body over the cycle.
+fn peak(b: &BodyShape) -> f64 {
+    b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()))
+}
+
+/// Two parts: the whole disc over the cycle, then under the pads one strip per body, each on
+/// its own deflection scale (its axis says how large), named in the margin beside it.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     shape: &DeflectionShape,
@@ -166,49 +172,35 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (plot::FAMILY, 20)).map_err(err)?;
-    let (top, bottom) = root.split_vertically(440);
-    let (w, _) = top.dim_in_pixel();
-    // The phase legend sits beside both panels, never over a curve.
-    let (top, key) = top.split_horizontally(w.saturating_sub(170));
-    let (bottom, _) = bottom.split_horizontally(w.saturating_sub(170));
-    let label = (plot::FAMILY, 16);
-    let axis = (plot::FAMILY, 14);
-    let peak = |b: &model_core::studies::BodyShape| {
-        b.w.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()))
-    };
-    let phase_colour = |k: usize| colour(k % 8);
+    let (w, _) = root.dim_in_pixel();
+    // The phase legend sits beside both parts, never over a curve.
+    let (root, key) = root.split_horizontally(w.saturating_sub(170));
+    let (top, bottom) = root.split_vertically(420);
     let Some(disc) = shape.bodies.first() else {
         return Ok(());
     };
-    let amp = shape
-        .bodies
-        .iter()
-        .map(peak)
-        .fold(0.0, f64::max)
-        .max(1e-300);
-
-    let (x0, x1) = (disc.x[0], disc.x[disc.x.len() - 1]);
     let mut chart = ChartBuilder::on(&top)
         .caption("disc over one cycle", (plot::FAMILY, 18))
         .margin(14)
         .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, padded(-peak(disc), peak(disc)))
+        .y_label_area_size(90)
+        .build_cartesian_2d(
+            plot::linear(disc.x[0]..disc.x[disc.x.len() - 1]),
+            plot::linear(padded(-peak(disc), peak(disc))),
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
         .x_desc("x / m (pad centre at 0)")
-        .y_desc("w (unit-norm shape, dimensionless)")
-        .label_style(axis)
-        .axis_desc_style(label)
+        .y_desc("w (unit-norm shape)")
+        .label_style((plot::FAMILY, 14))
+        .axis_desc_style((plot::FAMILY, 16))
         .light_line_style(RGBColor(238, 238, 238))
-        .x_label_formatter(&|v| format::value(*v))
-        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     let mut entries = Vec::new();
     for (k, row) in disc.w.iter().enumerate() {
-        let c = phase_colour(k);
+        let c = colour(k);
         chart
             .draw_series(LineSeries::new(
                 disc.x.iter().copied().zip(row.iter().copied()),
@@ -222,15 +214,17 @@ fn draw<DB: DrawingBackend>(
         ));
     }
     plot::legend(&key, "omega t", &entries)?;
+    under_the_pads(&bottom, shape)
+}
 
-    // Under the pads: every other body stacked in dof order below the disc; a body of one
-    // point (a rigid body without pitch) is a dot per instant at its reference position.
-    let pads: Vec<_> = shape
-        .bodies
-        .iter()
-        .skip(1)
-        .filter(|b| !b.x.is_empty())
-        .collect();
+/// One strip per body under the pads (the disc first, then each body in dof order), sharing the
+/// x axis; a body of one point (a rigid body without pitch) is a marker per instant.
+fn under_the_pads<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    shape: &DeflectionShape,
+) -> Result<(), String> {
+    let bodies: Vec<&BodyShape> = shape.bodies.iter().filter(|b| !b.x.is_empty()).collect();
+    let pads = &bodies[1.min(bodies.len())..];
     let (lo, hi) = pads
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
@@ -242,67 +236,67 @@ fn draw<DB: DrawingBackend>(
     } else {
         (lo - 0.05, hi + 0.05)
     };
-    if !(lo.is_finite() && hi.is_finite()) {
+    if !(lo.is_finite() && hi.is_finite()) || bodies.is_empty() {
         return Ok(());
     }
-    let gap = 2.5 * amp;
-    let levels: Vec<f64> = (0..=pads.len())
-        .map(|i| (pads.len() as f64 / 2.0 - i as f64) * gap)
-        .collect();
-    let mut chart = ChartBuilder::on(&bottom)
-        .caption(
-            "under the pads: bodies offset for clarity (disc, then each body in dof order; dots: one-point bodies)",
-            (plot::FAMILY, 18),
-        )
-        .margin(14)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(
-            padded(lo, hi),
-            padded(levels[levels.len() - 1] - amp, levels[0] + amp),
-        )
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("x / m")
-        .y_desc("w + offset (dimensionless)")
-        .label_style(axis)
-        .axis_desc_style(label)
-        .light_line_style(RGBColor(238, 238, 238))
-        .x_label_formatter(&|v| format::value(*v))
-        .y_labels(0)
-        .draw()
-        .map_err(err)?;
-    let bodies = std::iter::once(disc).chain(pads.iter().copied());
-    for (level, b) in levels.iter().zip(bodies) {
+    let caption = "under the pads: each body on its own scale (its axis), dots: one-point bodies";
+    let area = area.titled(caption, (plot::FAMILY, 18)).map_err(err)?;
+    let (_, h) = area.dim_in_pixel();
+    // Every strip the same height; the last one also carries the x axis.
+    let axis_h = 44u32;
+    let strip = (h.saturating_sub(axis_h) / bodies.len() as u32).max(20);
+    let mut rest = area;
+    for (i, b) in bodies.iter().enumerate() {
+        let last = i + 1 == bodies.len();
+        let (this, next) = if last {
+            (rest.clone(), rest.clone())
+        } else {
+            rest.split_vertically(strip)
+        };
+        rest = next;
+        let amp = peak(b).max(1e-300);
+        let mut chart = ChartBuilder::on(&this)
+            .margin_left(14)
+            .margin_right(14)
+            .margin_top(4)
+            .x_label_area_size(if last { axis_h } else { 0 })
+            .y_label_area_size(90)
+            .build_cartesian_2d(
+                plot::linear(padded(lo, hi)),
+                plot::linear_with(-1.15 * amp..1.15 * amp, 5),
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(if last { "x / m" } else { "" })
+            .y_desc(b.body.as_str())
+            .label_style((plot::FAMILY, 12))
+            .axis_desc_style((plot::FAMILY, 15))
+            .light_line_style(RGBColor(245, 245, 245))
+            .x_labels(if last { 10 } else { 0 })
+            .draw()
+            .map_err(err)?;
         for (k, row) in b.w.iter().enumerate() {
             if b.x.len() == 1 {
                 chart
                     .draw_series(std::iter::once(Circle::new(
-                        (b.x[0], level + row[0]),
+                        (b.x[0], row[0]),
                         4,
-                        phase_colour(k).filled(),
+                        colour(k).filled(),
                     )))
                     .map_err(err)?;
                 continue;
             }
-            let pts: Vec<(f64, f64)> =
-                b.x.iter()
-                    .zip(row)
-                    .filter(|(x, _)| **x >= lo && **x <= hi)
-                    .map(|(&x, &w)| (x, level + w))
-                    .collect();
+            let pts = b
+                .x
+                .iter()
+                .zip(row)
+                .filter(|(x, _)| **x >= lo && **x <= hi)
+                .map(|(&x, &w)| (x, w));
             chart
-                .draw_series(LineSeries::new(pts, phase_colour(k).stroke_width(2)))
+                .draw_series(LineSeries::new(pts, colour(k).stroke_width(2)))
                 .map_err(err)?;
         }
-        chart
-            .draw_series(std::iter::once(Text::new(
-                b.body.clone(),
-                (lo, level + 0.6 * amp),
-                (plot::FAMILY, 16),
-            )))
-            .map_err(err)?;
     }
     Ok(())
 }

@@ -416,11 +416,7 @@ fn panel<'a, DB: DrawingBackend>(
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
     (x_desc, y_desc): (&str, &str),
 ) -> Result<
-    ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    ChartContext<'a, DB, Cartesian2d<plot::Linear, plot::Linear>>,
     String,
 > {
     let mut chart = ChartBuilder::on(area)
@@ -428,7 +424,7 @@ fn panel<'a, DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(78)
-        .build_cartesian_2d(x, y)
+        .build_cartesian_2d(plot::linear(x), plot::linear(y))
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -437,10 +433,6 @@ fn panel<'a, DB: DrawingBackend>(
         .label_style((plot::FAMILY, 14))
         .axis_desc_style((plot::FAMILY, 16))
         .light_line_style(RGBColor(238, 238, 238))
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| format::value(*v))
-        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     Ok(chart)
