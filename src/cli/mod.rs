@@ -19,6 +19,8 @@ pub mod json;
 pub mod map;
 pub mod mechanisms;
 pub mod onset;
+pub mod onset_plot;
+pub mod onset_table;
 pub mod output;
 pub mod palette;
 pub mod plot;

@@ -21,9 +21,6 @@ const COLOURS: [RGBColor; 12] = [
     RGBColor(150, 0, 60),
 ];
 
-/// Number of distinct colours.
-pub const DISTINCT: usize = COLOURS.len();
-
 /// The colour of the `k`-th series.
 pub fn colour(k: usize) -> RGBColor {
     COLOURS[k % COLOURS.len()]
@@ -124,8 +121,8 @@ mod tests {
     #[test]
     fn twelve_series_have_twelve_colours_and_sixty_are_unique() {
         let colours: std::collections::HashSet<_> =
-            (0..DISTINCT).map(|k| colour(k).rgb()).collect();
-        assert_eq!(colours.len(), DISTINCT);
+            (0..COLOURS.len()).map(|k| colour(k).rgb()).collect();
+        assert_eq!(colours.len(), COLOURS.len());
         let looks: std::collections::HashSet<_> = (0..60)
             .map(|k| (colour(k).rgb(), format!("{:?}", marker(k))))
             .collect();

@@ -85,7 +85,7 @@ pub fn render(
     })
 }
 
-pub use super::ticks::{linear, linear_with, log, Linear, Log};
+pub use super::ticks::{linear, linear_with, log, Linear};
 
 /// A range padded by 5 % on each side (a flat range gets a unit width).
 pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
@@ -115,8 +115,6 @@ pub enum Key {
     Line,
     /// A line with the series marker on it.
     LineMarker(Marker),
-    /// The series marker alone (points not joined).
-    Points(Marker),
     /// A filled square (a heat-map colour).
     Swatch,
     /// No mark: a note line.
@@ -150,7 +148,6 @@ pub fn legend<DB: DrawingBackend>(
                 line(area)?;
                 palette::draw_marker_at(area, *m, *colour, (x + 11, y + 8))?;
             }
-            Key::Points(m) => palette::draw_marker_at(area, *m, *colour, (x + 11, y + 8))?,
             Key::Swatch => area
                 .draw(&Rectangle::new(
                     [(x + 4, y + 1), (x + 18, y + 15)],

@@ -107,13 +107,6 @@ fn multiples(lo: f64, hi: f64, step: Step) -> Vec<f64> {
         .collect()
 }
 
-/// The labels of `ticks` by the axis rule (module docs): rounded to `step`, `0` for zero, one
-/// notation for the whole axis.
-pub fn labels(ticks: &[f64], step: Step) -> Vec<String> {
-    let notation = Notation::of(ticks, step);
-    ticks.iter().map(|&v| notation.format(v)).collect()
-}
-
 /// How one axis prints its numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Notation {
@@ -197,11 +190,6 @@ impl Linear {
     /// The tick values (multiples of the step inside the range).
     pub fn ticks(&self) -> Vec<f64> {
         multiples(self.lo, self.hi, self.step)
-    }
-
-    /// The step between ticks.
-    pub fn step(&self) -> Step {
-        self.step
     }
 }
 

@@ -12,10 +12,12 @@
 //! the onsets into branches, one per pair (same nodal-diameter count, nearest frequency), so the
 //! boundary of each pair can be read or plotted against the second coefficient.
 
-use super::sweep::{sweep, CrossingKind, SweepOptions};
-use super::StudyError;
+use super::sweep::{sweep, tick, CrossingKind, SweepOptions};
+use super::{point_values, StudyError};
 use crate::model::Model;
-use crate::modes::classify::{frequency_hz, is_unstable, DiscWave};
+use crate::modes::classify::{
+    frequency_hz, is_unstable, DiscWave, UNSTABLE_GROWTH, UNSTABLE_RELATIVE,
+};
 use num_complex::Complex64;
 
 /// Most grid values of one onset search.
@@ -54,6 +56,10 @@ pub struct Onset {
     pub wave: Option<DiscWave>,
     /// The partner track when the onset is a coalescence (flutter merge).
     pub partner: Option<usize>,
+    /// Whether `value` is refined inside its step; false: the refinement ended on a grid value
+    /// and a second search did not confirm it, so `value` is only the grid value where the
+    /// mode is first seen unstable (the onset lies within one step before it).
+    pub refined: bool,
 }
 
 impl Onset {
@@ -139,6 +145,7 @@ pub fn onsets<M: Model + Clone>(
                 frequency_hz: frequency_hz(track.s[0]),
                 wave: track.wave_at(0),
                 partner: None,
+                refined: true,
             });
         }
         for c in track
@@ -146,14 +153,16 @@ pub fn onsets<M: Model + Clone>(
             .iter()
             .filter(|c| c.kind == CrossingKind::Onset)
         {
-            found.push(Onset {
+            let onset = Onset {
                 track: t,
                 value: c.value,
                 s: c.s,
                 frequency_hz: c.frequency_hz,
                 wave: c.wave,
                 partner: c.partner,
-            });
+                refined: true,
+            };
+            found.push(checked(model, coefficient, &values, onset, &options.sweep)?);
         }
     }
     found.sort_by(|a, b| {
@@ -168,6 +177,104 @@ pub fn onsets<M: Model + Clone>(
         to,
         onsets: found,
         unstable_at_start: at_start,
+    })
+}
+
+/// Relative frequency window within which [`checked`] looks for the unstable mode of an onset.
+const WINDOW: f64 = 0.02;
+
+/// Most solves of [`checked`]'s bisection (each halves the bracket: 2^-60 of a step).
+const MAX_BISECTIONS: usize = 60;
+
+/// `onset`, confirmed when its refinement ended on a grid value.
+///
+/// The sweep refines inside a step on the tracked mode; when the two modes of a weakly damped
+/// pair swap tracks inside the step, that refinement can close onto the step's end, a grid
+/// value where the mode is already well unstable. Such an onset is searched again by bisection
+/// on a test that does not depend on tracking: "more modes within [`WINDOW`] of its frequency
+/// are unstable than at the grid value before it". It is `refined` when the grid value has more
+/// and the bisection closes to the event tolerance; otherwise (a swap of tracks, or no bracket)
+/// it keeps the grid value, not refined.
+fn checked<M: Model + Clone>(
+    model: &M,
+    coefficient: &str,
+    values: &[f64],
+    onset: Onset,
+    options: &SweepOptions,
+) -> Result<Onset, StudyError> {
+    let span = (values[values.len() - 1] - values[0]).abs();
+    let tolerance = |v: f64| options.event_tolerance * v.abs().max(1e-3 * span);
+    let Some(g) = values
+        .iter()
+        .position(|&g| (onset.value - g).abs() <= 4.0 * tolerance(g))
+    else {
+        return Ok(onset);
+    };
+    // `Re s` zero up to round-off at the grid value: the onset is that value.
+    let z = onset.s;
+    if !is_unstable(z) && z.re.abs() <= UNSTABLE_GROWTH.max(UNSTABLE_RELATIVE * z.norm()) {
+        return Ok(onset);
+    }
+    let unrefined = Onset {
+        refined: false,
+        value: values[g],
+        ..onset
+    };
+    if g == 0 {
+        return Ok(unrefined);
+    }
+    let f0 = onset.frequency_hz;
+    let mut m = model.clone();
+    // The unstable modes within the window of `f0` at `v`, the most growing first.
+    let mut unstable_near = |v: f64| -> Result<Vec<Complex64>, StudyError> {
+        m.set_coefficient(coefficient, v)?;
+        let s = point_values(&m)?;
+        tick(&options.progress, 1);
+        let mut near: Vec<Complex64> = s
+            .into_iter()
+            .filter(|&z| (frequency_hz(z) - f0).abs() <= WINDOW * f0.abs() && is_unstable(z))
+            .collect();
+        near.sort_by(|a, b| b.re.total_cmp(&a.re));
+        Ok(near)
+    };
+    // An onset adds an unstable mode near its frequency; the same count on both sides of the
+    // step is a swap of tracks, not an onset.
+    let (mut lo, mut hi) = (values[g - 1], values[g]);
+    let before = unstable_near(lo)?.len();
+    let after = unstable_near(hi)?;
+    if after.len() <= before {
+        return Ok(unrefined);
+    }
+    let mut s_hi = after[0];
+    for _ in 0..MAX_BISECTIONS {
+        if (hi - lo).abs() <= tolerance(hi) {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        let near = unstable_near(mid)?;
+        if near.len() > before {
+            (hi, s_hi) = (mid, near[0]);
+        } else {
+            lo = mid;
+        }
+    }
+    if (hi - lo).abs() > tolerance(hi) {
+        return Ok(unrefined);
+    }
+    // The wave at the confirmed onset, from the modes there.
+    m.set_coefficient(coefficient, hi)?;
+    let wave = crate::modes::complex_modes(&m)?
+        .modes
+        .iter()
+        .min_by(|a, b| (a.s - s_hi).norm().total_cmp(&(b.s - s_hi).norm()))
+        .and_then(|mode| mode.wave);
+    Ok(Onset {
+        value: hi,
+        s: s_hi,
+        frequency_hz: frequency_hz(s_hi),
+        wave,
+        refined: true,
+        ..onset
     })
 }
 
