@@ -315,7 +315,10 @@ fn draw<DB: DrawingBackend>(
         .margin(14)
         .x_label_area_size(44)
         .y_label_area_size(84)
-        .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
+        .build_cartesian_2d(
+            plot::linear(xe[0]..xe[xe.len() - 1]),
+            plot::linear(ye[0]..ye[ye.len() - 1]),
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -324,8 +327,6 @@ fn draw<DB: DrawingBackend>(
         .y_desc(y_label)
         .label_style(axis)
         .axis_desc_style(label)
-        .x_label_formatter(&|v| format::value(*v))
-        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     for (i, &x) in m.a_values.iter().enumerate() {
@@ -354,13 +355,12 @@ fn draw<DB: DrawingBackend>(
         .x_label_area_size(44)
         .y_label_area_size(60)
         .caption("growth / (1/s)", (plot::FAMILY, 16))
-        .build_cartesian_2d(0.0..1.0, 0.0..top)
+        .build_cartesian_2d(0.0..1.0, plot::linear(0.0..top))
         .map_err(err)?;
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
         .label_style(axis)
-        .y_label_formatter(&|v| format!("{v:.0}"))
         .draw()
         .map_err(err)?;
     let steps = 50;

@@ -49,9 +49,9 @@ fn kind(o: &Onset) -> String {
 /// The footnote of the `~` mark.
 fn unrefined_note() -> String {
     format!(
-        "{UNREFINED} : not refined: the grid value where the sweep first sees the mode unstable; \
-         no extra mode near its frequency\n    turns unstable in the step before it (the tracks \
-         of a pair swap there), or that could not be bracketed.\n"
+        "{UNREFINED} : not refined: the grid value where the sweep first sees the mode unstable. No \
+         other mode\n    near its frequency turns unstable in the step before it (the tracks of \
+         a pair swap there),\n    or the onset could not be bracketed.\n"
     )
 }
 

@@ -440,7 +440,7 @@ fn report(
     if let Some((path, _)) = &output.plot {
         plot::render(
             path,
-            (1200, 560),
+            (1400, 560),
             |root| draw(root, &summary),
             |root| draw(root, &summary),
         )?;
@@ -810,6 +810,9 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         )
         .map_err(err)?;
     let (left, right) = root.split_horizontally(620);
+    let (w, _) = right.dim_in_pixel();
+    // The histogram's key in its own column, never over a bar.
+    let (right, key) = right.split_horizontally(w.saturating_sub(200));
     let label = (plot::FAMILY, 16);
     let axis = (plot::FAMILY, 13);
     // Left: share of samples squealing per third-octave band.
@@ -829,7 +832,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         )
         .x_label_area_size(48)
         .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)
+        .build_cartesian_2d(-0.5..n as f64 - 0.5, plot::linear(0.0..top))
         .map_err(err)?;
     let names: Vec<String> = s.bands.iter().map(|b| b.band_hz.clone()).collect();
     chart
@@ -867,6 +870,21 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
             )
         }))
         .map_err(err)?;
+    // Each bar's share printed over its whisker: a band with a bar too thin to see still reads.
+    let value_style = TextStyle::from((plot::FAMILY, 13).into_font())
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
+    chart
+        .draw_series(s.bands.iter().enumerate().map(|(i, b)| {
+            Text::new(
+                format::fixed(b.estimate.p, 3),
+                (i as f64, b.estimate.hi + 0.01 * top),
+                value_style.clone(),
+            )
+        }))
+        .map_err(err)?;
     // Right: distribution of the largest growth rate.
     let h = &s.histogram;
     let (lo, hi) = match (h.first(), h.last()) {
@@ -880,7 +898,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         .caption("largest growth rate of each sample", label)
         .x_label_area_size(48)
         .y_label_area_size(60)
-        .build_cartesian_2d(plot::padded(lo, hi), 0.0..1.1 * cmax / total)
+        .build_cartesian_2d(
+            plot::linear(plot::padded(lo, hi)),
+            plot::linear(0.0..1.1 * cmax / total),
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -902,7 +923,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
     let side = |a: f64, b: f64| threshold.is_none_or(|t| 0.5 * (a + b) > t);
     let above = match threshold {
         Some(t) => format!("growth above {} 1/s", format::value(t)),
-        None => "samples (squeal judged on the damping ratio)".to_string(),
+        None => "every sample".to_string(),
     };
     chart
         .draw_series(
@@ -910,25 +931,27 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
                 .filter(|b| side(b.0, b.1))
                 .map(|&(a, b, c)| Rectangle::new([(a, 0.0), (b, c / total)], red.filled())),
         )
-        .map_err(err)?
-        .label(above)
-        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], red.filled()));
-    if threshold.is_some() {
+        .map_err(err)?;
+    let mut entries = vec![(above, red, plot::Key::Swatch)];
+    // The grey bins, and their key entry, only when some sample lies below the threshold.
+    let below: Vec<_> = h.iter().filter(|b| !side(b.0, b.1) && b.2 > 0.0).collect();
+    if let (Some(t), false) = (threshold, below.is_empty()) {
         chart
-            .draw_series(h.iter().filter(|b| !side(b.0, b.1)).map(|&(a, b, c)| {
+            .draw_series(below.iter().map(|&&(a, b, c)| {
                 Rectangle::new([(a, 0.0), (b, c / total)], plot::STABLE.filled())
             }))
-            .map_err(err)?
-            .label("below")
-            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], plot::STABLE.filled()));
+            .map_err(err)?;
+        entries.push((
+            format!("growth up to {} 1/s", format::value(t)),
+            plot::STABLE,
+            plot::Key::Swatch,
+        ));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(axis)
-        .draw()
-        .map_err(err)?;
+    if threshold.is_none() {
+        for line in ["(squeal is judged on", "the damping ratio)"] {
+            entries.push((line.into(), BLACK, plot::Key::Note));
+        }
+    }
+    plot::legend(&key, "largest growth", &entries)?;
     Ok(())
 }

@@ -178,7 +178,12 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
     if unstable.is_empty() {
         let _ = writeln!(out, "No mode turns unstable in this range.");
     } else {
-        let _ = writeln!(out, "Modes that turn unstable:");
+        let _ = writeln!(
+            out,
+            "Modes that turn unstable (frequency at the refined onset; at the largest growth: \
+             its value,\nfrequency, nodal diameters and wave; `squeal onset` gives the wave at \
+             the onset):"
+        );
         let mut t = Table::new(&[
             ("track", "", Align::Right),
             ("onset", &*s.coefficient, Align::Right),
@@ -202,7 +207,12 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
                     .onset()
                     .map(|v| format::fixed(v, 4))
                     .unwrap_or_else(|| format!("<= {}", format::value(first))),
-                format::hz(frequency_hz(track.s[onset_i])),
+                format::hz(
+                    track
+                        .onset_crossings()
+                        .next()
+                        .map_or_else(|| frequency_hz(track.s[onset_i]), |c| c.frequency_hz),
+                ),
                 format::signed(track.s[p].re, 3),
                 format::fixed(s.values[p], 4),
                 format::hz(frequency_hz(track.s[p])),
