@@ -10,9 +10,9 @@
 use super::brake::{non_negative, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::grid::{check_values, parse_axis, Axis, RangeArgs};
-use super::output::{self, Mode, OutputArgs, Supports};
 use super::onset_plot::{draw_boundary, draw_paradox};
 use super::onset_table::{boundary_text, paradox_text, text};
+use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot;
 use super::progress::{bar, callback};
 use clap::Args;
@@ -149,8 +149,12 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
                 plot::render(
                     path,
                     (1100, 640),
-                    |root| draw_boundary(root, &b, &title, (units.0.as_deref(), units.1.as_deref())),
-                    |root| draw_boundary(root, &b, &title, (units.0.as_deref(), units.1.as_deref())),
+                    |root| {
+                        draw_boundary(root, &b, &title, (units.0.as_deref(), units.1.as_deref()))
+                    },
+                    |root| {
+                        draw_boundary(root, &b, &title, (units.0.as_deref(), units.1.as_deref()))
+                    },
                 )?;
             }
             match out.mode {

@@ -184,7 +184,7 @@ fn has_unrefined(b: &StabilityBoundary) -> bool {
 pub fn paradox_text(study: &Paradox, title: &str) -> String {
     let first = &study.paths[0].boundary;
     let mut out = format!(
-        "{title}: onset of {} for each pair as the damping ratio zeta of the disc and pads \
+        "{title}: onset of {} for each pair\nas the damping ratio zeta of the disc and pads \
          is scaled from 0\n\n",
         first.coefficient
     );

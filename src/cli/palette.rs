@@ -82,9 +82,11 @@ where
 {
     let shape = outline(m, 4);
     let result = if m == Marker::Cross {
-        chart.draw_series(points.iter().map(|&p| {
-            EmptyElement::at(p) + PathElement::new(shape.clone(), c.stroke_width(2))
-        }))
+        chart.draw_series(
+            points
+                .iter()
+                .map(|&p| EmptyElement::at(p) + PathElement::new(shape.clone(), c.stroke_width(2))),
+        )
     } else {
         chart.draw_series(
             points

@@ -871,11 +871,12 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Summary) -> Resul
         }))
         .map_err(err)?;
     // Each bar's share printed over its whisker: a band with a bar too thin to see still reads.
-    let value_style = TextStyle::from((plot::FAMILY, 13).into_font())
-        .pos(plotters::style::text_anchor::Pos::new(
+    let value_style = TextStyle::from((plot::FAMILY, 13).into_font()).pos(
+        plotters::style::text_anchor::Pos::new(
             plotters::style::text_anchor::HPos::Center,
             plotters::style::text_anchor::VPos::Bottom,
-        ));
+        ),
+    );
     chart
         .draw_series(s.bands.iter().enumerate().map(|(i, b)| {
             Text::new(

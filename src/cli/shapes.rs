@@ -287,12 +287,11 @@ fn under_the_pads<DB: DrawingBackend>(
                     .map_err(err)?;
                 continue;
             }
-            let pts = b
-                .x
-                .iter()
-                .zip(row)
-                .filter(|(x, _)| **x >= lo && **x <= hi)
-                .map(|(&x, &w)| (x, w));
+            let pts =
+                b.x.iter()
+                    .zip(row)
+                    .filter(|(x, _)| **x >= lo && **x <= hi)
+                    .map(|(&x, &w)| (x, w));
             chart
                 .draw_series(LineSeries::new(pts, colour(k).stroke_width(2)))
                 .map_err(err)?;

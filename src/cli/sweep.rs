@@ -425,10 +425,7 @@ fn panel<'a, DB: DrawingBackend>(
     caption: String,
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
     (x_desc, y_desc): (&str, &str),
-) -> Result<
-    ChartContext<'a, DB, Cartesian2d<plot::Linear, plot::Linear>>,
-    String,
-> {
+) -> Result<ChartContext<'a, DB, Cartesian2d<plot::Linear, plot::Linear>>, String> {
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (plot::FAMILY, 18))
         .margin(12)

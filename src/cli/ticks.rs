@@ -199,7 +199,11 @@ impl Ranged for Linear {
 
     fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
         let r = (v - self.lo) / (self.hi - self.lo);
-        let r = if r.is_finite() { r.clamp(-10.0, 11.0) } else { 0.0 };
+        let r = if r.is_finite() {
+            r.clamp(-10.0, 11.0)
+        } else {
+            0.0
+        };
         limit.0 + ((limit.1 - limit.0) as f64 * r).round() as i32
     }
 
@@ -279,7 +283,11 @@ impl Ranged for Log {
 
     fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
         let r = (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln());
-        let r = if r.is_finite() { r.clamp(-10.0, 11.0) } else { 0.0 };
+        let r = if r.is_finite() {
+            r.clamp(-10.0, 11.0)
+        } else {
+            0.0
+        };
         limit.0 + ((limit.1 - limit.0) as f64 * r).round() as i32
     }
 
@@ -313,7 +321,10 @@ mod tests {
     #[test]
     fn zero_is_zero_and_labels_round_to_the_step() {
         let a = linear(-0.6..0.6);
-        assert_eq!(shown(&a), ["-0.6", "-0.4", "-0.2", "0", "0.2", "0.4", "0.6"]);
+        assert_eq!(
+            shown(&a),
+            ["-0.6", "-0.4", "-0.2", "0", "0.2", "0.4", "0.6"]
+        );
         let a = linear(-0.18..0.18);
         assert_eq!(
             shown(&a),
@@ -344,7 +355,12 @@ mod tests {
 
     #[test]
     fn steps_keep_the_label_count() {
-        for (lo, hi) in [(0.0, 1.0), (-3.5e6, 1.2e3), (1e-9, 3e-9), (11000.0, 11000.5)] {
+        for (lo, hi) in [
+            (0.0, 1.0),
+            (-3.5e6, 1.2e3),
+            (1e-9, 3e-9),
+            (11000.0, 11000.5),
+        ] {
             let a = linear(lo..hi);
             let n = a.ticks().len();
             assert!((2..=LABELS).contains(&n), "{lo}..{hi}: {n} ticks");
