@@ -80,6 +80,9 @@ fn significant(label: &str) -> usize {
     }
 }
 
+/// A tick label: its position along the axis (pixels), its text and its value.
+type Label = (f64, String, f64);
+
 /// Checks every axis of an SVG plot and returns how many axes it checked.
 ///
 /// An axis is a group of at least three numeric labels on one line: the same `y` (an x axis)
@@ -90,7 +93,7 @@ fn significant(label: &str) -> usize {
 /// - values in a constant ratio (a log axis): powers of ten;
 /// - otherwise (category labels such as band centres): integers.
 fn check_axes(svg: &str, what: &str) -> usize {
-    let mut axes: BTreeMap<String, Vec<(f64, String, f64)>> = BTreeMap::new();
+    let mut axes: BTreeMap<String, Vec<Label>> = BTreeMap::new();
     for (x, y, anchor, text) in texts(svg) {
         let Ok(v) = text.parse::<f64>() else {
             continue;
@@ -110,11 +113,11 @@ fn check_axes(svg: &str, what: &str) -> usize {
     }
     // Labels on one line are split into axes where their values stop running one way (x axes
     // grow to the right, y axes grow upwards): panels side by side, or strips stacked.
-    let mut runs: Vec<(String, Vec<(f64, String, f64)>)> = Vec::new();
+    let mut runs: Vec<(String, Vec<Label>)> = Vec::new();
     for (axis, mut labels) in axes {
         labels.sort_by(|a, b| a.0.total_cmp(&b.0));
         let up = axis.starts_with('x');
-        let mut run: Vec<(f64, String, f64)> = Vec::new();
+        let mut run: Vec<Label> = Vec::new();
         for l in labels {
             if let Some(last) = run.last() {
                 if (up && l.2 <= last.2) || (!up && l.2 >= last.2) {
@@ -299,12 +302,9 @@ fn paradox_ticks_are_rounded_and_no_cell_is_an_unmarked_grid_value() {
         }
         for cell in &words[1..] {
             cells += 1;
-            if cell.starts_with('~') {
+            if let Some(value) = cell.strip_prefix('~') {
                 marked += 1;
-                assert!(
-                    on_grid(&cell[1..], &g),
-                    "a marked cell is a grid value: {line}"
-                );
+                assert!(on_grid(value, &g), "a marked cell is a grid value: {line}");
             } else {
                 assert!(!on_grid(cell, &g), "an unmarked grid value: {line}\n{text}");
             }

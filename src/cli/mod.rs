@@ -2,7 +2,8 @@
 //!
 //! The shared layer: [`error`] (one error type, one exit-code policy), [`output`] (the output
 //! flags, one JSON and one CSV writer), [`mod@format`] (one round-off rule), [`brake`] (loading,
-//! solving, the trust check), [`grid`] (coefficient grids), [`plot`], [`table`], [`progress`].
+//! solving, the trust check), [`grid`] (coefficient grids), [`plot`] (with [`ticks`] and
+//! [`palette`]), [`table`], [`progress`].
 //! Each subcommand module uses only these, never another subcommand.
 //!
 //! Exit codes ([`error`]): 0 success, 1 a computation failed, 2 bad usage or bad input (clap uses
