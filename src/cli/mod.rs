@@ -2,7 +2,8 @@
 //!
 //! The shared layer: [`error`] (one error type, one exit-code policy), [`output`] (the output
 //! flags, one JSON and one CSV writer), [`mod@format`] (one round-off rule), [`brake`] (loading,
-//! solving, the trust check), [`grid`] (coefficient grids), [`plot`], [`table`], [`progress`].
+//! solving, the trust check), [`grid`] (coefficient grids), [`plot`] (with [`ticks`] and
+//! [`palette`]), [`table`], [`progress`].
 //! Each subcommand module uses only these, never another subcommand.
 //!
 //! Exit codes ([`error`]): 0 success, 1 a computation failed, 2 bad usage or bad input (clap uses
@@ -19,7 +20,10 @@ pub mod json;
 pub mod map;
 pub mod mechanisms;
 pub mod onset;
+pub mod onset_plot;
+pub mod onset_table;
 pub mod output;
+pub mod palette;
 pub mod plot;
 pub mod progress;
 pub mod propensity;
@@ -28,6 +32,7 @@ pub mod shapes;
 pub mod spec;
 pub mod sweep;
 pub mod table;
+pub mod ticks;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;

@@ -178,7 +178,12 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
     if unstable.is_empty() {
         let _ = writeln!(out, "No mode turns unstable in this range.");
     } else {
-        let _ = writeln!(out, "Modes that turn unstable:");
+        let _ = writeln!(
+            out,
+            "Modes that turn unstable (frequency at the refined onset; at the largest growth: \
+             its value,\nfrequency, nodal diameters and wave; `squeal onset` gives the wave at \
+             the onset):"
+        );
         let mut t = Table::new(&[
             ("track", "", Align::Right),
             ("onset", &*s.coefficient, Align::Right),
@@ -202,7 +207,12 @@ fn text(s: &Sweep, title: &str, dofs: usize) -> String {
                     .onset()
                     .map(|v| format::fixed(v, 4))
                     .unwrap_or_else(|| format!("<= {}", format::value(first))),
-                format::hz(frequency_hz(track.s[onset_i])),
+                format::hz(
+                    track
+                        .onset_crossings()
+                        .next()
+                        .map_or_else(|| frequency_hz(track.s[onset_i]), |c| c.frequency_hz),
+                ),
                 format::signed(track.s[p].re, 3),
                 format::fixed(s.values[p], 4),
                 format::hz(frequency_hz(track.s[p])),
@@ -415,20 +425,13 @@ fn panel<'a, DB: DrawingBackend>(
     caption: String,
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
     (x_desc, y_desc): (&str, &str),
-) -> Result<
-    ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    String,
-> {
+) -> Result<ChartContext<'a, DB, Cartesian2d<plot::Linear, plot::Linear>>, String> {
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (plot::FAMILY, 18))
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(78)
-        .build_cartesian_2d(x, y)
+        .build_cartesian_2d(plot::linear(x), plot::linear(y))
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -437,10 +440,6 @@ fn panel<'a, DB: DrawingBackend>(
         .label_style((plot::FAMILY, 14))
         .axis_desc_style((plot::FAMILY, 16))
         .light_line_style(RGBColor(238, 238, 238))
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| format::value(*v))
-        .y_label_formatter(&|v| format::value(*v))
         .draw()
         .map_err(err)?;
     Ok(chart)
