@@ -2,7 +2,7 @@
 //! every mode (frequency, growth, damping, stability, disc wave, residual), sort.
 //!
 //! - `generated`: `specs::HeavyVehicleAirDisc`, `brake.mu = x; modes::complex_modes(&brake)`;
-//! - `runtime_cached`: `RuntimeModel` with cached tables, `set_coefficient("mu", x)`, the same;
+//! - `runtime_cached`: `RuntimeModel` with cached tables, `set(mu, x)` (by slot), the same;
 //! - `runtime_from_scratch`: `RuntimeModel::new(&spec)` (quadrature) and the same;
 //! - `classify_only`: `modes::modes_of` on matrices assembled beforehand (solve + classify).
 //!
@@ -32,6 +32,8 @@ use std::hint::black_box;
 fn analysis(c: &mut Criterion) {
     let spec = brakes::calibrated();
     let mut runtime = common::brake66();
+    // Resolved once: every setting below is by slot, as a study sets it.
+    let mu_slot = runtime.slot("mu").unwrap();
     let mut generated = specs::HeavyVehicleAirDisc::default();
 
     // Both roads give the same modes (outside the timed loops).
@@ -61,7 +63,7 @@ fn analysis(c: &mut Criterion) {
     });
     g.bench_function("runtime_cached", |b| {
         b.iter(|| {
-            runtime.set_coefficient("mu", next_mu()).unwrap();
+            runtime.set(mu_slot, next_mu()).unwrap();
             modes::complex_modes(black_box(&runtime)).unwrap()
         })
     });

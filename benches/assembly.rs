@@ -5,7 +5,7 @@
 //!
 //! - `generated_reassemble`: `brake.mu = x; brake.reassemble(&mut buffers)` (rewrites only the
 //!   groups' patterns of `K_FF` and `K_LD`, into caller-owned buffers);
-//! - `runtime_reassemble`: `set_coefficient("mu", x); reassemble(&mut buffers)` on the runtime
+//! - `runtime_reassemble`: `set(mu, x); reassemble(&mut buffers)` on the runtime
 //!   road (same engine, tables by quadrature);
 //! - `copy_floor_changed`: copying exactly the entries of the groups a new `mu` changes into the
 //!   buffers, the least a re-assembly can cost;
@@ -16,7 +16,7 @@
 //! - `generated_dyn`: the same through the `Model` trait (into `DMatrix`);
 //! - `runtime_from_scratch`: `RuntimeModel::new(&spec)` (check, plan, quadrature) and assembly;
 //! - `runtime_quadrature`: `recompute_tables()` (every integral by quadrature) and assembly;
-//! - `runtime_cached`: `set_coefficient("mu", x); stiffness_parts()` on cached tables;
+//! - `runtime_cached`: `set(mu, x); stiffness_parts()` on cached tables;
 //! - `copy_floor_*`: copying the three output matrices, the least any road can cost.
 //!
 //! Before timing, every road is asserted to give the same matrices.
@@ -35,11 +35,13 @@ use std::hint::black_box;
 fn assembly(c: &mut Criterion) {
     let spec = brakes::calibrated();
     let mut runtime = common::brake66();
+    // Resolved once: every setting below is by slot, as a study sets it.
+    let mu_key = runtime.slot("mu").unwrap();
     let mut generated = specs::HeavyVehicleAirDisc::default();
 
     // Same matrices on every road (outside the timed loops), at a mu other than the default.
     let mu = 0.41;
-    runtime.set_coefficient("mu", mu).unwrap();
+    runtime.set(mu_key, mu).unwrap();
     generated.mu = mu;
     let mut spec_mu = spec.clone();
     spec_mu.set_param("mu", mu);
@@ -57,9 +59,9 @@ fn assembly(c: &mut Criterion) {
     assert_eq!(kff.as_slice(), dynamic.kff.as_slice());
     assert_eq!(kld.as_slice(), dynamic.kld.as_slice());
     let mut parts = runtime.reassembly();
-    runtime.set_coefficient("mu", 0.2).unwrap();
+    runtime.set(mu_key, 0.2).unwrap();
     runtime.reassemble(&mut parts);
-    runtime.set_coefficient("mu", mu).unwrap();
+    runtime.set(mu_key, mu).unwrap();
     let again = runtime.reassemble(&mut parts).clone();
     assert_eq!(again, runtime.stiffness_parts(), "reassemble");
     let mut gen_parts = generated.reassembly();
@@ -174,20 +176,20 @@ fn assembly(c: &mut Criterion) {
     });
     g.bench_function("runtime_quadrature", |b| {
         b.iter(|| {
-            runtime.set_coefficient("mu", next_mu()).unwrap();
+            runtime.set(mu_key, next_mu()).unwrap();
             runtime.recompute_tables();
             black_box(runtime.stiffness_parts())
         })
     });
     g.bench_function("runtime_cached", |b| {
         b.iter(|| {
-            runtime.set_coefficient("mu", next_mu()).unwrap();
+            runtime.set(mu_key, next_mu()).unwrap();
             black_box(black_box(&runtime).stiffness_parts())
         })
     });
     g.bench_function("runtime_reassemble", |b| {
         b.iter(|| {
-            runtime.set_coefficient("mu", next_mu()).unwrap();
+            runtime.set(mu_key, next_mu()).unwrap();
             black_box(runtime.reassemble(&mut parts));
         })
     });

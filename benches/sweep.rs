@@ -21,12 +21,17 @@ use model_core::Model;
 use std::hint::black_box;
 use std::time::Duration;
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
 fn mus() -> Vec<f64> {
     (0..=700).map(|i| i as f64 * 0.001).collect()
 }
 
 fn run<M: Model + Clone>(model: &M, options: &SweepOptions) -> Sweep {
-    sweep(model, "mu", &mus(), options).expect("sweeps")
+    sweep(model, slot(model, "mu"), &mus(), options).expect("sweeps")
 }
 
 fn bench_road<M: Model + Clone>(c: &mut Criterion, road: &str, model: &M) {

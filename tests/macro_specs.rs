@@ -6,6 +6,16 @@ use model_core::modes::eigenvalues;
 use model_core::{Model, RuntimeModel, Spec};
 use nalgebra::DMatrix;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 /// `||a - b||_F / ||b||_F` (absolute when `b` is zero).
 fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     let d = (a - b).norm();
@@ -176,7 +186,7 @@ fn reduced_matches_runtime() {
 }
 
 /// Changing coefficients at run time (a parameter, a literal, one entry of a spring array)
-/// changes both roads alike, through fields and through `set_coefficient`.
+/// changes both roads alike, through fields and through `Model::set`.
 #[test]
 fn runtime_coefficients_follow_both_roads() {
     let mut m = specs::HeavyVehicleAirDisc {
@@ -184,20 +194,17 @@ fn runtime_coefficients_follow_both_roads() {
         ..Default::default()
     };
     m.outer_finger_stiffness_1[3] = 1.0e12;
-    m.set_coefficient("bodies.disc.ei", 7.0e4).expect("known");
-    m.set_coefficient("springs[6].stiffness[0]", 6.0e8)
-        .expect("known");
+    set_named(&mut m, "bodies.disc.ei", 7.0e4).expect("known");
+    set_named(&mut m, "springs[6].stiffness[0]", 6.0e8).expect("known");
     assert_eq!(m.disc_ei, 7.0e4);
     assert_eq!(m.housing_ground_stiffness, 6.0e8);
-    assert!(m.set_coefficient("no_such", 1.0).is_err());
+    assert!(set_named(&mut m, "no_such", 1.0).is_err());
     let spec = m.spec();
     assert_eq!(spec.params[0].value, 0.5);
     cross_check(&mut m);
     let mut runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
     for c in m.coefficients() {
-        runtime
-            .set_coefficient(&c.name, c.value)
-            .expect("same names");
+        set_named(&mut runtime, &c.name, c.value).expect("same names");
     }
     let e = rel(&Model::stiffness(&m), &Model::stiffness(&runtime));
     assert!(e < 1e-10, "{e:e}");
@@ -313,8 +320,7 @@ fn damped_brake_matches_runtime() {
         damping_alpha: 0.0,
         ..Default::default()
     };
-    m.set_coefficient("linings[0].damping", 5.0e4)
-        .expect("known");
+    set_named(&mut m, "linings[0].damping", 5.0e4).expect("known");
     assert_eq!(m.outer_lining_damping, 5.0e4);
     cross_check(&mut m);
 }
@@ -329,7 +335,7 @@ fn undamped_brakes_have_no_damping_parts() {
 
 /// Both roads refuse the same values with the same typed error.
 #[test]
-fn set_coefficient_is_validated_alike_on_both_roads() {
+fn set_is_validated_alike_on_both_roads() {
     let mut generated = specs::HeavyVehicleAirDisc::default();
     let mut runtime = RuntimeModel::new(&brakes::calibrated()).expect("valid");
     for (name, value) in [
@@ -342,8 +348,8 @@ fn set_coefficient_is_validated_alike_on_both_roads() {
         ("muu", 0.3),
         ("bodies.disc.e", 1.0),
     ] {
-        let g = generated.set_coefficient(name, value).unwrap_err();
-        let r = runtime.set_coefficient(name, value).unwrap_err();
+        let g = set_named(&mut generated, name, value).unwrap_err();
+        let r = set_named(&mut runtime, name, value).unwrap_err();
         // NaN != NaN: compare the messages, which name the coefficient, value and rule.
         assert_eq!(g.to_string(), r.to_string(), "{name} = {value}");
         assert_eq!(
@@ -356,12 +362,8 @@ fn set_coefficient_is_validated_alike_on_both_roads() {
     // Nothing was changed by the refused values.
     assert_eq!(generated, specs::HeavyVehicleAirDisc::default());
     assert_eq!(generated.mu, 0.35);
-    generated
-        .set_coefficient("mu", 0.0)
-        .expect("zero friction is valid");
-    runtime
-        .set_coefficient("mu", 0.0)
-        .expect("zero friction is valid");
+    set_named(&mut generated, "mu", 0.0).expect("zero friction is valid");
+    set_named(&mut runtime, "mu", 0.0).expect("zero friction is valid");
 }
 
 /// Exact derivatives from the shared engine: the same on both roads, and equal to central
@@ -410,8 +412,8 @@ fn exact_derivatives_match_central_differences_on_both_roads() {
         let h = 1e-6 * x.abs().max(1e-12);
         let mut up = runtime.clone();
         let mut down = runtime.clone();
-        up.set_coefficient(name, x + h).expect("valid");
-        down.set_coefficient(name, x - h).expect("valid");
+        set_named(&mut up, name, x + h).expect("valid");
+        set_named(&mut down, name, x - h).expect("valid");
         let (a, b) = (all(&up), all(&down));
         for k in 0..6 {
             let fd = (&a[k] - &b[k]) / (2.0 * h);
@@ -491,7 +493,7 @@ fn same_groups_as_runtime_exact(generated: &mut dyn Model) {
         .collect();
     for (i, c) in names.iter().enumerate().take(6) {
         let value = generated.coefficients()[i].value * 1.25;
-        generated.set_coefficient(c, value).expect("a valid value");
+        set_named(generated, c, value).expect("a valid value");
         let expected = generated.stiffness_parts();
         let got = generated.reassemble(&mut buffers);
         assert_eq!(

@@ -9,6 +9,11 @@ use model_core::{brakes, Model, RuntimeModel, Spec};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
 /// The friction coefficient from 0 to 0.7 in steps of 0.01.
 fn mus() -> Vec<f64> {
     (0..=70).map(|i| i as f64 * 0.01).collect()
@@ -36,10 +41,10 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 
 fn compare<M: Model + Clone>(name: &str, model: &M) {
     let values = mus();
-    let fast = sweep(model, "mu", &values, &SweepOptions::default()).unwrap();
+    let fast = sweep(model, slot(model, "mu"), &values, &SweepOptions::default()).unwrap();
     let every = sweep(
         model,
-        "mu",
+        slot(model, "mu"),
         &values,
         &SweepOptions {
             vectors_everywhere: true,
@@ -197,7 +202,7 @@ fn against_bisection<M: Model + Clone>(name: &str, model: &M, values: &[f64]) ->
     let seen = count.clone();
     let fast = sweep(
         model,
-        "mu",
+        slot(model, "mu"),
         values,
         &SweepOptions {
             progress: Some(Progress::new(move |n| {
@@ -209,7 +214,7 @@ fn against_bisection<M: Model + Clone>(name: &str, model: &M, values: &[f64]) ->
     .unwrap();
     let bisected = sweep(
         model,
-        "mu",
+        slot(model, "mu"),
         values,
         &SweepOptions {
             event_search: EventSearch::Bisection,

@@ -105,7 +105,7 @@ impl Field {
     }
 
     /// The rule every value of this field obeys (the one table spec validation and
-    /// `set_coefficient` share).
+    /// `Model::set` share).
     pub fn rule(self) -> Rule {
         match self {
             Field::Ei | Field::Mass | Field::Thickness | Field::PitchInertia | Field::Stiffness => {
@@ -160,6 +160,8 @@ pub enum Rule {
 impl Rule {
     /// Why `x` breaks the rule (`must be > 0, got -1`), or `None` when it holds.
     pub fn violation(self, x: f64) -> Option<String> {
+        #[cfg(test)]
+        VALIDATIONS.with(|c| c.set(c.get() + 1));
         if !x.is_finite() {
             return Some(format!("must be finite, got {x}"));
         }
@@ -430,6 +432,14 @@ pub enum CoefficientError {
         /// ` (did you mean `x`?)` or empty.
         suggestion: String,
     },
+    /// No coefficient sits at that slot (a slot of another model).
+    #[error("no coefficient at slot {index}: the model has {count}")]
+    NoSlot {
+        /// The slot's index.
+        index: usize,
+        /// How many coefficients the model has.
+        count: usize,
+    },
     /// The value breaks the coefficient's rule.
     #[error("{name}: {}", rule.violation(*value).unwrap_or_else(|| format!("must be {rule}, got {value}")))]
     Invalid {
@@ -452,27 +462,117 @@ pub fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> 
     }
 }
 
-/// The one coefficient lookup of both roads: the index of `name` among `names` once `value`
-/// obeys its rule (`rule(i)`), or the typed error.
-pub fn find_checked<'a, N>(
-    names: N,
-    rule: impl Fn(usize) -> Rule,
-    name: &str,
-    value: f64,
-) -> Result<usize, CoefficientError>
+/// The one coefficient lookup of every road: the slot of `name` among `names` (in
+/// `Model::coefficients` order), or the unknown-coefficient error with a did-you-mean.
+pub fn find_slot<'a, N>(names: N, name: &str) -> Result<Slot, CoefficientError>
 where
     N: Iterator<Item = &'a str> + Clone,
 {
-    let Some(i) = names.clone().position(|n| n == name) else {
-        return Err(unknown(name, names));
-    };
-    let r = rule(i);
-    match r.violation(value) {
-        None => Ok(i),
-        Some(_) => Err(CoefficientError::Invalid {
-            name: name.to_string(),
-            value,
-            rule: r,
-        }),
+    match names.clone().position(|n| n == name) {
+        Some(i) => Ok(Slot::at(i)),
+        None => Err(unknown(name, names)),
     }
+}
+
+/// The typed index of a runtime coefficient of a model: its position in
+/// `Model::coefficients`, resolved once from a name by `Model::slot`, so that setting it is an
+/// index, not a string search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Slot(usize);
+
+impl Slot {
+    /// The slot of coefficient `index` of `Model::coefficients`.
+    pub fn at(index: usize) -> Slot {
+        Slot(index)
+    }
+
+    /// Its position in `Model::coefficients`.
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
+
+/// A value that the rule of its slot's coefficient admits: made only by `Model::check` (or,
+/// inside a range already checked, by [`Admitted::at`]), so `Model::apply` need not check it
+/// again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checked {
+    slot: Slot,
+    value: f64,
+}
+
+#[cfg_attr(not(feature = "linalg"), allow(dead_code))]
+impl Checked {
+    /// Only model-core vouches for a value (after its rule held).
+    pub(crate) fn new(slot: Slot, value: f64) -> Checked {
+        Checked { slot, value }
+    }
+
+    /// The coefficient it is for.
+    pub fn slot(self) -> Slot {
+        self.slot
+    }
+
+    /// The value.
+    pub fn value(self) -> f64 {
+        self.value
+    }
+}
+
+/// The closed range `lo..=hi` of one coefficient whose ends its rule admits. Every rule is an
+/// interval (finite, `>= 0`, `> 0`), so every value between the ends is admitted too: a study
+/// checks its grid once and then sets refinement and event points inside it without checking
+/// again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(not(feature = "linalg"), allow(dead_code))]
+pub(crate) struct Admitted {
+    slot: Slot,
+    lo: f64,
+    hi: f64,
+}
+
+#[cfg_attr(not(feature = "linalg"), allow(dead_code))]
+impl Admitted {
+    /// The range holding just `c`.
+    pub(crate) fn of(c: Checked) -> Admitted {
+        Admitted {
+            slot: c.slot,
+            lo: c.value,
+            hi: c.value,
+        }
+    }
+
+    /// The range widened to hold `c` too (`c` of another slot leaves it as it is).
+    pub(crate) fn with(self, c: Checked) -> Admitted {
+        if c.slot != self.slot {
+            return self;
+        }
+        Admitted {
+            slot: self.slot,
+            lo: self.lo.min(c.value),
+            hi: self.hi.max(c.value),
+        }
+    }
+
+    /// The slot of the range.
+    pub(crate) fn slot(&self) -> Slot {
+        self.slot
+    }
+
+    /// `value` as a checked value when it lies in the range (`None` outside it or for NaN).
+    pub(crate) fn at(&self, value: f64) -> Option<Checked> {
+        (self.lo <= value && value <= self.hi).then_some(Checked::new(self.slot, value))
+    }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Rule checks run on this thread (the counting tests read it; not compiled otherwise).
+    static VALIDATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// How many rule checks ([`Rule::violation`]) this thread has run.
+#[cfg(test)]
+pub(crate) fn validations() -> usize {
+    VALIDATIONS.with(|c| c.get())
 }

@@ -35,7 +35,7 @@ pub mod variant;
 pub use assembly::RuntimeModel;
 #[cfg(feature = "linalg")]
 pub use brake::{Brake, LoadError, Source};
-pub use coefficient::{Coefficient, CoefficientError, CoefficientId};
+pub use coefficient::{Checked, Coefficient, CoefficientError, CoefficientId, Slot};
 #[cfg(feature = "linalg")]
 pub use model::{DampingParts, Derivatives, Model, StiffnessParts};
 pub use spec::Spec;
@@ -55,7 +55,7 @@ pub mod __private {
     pub use crate::assembly::tables::{bake, evaluate_one, Method, Table};
     pub use crate::check::rules::{did_you_mean, edit_distance};
     pub use crate::coefficient::{
-        find_checked, for_each_value_mut, value_fields, Field, Owner, Rule,
+        find_slot, for_each_value_mut, value_fields, Checked, Field, Owner, Rule, Slot,
     };
     #[cfg(feature = "linalg")]
     pub use nalgebra;

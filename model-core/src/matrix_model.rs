@@ -36,7 +36,9 @@
 //! are summed, as FE exports expect.
 
 use crate::check::MAX_DOFS;
-use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId, Rule};
+use crate::coefficient::{
+    find_slot, Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot,
+};
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
@@ -906,16 +908,24 @@ impl Model for MatrixModel {
             .collect()
     }
 
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
-        // The shared lookup: unknown names get a did-you-mean, non-finite values are refused.
-        let i = find_checked(
-            self.parts.iter().map(|p| p.coefficient.as_str()),
-            |_| Rule::Finite,
-            name,
-            value,
-        )?;
-        self.parts[i].value = value;
-        Ok(())
+    fn slot(&self, name: &str) -> Result<Slot, CoefficientError> {
+        // The shared lookup: unknown names get a did-you-mean.
+        find_slot(self.parts.iter().map(|p| p.coefficient.as_str()), name)
+    }
+
+    /// Every coefficient of a matrix model is only required to be finite.
+    fn rule(&self, slot: Slot) -> Option<Rule> {
+        self.parts.get(slot.index()).map(|_| Rule::Finite)
+    }
+
+    fn value(&self, slot: Slot) -> Option<f64> {
+        self.parts.get(slot.index()).map(|p| p.value)
+    }
+
+    fn apply(&mut self, value: Checked) {
+        if let Some(p) = self.parts.get_mut(value.slot().index()) {
+            p.value = value.value();
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The one trait every model implements, generated (`brake_model!`) or assembled at run time.
 
 use crate::assembly::{Groups, Reassembly};
-use crate::coefficient::{Coefficient, CoefficientError};
+use crate::coefficient::{find_slot, Checked, Coefficient, CoefficientError, Rule, Slot};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
 
@@ -137,9 +137,50 @@ pub trait Model: Send + Sync {
         let _ = index;
         None
     }
-    /// Sets a runtime coefficient by name once the value obeys the coefficient's rule (the rule
-    /// table of spec validation: finite; friction >= 0; stiffness, mass, length, EI > 0; ...).
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError>;
+    /// The slot of the coefficient named `name` (a parameter name or a field path, as
+    /// [`Model::coefficients`] names them): names are resolved once, at the edge, and every
+    /// later read or write is by slot. An unknown name is an error with a did-you-mean.
+    fn slot(&self, name: &str) -> Result<Slot, CoefficientError> {
+        let known = self.coefficients();
+        find_slot(known.iter().map(|c| c.name.as_str()), name)
+    }
+    /// The rule the coefficient at `slot` obeys (the rule table of spec validation: finite;
+    /// friction >= 0; stiffness, mass, length, EI > 0; ...); `None` when no coefficient is there.
+    fn rule(&self, slot: Slot) -> Option<Rule>;
+    /// The current value of the coefficient at `slot`; `None` when no coefficient is there.
+    fn value(&self, slot: Slot) -> Option<f64>;
+    /// `value` for the coefficient at `slot` once it obeys the coefficient's rule: the one rule
+    /// check of every setting.
+    fn check(&self, slot: Slot, value: f64) -> Result<Checked, CoefficientError> {
+        let Some(rule) = self.rule(slot) else {
+            return Err(CoefficientError::NoSlot {
+                index: slot.index(),
+                count: self.coefficients().len(),
+            });
+        };
+        match rule.violation(value) {
+            None => Ok(Checked::new(slot, value)),
+            Some(_) => Err(CoefficientError::Invalid {
+                name: self
+                    .coefficients()
+                    .into_iter()
+                    .nth(slot.index())
+                    .map_or_else(|| format!("slot {}", slot.index()), |c| c.name),
+                value,
+                rule,
+            }),
+        }
+    }
+    /// Writes a value [`Model::check`] admitted (no second check; a slot this model does not
+    /// have is ignored). Call [`Model::set`]: this is what it calls after the check.
+    fn apply(&mut self, value: Checked);
+    /// Sets the coefficient at `slot` once `value` obeys its rule ([`Model::check`]): the only
+    /// setter.
+    fn set(&mut self, slot: Slot, value: f64) -> Result<(), CoefficientError> {
+        let checked = self.check(slot, value)?;
+        self.apply(checked);
+        Ok(())
+    }
     /// The model as `sum_g c_g(p) T_g` (every matrix part but the modal damping ratios) and the
     /// current coefficient values (slot `i` is coefficient `i` of [`Model::coefficients`]);
     /// `None` when the model has no groups (e.g. one given as matrices). The groups must

@@ -8,6 +8,16 @@ use model_core::spec::Spec;
 use model_core::{brakes, Model, RuntimeModel};
 use std::collections::{BTreeSet, HashMap};
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 const PARTS: [Part; 6] = [
     Part::Mass,
     Part::K0,
@@ -315,7 +325,7 @@ fn reassembly_equals_stiffness_parts_bit_for_bit_after_each_change() {
             if model.coefficients().iter().all(|c| c.name != name) {
                 continue;
             }
-            model.set_coefficient(name, value).unwrap();
+            set_named(&mut model, name, value).unwrap();
             let expected = model.stiffness_parts();
             let got = model.reassemble(&mut r);
             for (a, b) in [
@@ -343,7 +353,7 @@ fn reassembly_equals_stiffness_parts_bit_for_bit_after_each_change() {
         }
         let mut moved = RuntimeModel::new(&longer).unwrap();
         for c in model.coefficients() {
-            moved.set_coefficient(&c.name, c.value).unwrap();
+            set_named(&mut moved, &c.name, c.value).unwrap();
         }
         let got = moved.reassemble(&mut shared).clone();
         assert_eq!(got, moved.stiffness_parts());

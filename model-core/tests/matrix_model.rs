@@ -10,6 +10,21 @@ use num_complex::Complex64;
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 /// The example folder shipped with the repository.
 fn example(file: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -217,9 +232,7 @@ fn damped_examples_give_their_damping() {
 fn undamped_eigenvalues_match_the_closed_form() {
     let mut model = MatrixModel::load(example("model.toml")).expect("example loads");
     for mu in [0.0, 0.2, 0.3, 0.5, 0.6, 1.0] {
-        model
-            .set_coefficient("mu", mu)
-            .expect("mu is a coefficient");
+        set_named(&mut model, "mu", mu).expect("mu is a coefficient");
         // s^2 = -nu, nu the eigenvalues of M^-1 K:
         // nu = (k11 + k22)/2 +- sqrt(((k11 - k22)/2)^2 + b k21) / m, b = k12 - mu kn.
         let b = K12 - mu * KN;
@@ -258,7 +271,7 @@ fn undamped_onset_is_mu0() {
     assert!((mu0 - 0.508333).abs() < 1e-6, "closed form {mu0}");
     let unstable = |mu: f64| {
         let mut m = model.clone();
-        m.set_coefficient("mu", mu).expect("mu");
+        set_named(&mut m, "mu", mu).expect("mu");
         modes::eigenvalues(&m.mass(), &m.stiffness())
             .expect("solves")
             .iter()
@@ -283,13 +296,13 @@ fn damped_onsets_match_the_hurwitz_table() {
         let model = MatrixModel::load(example(file)).expect("example loads");
         let onset = bisect(0.0, 1.0, |mu| {
             let mut m = model.clone();
-            m.set_coefficient("mu", mu).expect("mu");
+            set_named(&mut m, "mu", mu).expect("mu");
             max_growth(&m) > 0.0
         });
         assert!((onset - table).abs() < 1e-6, "{file}: onset {onset}");
         let onset = bisect(0.0, 1.0, |mu| {
             let mut m = model.clone();
-            m.set_coefficient("mu", mu).expect("mu");
+            set_named(&mut m, "mu", mu).expect("mu");
             max_growth_core(&m) > 0.0
         });
         assert!(
@@ -312,7 +325,7 @@ fn the_onset_study_finds_the_table_on_the_examples() {
         let model = MatrixModel::load(example(file)).expect("example loads");
         let found = model_core::studies::onsets(
             &model,
-            "mu",
+            slot(&model, "mu"),
             0.0,
             1.0,
             &model_core::studies::OnsetOptions::default(),
@@ -451,9 +464,9 @@ fn non_diagonal_mass_takes_the_cholesky_road() {
 }
 
 #[test]
-fn set_coefficient_validates() {
+fn set_validates() {
     let mut model = MatrixModel::load(example("model.toml")).expect("example loads");
-    match model.set_coefficient("mus", 0.4) {
+    match set_named(&mut model, "mus", 0.4) {
         Err(CoefficientError::Unknown { suggestion, .. }) => {
             assert!(suggestion.contains("`mu`"), "{suggestion}")
         }
@@ -462,7 +475,7 @@ fn set_coefficient_validates() {
     for bad in [f64::NAN, f64::INFINITY] {
         assert!(
             matches!(
-                model.set_coefficient("mu", bad),
+                set_named(&mut model, "mu", bad),
                 Err(CoefficientError::Invalid { .. })
             ),
             "{bad} accepted"
@@ -474,7 +487,7 @@ fn set_coefficient_validates() {
         "refusals change nothing"
     );
     // Negative friction is a finite value: a matrix part's coefficient has no sign rule.
-    model.set_coefficient("mu", -0.2).expect("finite");
+    set_named(&mut model, "mu", -0.2).expect("finite");
     assert_eq!(model.stiffness()[(0, 1)], K12 + 0.2 * KN);
 }
 
@@ -511,7 +524,7 @@ fn damping_parts_scale_with_their_coefficient() {
     // Duplicate coordinate entries are summed: C_eta(2, 2) = 2.
     let c = model.damping_parts().expect("damped").c;
     assert_eq!(c, DMatrix::from_row_slice(2, 2, &[0.1, 0.0, 0.0, 1.0]));
-    model.set_coefficient("eta", 2.0).expect("eta");
+    set_named(&mut model, "eta", 2.0).expect("eta");
     let c = model.damping_parts().expect("damped").c;
     assert_eq!(c, DMatrix::from_row_slice(2, 2, &[0.1, 0.0, 0.0, 4.0]));
     assert_eq!(

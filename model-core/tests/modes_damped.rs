@@ -18,6 +18,16 @@ use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 fn brake() -> (DMatrix<f64>, DMatrix<f64>) {
     let b = RuntimeModel::new(&brakes::calibrated()).unwrap();
     (b.mass(), b.stiffness())
@@ -244,7 +254,7 @@ fn sensitivities_of_damping_coefficients_agree_with_central_differences() {
             let s0 = sens.s[j];
             let at = |v: f64| {
                 let mut m = model.clone();
-                m.set_coefficient(name, v).unwrap();
+                set_named(&mut m, name, v).unwrap();
                 modes::eigenvalues_of(&m)
                     .unwrap()
                     .into_iter()

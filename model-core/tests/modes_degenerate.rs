@@ -6,6 +6,16 @@ use model_core::modes::{self, SolveError, StandardForm, Want};
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 /// Every outcome allowed for a degenerate input: finite modes, or one of the typed errors.
 fn ends_cleanly(what: &str, r: Result<Vec<num_complex::Complex64>, SolveError>) {
     match r {
@@ -25,7 +35,7 @@ fn ends_cleanly(what: &str, r: Result<Vec<num_complex::Complex64>, SolveError>) 
 fn a_disc_with_ei_1e_minus_6_ends_within_the_iteration_limit() {
     for spec in [brakes::calibrated(), brakes::appendix_b()] {
         let mut b = RuntimeModel::new(&spec).unwrap();
-        b.set_coefficient("bodies.disc.ei", 1e-6).unwrap();
+        set_named(&mut b, "bodies.disc.ei", 1e-6).unwrap();
         let (m, k) = (b.mass(), b.stiffness());
         let n = m.nrows();
         // The bound is on iterations: the Schur iteration itself reports how many it took.

@@ -10,6 +10,11 @@ use model_core::studies::{
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
 /// The minimal model with friction coefficient `mu` as its one coefficient.
 fn minimal(k: [f64; 4], kn: f64, c: Option<(f64, f64)>) -> MatrixModel {
     let [k11, k12, k21, k22] = k;
@@ -51,7 +56,7 @@ fn first_onset(model: &MatrixModel, to: f64, steps: usize) -> f64 {
         steps,
         ..Default::default()
     };
-    let found = onsets(model, "mu", 0.0, to, &options).unwrap();
+    let found = onsets(model, slot(model, "mu"), 0.0, to, &options).unwrap();
     assert!(found.unstable_at_start.is_empty());
     found.first().expect("an onset in range").value
 }
@@ -73,7 +78,14 @@ fn the_closed_forms_give_the_issue_table() {
 #[test]
 fn undamped_onset_is_the_coalescence_mu0() {
     let model = minimal(PAPER, 1.0, None);
-    let found = onsets(&model, "mu", 0.0, 1.0, &OnsetOptions::default()).unwrap();
+    let found = onsets(
+        &model,
+        slot(&model, "mu"),
+        0.0,
+        1.0,
+        &OnsetOptions::default(),
+    )
+    .unwrap();
     assert_eq!(found.onsets.len(), 1, "{found:?}");
     let onset = found.onsets[0];
     let want = mu0(PAPER, 1.0);
@@ -140,10 +152,10 @@ fn boundary_against_the_coupling_stiffness_follows_the_closed_form() {
     let dk: Vec<f64> = (0..5).map(|i| 0.05 * i as f64).collect();
     let b = stability_boundary(
         &model,
-        "mu",
+        slot(&model, "mu"),
         0.0,
         1.5,
-        "dk12",
+        slot(&model, "dk12"),
         &dk,
         &OnsetOptions::default(),
     )
@@ -168,7 +180,7 @@ fn a_downward_sweep_restabilizes_at_the_same_values() {
     for (c, want) in cases {
         let r = sweep(
             &minimal(PAPER, 1.0, c),
-            "mu",
+            slot(&minimal(PAPER, 1.0, c), "mu"),
             &values,
             &SweepOptions::default(),
         )
@@ -198,13 +210,20 @@ fn sweeps_longer_than_a_chunk_are_the_same_serial_and_on_two_threads() {
         parallel: false,
         ..Default::default()
     };
-    let a = sweep(&model, "mu", &values, &serial).unwrap();
+    let a = sweep(&model, slot(&model, "mu"), &values, &serial).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap();
     let b = pool
-        .install(|| sweep(&model, "mu", &values, &SweepOptions::default()))
+        .install(|| {
+            sweep(
+                &model,
+                slot(&model, "mu"),
+                &values,
+                &SweepOptions::default(),
+            )
+        })
         .unwrap();
     assert!(values.len() > 3 * model_core::studies::sweep::CHUNK);
     assert_eq!(a, b);
@@ -214,15 +233,24 @@ fn sweeps_longer_than_a_chunk_are_the_same_serial_and_on_two_threads() {
 fn bad_onset_inputs_are_errors() {
     let model = minimal(PAPER, 1.0, None);
     let o = OnsetOptions::default();
-    assert!(onsets(&model, "mu", 0.5, 0.5, &o).is_err());
-    assert!(onsets(&model, "mu", 0.0, f64::NAN, &o).is_err());
-    assert!(onsets(&model, "nope", 0.0, 1.0, &o).is_err());
+    assert!(onsets(&model, slot(&model, "mu"), 0.5, 0.5, &o).is_err());
+    assert!(onsets(&model, slot(&model, "mu"), 0.0, f64::NAN, &o).is_err());
+    assert!(model_core::Model::slot(&model, "nope").is_err());
     let one = OnsetOptions {
         steps: 1,
         ..o.clone()
     };
-    assert!(onsets(&model, "mu", 0.0, 1.0, &one).is_err());
-    assert!(stability_boundary(&model, "mu", 0.0, 1.0, "mu", &[0.1], &o).is_err());
+    assert!(onsets(&model, slot(&model, "mu"), 0.0, 1.0, &one).is_err());
+    assert!(stability_boundary(
+        &model,
+        slot(&model, "mu"),
+        0.0,
+        1.0,
+        slot(&model, "mu"),
+        &[0.1],
+        &o
+    )
+    .is_err());
 }
 
 proptest! {
@@ -255,7 +283,9 @@ proptest! {
 /// The destabilisation paradox on the paper's brake (docs/model.md section 8): the onset of the
 /// 8-nodal-diameter pair (the paper's 11.3 kHz squeal) as disc and pad damping go to zero.
 mod brake_paradox {
+    use super::slot;
     use model_core::brakes;
+
     use model_core::studies::{onsets, paradox, OnsetOptions, ParadoxOptions};
     use model_core::RuntimeModel;
 
@@ -276,7 +306,7 @@ mod brake_paradox {
         // The undamped brake on its own (n-size) road.
         let undamped = onsets(
             &RuntimeModel::new(&brakes::calibrated()).unwrap(),
-            "mu",
+            slot(&RuntimeModel::new(&brakes::calibrated()).unwrap(), "mu"),
             options.from,
             options.to,
             &options.onset,

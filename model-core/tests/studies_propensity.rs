@@ -10,6 +10,16 @@ use model_core::studies::propensity::{
 use model_core::{brakes, Model, RuntimeModel};
 use std::sync::atomic::AtomicBool;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 fn brake() -> RuntimeModel {
     RuntimeModel::new(&brakes::calibrated()).unwrap()
 }
@@ -42,7 +52,7 @@ fn run_with(
 /// Whether a mode of 8 nodal diameters squeals at this `mu`, from the full vector solve and the
 /// classifier of `complex_modes` (not the propensity study's values-only road).
 fn eight_squeals(model: &mut RuntimeModel, mu: f64) -> bool {
-    model.set_coefficient("mu", mu).unwrap();
+    set_named(model, "mu", mu).unwrap();
     complex_modes(model)
         .unwrap()
         .unstable()

@@ -12,9 +12,7 @@ use model_core::studies::sensitivities;
 use model_core::studies::sensitivity::{
     eigenvalue_derivatives, sensitivities_of, MatrixDerivatives, Road, Sensitivity,
 };
-use model_core::{
-    brakes, Coefficient, CoefficientError, Model, RuntimeModel, Spec, StiffnessParts,
-};
+use model_core::{brakes, Coefficient, Model, RuntimeModel, Spec, StiffnessParts};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::path::Path;
@@ -146,7 +144,8 @@ fn groups_road_equals_the_dense_derivatives_road_damped_and_undamped() {
 /// `s` of every mode of `model` at coefficient `name = v`.
 fn values_at<M: Model + Clone>(model: &M, name: &str, v: f64) -> Vec<Complex64> {
     let mut m = model.clone();
-    m.set_coefficient(name, v).unwrap();
+    let slot = m.slot(name).unwrap();
+    m.set(slot, v).unwrap();
     modes::eigenvalues_of(&m).unwrap()
 }
 
@@ -367,8 +366,15 @@ impl Model for Plain {
     fn coefficients(&self) -> Vec<Coefficient> {
         self.0.coefficients()
     }
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
-        self.0.set_coefficient(name, value)
+    // `slot`, `check` and `set` are the trait's defaults.
+    fn rule(&self, slot: model_core::Slot) -> Option<model_core::coefficient::Rule> {
+        self.0.rule(slot)
+    }
+    fn value(&self, slot: model_core::Slot) -> Option<f64> {
+        self.0.value(slot)
+    }
+    fn apply(&mut self, value: model_core::Checked) {
+        self.0.apply(value)
     }
 }
 
@@ -492,10 +498,10 @@ fn matrix_derivatives_are_the_models_exact_ones() {
     let b = damped_every_kind();
     for (i, c) in b.coefficients().iter().enumerate().step_by(7) {
         let d: Derivatives = b.derivatives(i).unwrap();
-        let got = matrix_derivatives(&b, &c.name).unwrap();
+        let got = matrix_derivatives(&b, b.slot(&c.name).unwrap()).unwrap();
         assert_eq!(got, MatrixDerivatives::from(d), "{}", c.name);
     }
-    let e = matrix_derivatives(&b, "muu").unwrap_err().to_string();
+    let e = b.slot("muu").unwrap_err().to_string();
     assert!(e.contains("mu"), "{e}");
 }
 

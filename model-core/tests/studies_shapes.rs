@@ -4,6 +4,11 @@ use model_core::modes::complex_modes;
 use model_core::studies::{deflection_shapes, stability_map, trust};
 use model_core::{brakes, RuntimeModel};
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
 #[test]
 fn deflection_shapes_reconstruct_the_mode_and_travel_forward() {
     let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
@@ -80,7 +85,7 @@ fn stability_map_has_no_growth_without_friction() {
     let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
     let mu = [0.0, 0.1, 0.35];
     let kl = [0.8e10, 1.215e10];
-    let map = stability_map(&brake, "mu", &mu, "k_l", &kl).unwrap();
+    let map = stability_map(&brake, slot(&brake, "mu"), &mu, slot(&brake, "k_l"), &kl).unwrap();
     assert_eq!(map.max_growth.len(), 6);
     for j in 0..2 {
         assert_eq!(map.unstable[j], 0);
@@ -93,7 +98,9 @@ fn stability_map_has_no_growth_without_friction() {
         .build()
         .unwrap();
     assert_eq!(
-        serial.install(|| stability_map(&brake, "mu", &mu, "k_l", &kl).unwrap()),
+        serial.install(
+            || stability_map(&brake, slot(&brake, "mu"), &mu, slot(&brake, "k_l"), &kl).unwrap()
+        ),
         map
     );
 }

@@ -9,6 +9,21 @@ use num_complex::Complex64;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 fn brake() -> RuntimeModel {
     RuntimeModel::new(&brakes::calibrated()).unwrap()
 }
@@ -19,7 +34,7 @@ fn grid(step: f64, end: f64) -> Vec<f64> {
 }
 
 fn locus(step: f64, options: SweepOptions) -> Sweep {
-    sweep(&brake(), "mu", &grid(step, 0.7), &options).unwrap()
+    sweep(&brake(), slot(&brake(), "mu"), &grid(step, 0.7), &options).unwrap()
 }
 
 #[test]
@@ -123,7 +138,7 @@ fn parallel_and_serial_sweeps_are_bit_identical() {
     let values = grid(0.005, 0.7);
     let serial = sweep(
         &brake(),
-        "mu",
+        slot(&brake(), "mu"),
         &values,
         &SweepOptions {
             parallel: false,
@@ -136,7 +151,14 @@ fn parallel_and_serial_sweeps_are_bit_identical() {
         .build()
         .unwrap();
     let parallel = pool
-        .install(|| sweep(&brake(), "mu", &values, &SweepOptions::default()))
+        .install(|| {
+            sweep(
+                &brake(),
+                slot(&brake(), "mu"),
+                &values,
+                &SweepOptions::default(),
+            )
+        })
         .unwrap();
     assert_eq!(serial, parallel);
     for (a, b) in serial.tracks.iter().zip(&parallel.tracks) {
@@ -149,9 +171,21 @@ fn parallel_and_serial_sweeps_are_bit_identical() {
 
 #[test]
 fn bad_inputs_are_errors() {
-    assert!(sweep(&brake(), "nope", &[0.0, 0.1], &SweepOptions::default()).is_err());
-    assert!(sweep(&brake(), "mu", &[0.1, 0.0, 0.2], &SweepOptions::default()).is_err());
-    assert!(sweep(&brake(), "mu", &[], &SweepOptions::default()).is_err());
+    assert!(brake().slot("nope").is_err());
+    assert!(sweep(
+        &brake(),
+        slot(&brake(), "mu"),
+        &[0.1, 0.0, 0.2],
+        &SweepOptions::default()
+    )
+    .is_err());
+    assert!(sweep(
+        &brake(),
+        slot(&brake(), "mu"),
+        &[],
+        &SweepOptions::default()
+    )
+    .is_err());
 }
 
 /// `Re (s_a - s_b)^2` of the two modes nearest `s0` at `mu`, by the vector road
@@ -159,7 +193,7 @@ fn bad_inputs_are_errors() {
 /// while the pair is neutral at two frequencies, positive once it has merged into flutter.
 fn pair_level(mu: f64, s0: Complex64) -> f64 {
     let mut b = brake();
-    b.set_coefficient("mu", mu).unwrap();
+    set_named(&mut b, "mu", mu).unwrap();
     let modes = complex_modes(&b).unwrap();
     let mut s: Vec<Complex64> = modes.modes.iter().map(|m| m.s).collect();
     s.sort_by(|a, b| (a - s0).norm().total_cmp(&(b - s0).norm()));
@@ -265,7 +299,7 @@ fn bad_options_are_errors() {
     ];
     for options in bad {
         assert!(
-            sweep(&brake(), "mu", &[0.0, 0.1], &options).is_err(),
+            sweep(&brake(), slot(&brake(), "mu"), &[0.0, 0.1], &options).is_err(),
             "{options:?}"
         );
     }

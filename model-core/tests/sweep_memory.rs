@@ -10,6 +10,11 @@ use model_core::{brakes, RuntimeModel};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
+fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
+    model.slot(name).expect(name)
+}
+
 /// The system allocator, counting live bytes and their peak.
 struct Counting;
 
@@ -49,7 +54,7 @@ fn peak_of(steps: usize) -> (usize, usize) {
     };
     let base = LIVE.load(Ordering::Relaxed);
     PEAK.store(base, Ordering::Relaxed);
-    let r = sweep(&brake, "mu", &values, &options).unwrap();
+    let r = sweep(&brake, slot(&brake, "mu"), &values, &options).unwrap();
     let peak = PEAK.load(Ordering::Relaxed) - base;
     (peak, r.values.len())
 }

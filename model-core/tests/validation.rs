@@ -4,6 +4,16 @@ use model_core::brakes;
 use model_core::check::{check, Problems, MAX_FUNCTIONS};
 use model_core::spec::*;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 fn problems(spec: &Spec) -> Vec<String> {
     match check(spec) {
         Ok(_) => panic!("spec should be rejected"),
@@ -281,25 +291,25 @@ fn one_bad_length_is_one_problem() {
     assert!(all[0].starts_with("bodies.outer.length:"));
 }
 
-/// `set_coefficient` applies the spec's own rules (one rule table) on the runtime road.
+/// `Model::set` applies the spec's own rules (one rule table) on the runtime road.
 #[test]
-fn set_coefficient_validates_with_the_spec_rules() {
+fn set_validates_with_the_spec_rules() {
     use model_core::coefficient::Rule;
     use model_core::{CoefficientError, Model, RuntimeModel};
     let mut m = RuntimeModel::new(&brakes::calibrated()).unwrap();
     // `mu` is used only as a friction coefficient: its rule is friction's.
-    match m.set_coefficient("mu", -0.2) {
+    match set_named(&mut m, "mu", -0.2) {
         Err(CoefficientError::Invalid { name, value, rule }) => {
             assert_eq!((name.as_str(), value, rule), ("mu", -0.2, Rule::Friction));
         }
         other => panic!("{other:?}"),
     }
-    let text = m.set_coefficient("mu", -0.2).unwrap_err().to_string();
+    let text = set_named(&mut m, "mu", -0.2).unwrap_err().to_string();
     assert!(text.contains("mu") && text.contains("-0.2"), "{text}");
     assert!(text.contains("`rotation`"), "{text}");
-    assert_eq!(m.set_coefficient("mu", 0.0), Ok(()));
+    assert_eq!(set_named(&mut m, "mu", 0.0), Ok(()));
     // Zero bending stiffness is refused (it made sweeps run for minutes).
-    let e = m.set_coefficient("bodies.disc.ei", 0.0).unwrap_err();
+    let e = set_named(&mut m, "bodies.disc.ei", 0.0).unwrap_err();
     assert!(
         matches!(
             &e,
@@ -312,18 +322,18 @@ fn set_coefficient_validates_with_the_spec_rules() {
     );
     assert!(e.to_string().contains("must be > 0, got 0"), "{e}");
     for bad in [f64::NAN, f64::INFINITY] {
-        let e = m.set_coefficient("k_l", bad).unwrap_err();
+        let e = set_named(&mut m, "k_l", bad).unwrap_err();
         assert!(e.to_string().contains("must be finite"), "{e}");
     }
     // Literal fields by path; preload may be zero, stiffness may not.
-    assert_eq!(m.set_coefficient("n0", 0.0), Ok(()));
-    assert!(m.set_coefficient("springs[6].stiffness[0]", -1.0).is_err());
-    assert_eq!(m.set_coefficient("springs[6].stiffness[0]", 6.0e8), Ok(()));
+    assert_eq!(set_named(&mut m, "n0", 0.0), Ok(()));
+    assert!(set_named(&mut m, "springs[6].stiffness[0]", -1.0).is_err());
+    assert_eq!(set_named(&mut m, "springs[6].stiffness[0]", 6.0e8), Ok(()));
     // A refused value leaves the model as it was.
     let before = m.coefficients();
-    assert!(m.set_coefficient("k_p6", -3.0).is_err());
+    assert!(set_named(&mut m, "k_p6", -3.0).is_err());
     assert_eq!(m.coefficients(), before);
-    match m.set_coefficient("muu", 0.3) {
+    match set_named(&mut m, "muu", 0.3) {
         Err(CoefficientError::Unknown {
             name,
             suggestion,

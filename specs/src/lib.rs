@@ -14,7 +14,8 @@
 //! let k = brake.stiffness(); // nalgebra SMatrix<f64, 66, 66>
 //! assert_eq!(k.nrows(), 66);
 //! assert_eq!(brake.spec().params[0].value, 0.5);
-//! brake.set_coefficient("bodies.disc.ei", 7.0e4).unwrap(); // the runtime road's names
+//! let ei = brake.slot("bodies.disc.ei").unwrap(); // the runtime road's names, resolved once
+//! brake.set(ei, 7.0e4).unwrap(); // checked against the field's rule
 //! assert_eq!(brake.disc_ei, 7.0e4);
 //! ```
 

@@ -1,13 +1,14 @@
 //! Coefficient grids shared by the commands that vary a coefficient (`sweep`, `onset`, `map`):
 //! the range flags `--param/--from/--to/--steps` ([`RangeArgs`]), the values from FROM to TO,
-//! the `NAME:FROM:TO:N` axis syntax, and the check of every value against the model's own
-//! coefficient rules before anything is solved.
+//! the `NAME:FROM:TO:N` axis syntax, the coefficient names resolved to slots, and the studies'
+//! refusal of a value (checked once, before anything is solved) told with the flag that gave it.
 
 use super::brake::finite;
 use super::error::CliError;
 use super::format;
 use clap::Args;
-use model_core::Model;
+use model_core::studies::StudyError;
+use model_core::{CoefficientError, Model, Slot};
 
 /// The range of one coefficient, flattened into `sweep` and `onset` (each adds to the help of
 /// `--steps` what the steps do there).
@@ -98,22 +99,24 @@ pub fn parse_axis(s: &str) -> Result<Axis, String> {
     })
 }
 
-/// Checks `name` and every value of it on a copy of `model` before any solve: an unknown name
-/// (the model's error has a did-you-mean) or a value the model's rules refuse is a usage error
-/// naming both.
-pub fn check_values<M: Model + Clone>(
-    model: &M,
-    name: &str,
-    values: &[f64],
-    flag: &str,
-) -> Result<(), CliError> {
-    let mut probe = model.clone();
-    for &v in values {
-        if let Err(e) = probe.set_coefficient(name, v) {
-            return Err(CliError::from(e).within(format!("{flag} {name} = {}", format::value(v))));
+/// The slot of coefficient `name`, given with `flag`: an unknown name is a usage error naming
+/// the flag (with the model's did-you-mean). Names are resolved here, once; the studies take
+/// the slot.
+pub fn slot_of<M: Model + ?Sized>(model: &M, name: &str, flag: &str) -> Result<Slot, CliError> {
+    model.slot(name).map_err(|e| CliError::from(e).within(flag))
+}
+
+/// A study's error as the CLI says it. A value a coefficient's rule refuses (each study checks
+/// every value once, before any solve) names the flag that gave it, `flags` pairing each flag
+/// with its coefficient's name: `--param mu = -0.1: ...`. Anything else is `within what`.
+pub fn study_error(e: StudyError, flags: &[(&str, &str)], what: &str) -> CliError {
+    if let StudyError::Coefficient(CoefficientError::Invalid { name, value, .. }) = &e {
+        if let Some((flag, _)) = flags.iter().find(|(_, n)| n == name) {
+            let at = format!("{flag} {name} = {}", format::value(*value));
+            return CliError::from(e).within(at);
         }
     }
-    Ok(())
+    CliError::from(e).within(what)
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 use super::brake::{suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::grid::{check_values, parse_axis, Axis};
+use super::grid::{parse_axis, slot_of, study_error, Axis};
 use super::json::Lazy;
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, err};
@@ -56,8 +56,9 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
         &args.brake.inputs(),
     )?;
     let loaded = args.brake.model()?;
-    check_values(&loaded.model, &args.x.name, &args.x.values, "--x")?;
-    check_values(&loaded.model, &args.y.name, &args.y.values, "--y")?;
+    // The map checks every value of both axes once, before any solve.
+    let x = slot_of(&loaded.model, &args.x.name, "--x")?;
+    let y = slot_of(&loaded.model, &args.y.name, "--y")?;
     let count = (args.x.values.len() * args.y.values.len()) as u64;
     let progress = bar(count, "stability map");
     let options = MapOptions {
@@ -66,14 +67,15 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     };
     let result = stability_map_with(
         &loaded.model,
-        &args.x.name,
+        x,
         &args.x.values,
-        &args.y.name,
+        y,
         &args.y.values,
         &options,
     );
     progress.finish_and_clear();
-    let map = result.map_err(|e| CliError::from(e).within("stability map"))?;
+    let flags = [("--x", args.x.name.as_str()), ("--y", args.y.name.as_str())];
+    let map = result.map_err(|e| study_error(e, &flags, "stability map"))?;
     if let Some(k) = (0..map.max_growth.len()).find(|&k| !map.max_growth[k].is_finite()) {
         let (i, j) = (k / map.b_values.len(), k % map.b_values.len());
         return Err(CliError::failure(format!(

@@ -10,7 +10,7 @@
 use super::brake::{non_negative, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::grid::{check_values, parse_axis, Axis, RangeArgs};
+use super::grid::{parse_axis, slot_of, study_error, Axis, RangeArgs};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, axis_label, colour, err, legend, padded, Key};
 use super::progress::{bar, callback};
@@ -87,11 +87,15 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
         }
     }
     let loaded = args.brake.model()?;
-    // Every value of both coefficients is checked by the model's own rules before any solve.
-    check_values(&loaded.model, &args.range.param, &values, "--param")?;
-    if let Some(vs) = &args.vs {
-        check_values(&loaded.model, &vs.name, &vs.values, "--vs")?;
-    }
+    // The study checks every value of both coefficients by the model's own rules once, before
+    // any solve.
+    let slot = slot_of(&loaded.model, &args.range.param, "--param")?;
+    let second = match &args.vs {
+        Some(vs) => Some((slot_of(&loaded.model, &vs.name, "--vs")?, vs)),
+        None => None,
+    };
+    let mut flags = vec![("--param", args.range.param.as_str())];
+    flags.extend(args.vs.as_ref().map(|vs| ("--vs", vs.name.as_str())));
     let searches = args.vs.as_ref().map_or(1, |vs| vs.values.len());
     let progress = bar(
         (values.len() * searches) as u64,
@@ -106,34 +110,34 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
     };
     let title = loaded.brake.title();
     let what = format!("onsets of {}", args.range.param);
-    match &args.vs {
+    match second {
         None => {
             let result = onsets(
                 &loaded.model,
-                &args.range.param,
+                slot,
                 args.range.from,
                 args.range.to,
                 &options,
             );
             progress.finish_and_clear();
-            let found = result.map_err(|e| CliError::from(e).within(&what))?;
+            let found = result.map_err(|e| study_error(e, &flags, &what))?;
             match out.mode {
                 Mode::Json => output::json(&OnsetsJson::new(&found, &title, args.range.steps)),
                 _ => Ok(text(&found, &title, args.range.steps)),
             }
         }
-        Some(vs) => {
+        Some((second, vs)) => {
             let result = stability_boundary(
                 &loaded.model,
-                &args.range.param,
+                slot,
                 args.range.from,
                 args.range.to,
-                &vs.name,
+                second,
                 &vs.values,
                 &options,
             );
             progress.finish_and_clear();
-            let b = result.map_err(|e| CliError::from(e).within(&what))?;
+            let b = result.map_err(|e| study_error(e, &flags, &what))?;
             if let Some((path, _)) = &out.plot {
                 let units = (
                     unit_of(&loaded.brake, &loaded.model, &b.second),
@@ -168,7 +172,8 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
     let values = args.range.values("no range to search")?;
     let probe = model_core::RuntimeModel::new(&spec)
         .map_err(|p| CliError::from(p).within(&brake.source))?;
-    check_values(&probe, &args.range.param, &values, "--param")?;
+    // The name is resolved on the undamped brake; the study checks every value on each path.
+    slot_of(&probe, &args.range.param, "--param")?;
     let progress = bar(
         (3 * values.len() * args.ratios.len()) as u64,
         "onsets along three damping paths",
@@ -188,7 +193,8 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
     };
     let result = paradox(&spec, &options);
     progress.finish_and_clear();
-    let study = result.map_err(|e| CliError::from(e).within("paradox study"))?;
+    let flags = [("--param", args.range.param.as_str())];
+    let study = result.map_err(|e| study_error(e, &flags, "paradox study"))?;
     let title = brake.title();
     if let Some((path, _)) = &out.plot {
         plot::render(

@@ -3,7 +3,7 @@
 use super::brake::{suspects, unit_of, BrakeArgs};
 use super::error::CliError;
 use super::format;
-use super::grid::{check_values, RangeArgs};
+use super::grid::{slot_of, study_error, RangeArgs};
 use super::json::{Complex, Lazy};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded, STABLE};
@@ -75,8 +75,8 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
         &args.brake.inputs(),
     )?;
     let loaded = args.brake.model()?;
-    // Every value is checked by the model's own rules before the first solve.
-    check_values(&loaded.model, &args.range.param, &values, "--param")?;
+    // The sweep checks every value by the model's own rules once, before the first solve.
+    let slot = slot_of(&loaded.model, &args.range.param, "--param")?;
     let progress = bar(
         values.len() as u64,
         &format!("sweeping {}", args.range.param),
@@ -90,11 +90,12 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
         progress: Some(callback(&progress)),
         ..SweepOptions::default()
     };
-    let result = sweep(&loaded.model, &args.range.param, &values, &options);
+    let result = sweep(&loaded.model, slot, &values, &options);
     progress.finish_and_clear();
     let title = loaded.brake.title();
+    let param = args.range.param.as_str();
     let locus =
-        result.map_err(|e| CliError::from(e).within(format!("sweep of {}", args.range.param)))?;
+        result.map_err(|e| study_error(e, &[("--param", param)], &format!("sweep of {param}")))?;
     finite_tracks(&locus, &loaded.model)?;
     if let Some((path, _)) = &out.plot {
         let band = args.band.unwrap_or_else(|| default_band(&locus));

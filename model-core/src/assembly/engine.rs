@@ -8,7 +8,7 @@
 //! tables stay for the modal damping ratios ([`Tables::add_modal`], not linear in its tables;
 //! [`Baked::modal_only`] keeps just those terms) and as the independent term-by-term road the
 //! tests and benches compare the groups with ([`Tables::add_part`]). [`rebuild_spec`] is the
-//! only spec rebuild and [`crate::coefficient::find_checked`] the only coefficient lookup of
+//! only spec rebuild and [`crate::coefficient::find_slot`] the only coefficient lookup of
 //! both roads.
 
 use super::plan::Part;

@@ -7,7 +7,9 @@ use super::plan::{Part, Plan};
 use super::reassembly::Reassembly;
 use super::tables::{self, Method};
 use crate::check::{self, CheckOptions, CheckedSpec, Problems};
-use crate::coefficient::{find_checked, Coefficient, CoefficientError, CoefficientId};
+use crate::coefficient::{
+    find_slot, Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot,
+};
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
@@ -208,16 +210,28 @@ impl Model for RuntimeModel {
         RuntimeModel::reassemble(self, r)
     }
 
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
-        let known = self.checked.coefficients();
-        let i = find_checked(
-            known.iter().map(|c| c.name.as_str()),
-            |i| known[i].rule,
+    fn slot(&self, name: &str) -> Result<Slot, CoefficientError> {
+        find_slot(
+            self.checked.coefficients().iter().map(|c| c.name.as_str()),
             name,
-            value,
-        )?;
-        self.values[i] = value;
-        Ok(())
+        )
+    }
+
+    fn rule(&self, slot: Slot) -> Option<Rule> {
+        self.checked
+            .coefficients()
+            .get(slot.index())
+            .map(|c| c.rule)
+    }
+
+    fn value(&self, slot: Slot) -> Option<f64> {
+        self.values.get(slot.index()).copied()
+    }
+
+    fn apply(&mut self, value: Checked) {
+        if let Some(v) = self.values.get_mut(value.slot().index()) {
+            *v = value.value();
+        }
     }
 }
 
@@ -232,7 +246,8 @@ mod tests {
         let mut r = model.reassembly();
         assert_eq!(model.reassemble(&mut r), &model.stiffness_parts());
         for (name, value) in [("mu", 0.6), ("mu", 0.1), ("k_p6", 1e9), ("n0", 2e5)] {
-            model.set_coefficient(name, value).unwrap();
+            let slot = model.slot(name).unwrap();
+            model.set(slot, value).unwrap();
             let expected = model.stiffness_parts();
             assert_eq!(
                 model.reassemble(&mut r),

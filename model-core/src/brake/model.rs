@@ -4,6 +4,7 @@ use super::open::{Brake, Inner};
 use crate::assembly::{Groups, Reassembly};
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
+use crate::coefficient::{Checked, Rule, Slot};
 use crate::{Coefficient, CoefficientError};
 use nalgebra::DMatrix;
 
@@ -59,10 +60,19 @@ impl Model for Brake {
     fn reassemble<'r>(&self, r: &'r mut Reassembly) -> &'r StiffnessParts {
         self.inner().reassemble(r)
     }
-    fn set_coefficient(&mut self, name: &str, value: f64) -> Result<(), CoefficientError> {
+    fn slot(&self, name: &str) -> Result<Slot, CoefficientError> {
+        self.inner().slot(name)
+    }
+    fn rule(&self, slot: Slot) -> Option<Rule> {
+        self.inner().rule(slot)
+    }
+    fn value(&self, slot: Slot) -> Option<f64> {
+        self.inner().value(slot)
+    }
+    fn apply(&mut self, value: Checked) {
         match &mut self.inner {
-            Inner::Spec(m) => m.set_coefficient(name, value),
-            Inner::Matrices(m) => m.set_coefficient(name, value),
+            Inner::Spec(m) => m.apply(value),
+            Inner::Matrices(m) => m.apply(value),
         }
     }
 }

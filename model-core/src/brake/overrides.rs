@@ -109,7 +109,8 @@ impl Overrides {
     pub(super) fn apply_to_model(&self, brake: &mut Brake) -> Result<(), LoadError> {
         if let Some(mu) = self.mu {
             brake
-                .set_coefficient("mu", mu)
+                .slot("mu")
+                .and_then(|slot| brake.set(slot, mu))
                 .map_err(|e| LoadError::Override {
                     source: None,
                     what: Override::Mu(mu),
@@ -120,7 +121,8 @@ impl Overrides {
             let expected = super::fields::dimension_of(None, brake, &s.name);
             let value = s.si_value(expected).map_err(|m| s.error(m))?;
             brake
-                .set_coefficient(&s.name, value)
+                .slot(&s.name)
+                .and_then(|slot| brake.set(slot, value))
                 .map_err(|e| s.error(e.to_string()))?;
         }
         Ok(())

@@ -30,7 +30,7 @@ impl Out<'_> {
     }
 
     /// A coefficient field: a known parameter or a literal, obeying the field's rule (the
-    /// rule table `set_coefficient` applies too).
+    /// rule table `Model::set` applies too).
     fn value(&mut self, cx: &Cx, owner: Owner, field: Field, v: &Value) {
         let site = Site::Coefficient(CoefficientId::Field { owner, field });
         let (x, via) = match v {

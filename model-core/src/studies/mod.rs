@@ -38,7 +38,7 @@ pub use sweep::{
 };
 
 use crate::check::Problems;
-use crate::coefficient::CoefficientError;
+use crate::coefficient::{Admitted, CoefficientError, Slot};
 use crate::model::Model;
 use crate::modes::SolveError;
 use num_complex::Complex64;
@@ -117,6 +117,61 @@ where
     Ok(out)
 }
 
+/// Checks every one of `values` (at least one) against the rule of the coefficient at `slot`,
+/// once: the study's one rule check. Returns the range they span, inside which the study then
+/// sets values ([`put`]) without checking again (every rule is an interval).
+pub(crate) fn admit<M: Model + ?Sized>(
+    model: &M,
+    slot: Slot,
+    values: &[f64],
+) -> Result<Admitted, StudyError> {
+    let mut range: Option<Admitted> = None;
+    for &v in values {
+        let c = model.check(slot, v)?;
+        range = Some(match range {
+            None => Admitted::of(c),
+            Some(r) => r.with(c),
+        });
+    }
+    range.ok_or_else(|| StudyError::Invalid("a study needs at least one value".into()))
+}
+
+/// Sets `value` of the coefficient of `range`, a value inside the range the study checked up
+/// front (so not checked again).
+pub(crate) fn put<M: Model + ?Sized>(
+    model: &mut M,
+    range: &Admitted,
+    value: f64,
+) -> Result<(), StudyError> {
+    match range.at(value) {
+        Some(c) => {
+            model.apply(c);
+            Ok(())
+        }
+        None => Err(StudyError::Invalid(format!(
+            "{value} lies outside the values the study checked"
+        ))),
+    }
+}
+
+/// The name of the coefficient at `slot`, for results and messages (an error when the model
+/// has no coefficient there).
+pub(crate) fn coefficient_name<M: Model + ?Sized>(
+    model: &M,
+    slot: Slot,
+) -> Result<String, StudyError> {
+    let known = model.coefficients();
+    let count = known.len();
+    known
+        .into_iter()
+        .nth(slot.index())
+        .map(|c| c.name)
+        .ok_or(StudyError::Coefficient(CoefficientError::NoSlot {
+            index: slot.index(),
+            count,
+        }))
+}
+
 /// Eigenvalues `s` of `model` at its current coefficients, sorted by frequency: the one solve
 /// every sweep, map and onset search runs per point.
 pub(crate) fn point_values<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, StudyError> {
@@ -141,7 +196,8 @@ mod par_each_tests {
             let all = pool
                 .install(|| {
                     par_each(&model, 50, |m, k| {
-                        m.set_coefficient("mu", k as f64 * 0.01)?;
+                        let mu = m.slot("mu")?;
+                        m.set(mu, k as f64 * 0.01)?;
                         Ok(m.coefficients()
                             .iter()
                             .find(|c| c.name == "mu")

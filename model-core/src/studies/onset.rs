@@ -12,8 +12,9 @@
 //! the onsets into branches, one per pair (same nodal-diameter count, nearest frequency), so the
 //! boundary of each pair can be read or plotted against the second coefficient.
 
-use super::sweep::{sweep, CrossingKind, SweepOptions};
-use super::StudyError;
+use super::sweep::{check_values, sweep_checked, CrossingKind, SweepOptions};
+use super::{admit, coefficient_name, put, StudyError};
+use crate::coefficient::{Admitted, Slot};
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable, DiscWave};
 use num_complex::Complex64;
@@ -98,23 +99,38 @@ fn grid(from: f64, to: f64, steps: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Every onset of instability of `model` as `coefficient` goes from `from` to `to`.
+/// Every onset of instability of `model` as the coefficient at `slot` goes from `from` to `to`
+/// (every grid value checked against its rule once, before any solve).
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
 /// use model_core::studies::{onsets, OnsetOptions};
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
-/// let found = onsets(&brake, "mu", 0.0, 0.4, &OnsetOptions::default()).unwrap();
+/// let mu = brake.slot("mu").unwrap();
+/// let found = onsets(&brake, mu, 0.0, 0.4, &OnsetOptions::default()).unwrap();
 /// let first = found.first().unwrap();
 /// assert!(first.partner.is_some()); // a coalescence (mode-coupling flutter)
 /// ```
 pub fn onsets<M: Model + Clone>(
     model: &M,
-    coefficient: &str,
+    slot: Slot,
     from: f64,
     to: f64,
     options: &OnsetOptions,
 ) -> Result<Onsets, StudyError> {
+    let (values, checked) = onset_grid(model, slot, from, to, options)?;
+    onsets_checked(model, checked, &values, options)
+}
+
+/// The grid of an onset search, checked (options, range, the coefficient's rule).
+fn onset_grid<M: Model + ?Sized>(
+    model: &M,
+    slot: Slot,
+    from: f64,
+    to: f64,
+    options: &OnsetOptions,
+) -> Result<(Vec<f64>, (Admitted, String)), StudyError> {
+    let coefficient = coefficient_name(model, slot)?;
     if !(from.is_finite() && to.is_finite()) || from == to {
         return Err(StudyError::Invalid(format!(
             "an onset search of `{coefficient}` needs a finite range with FROM != TO (got {from} to {to})"
@@ -126,8 +142,22 @@ pub fn onsets<M: Model + Clone>(
             options.steps
         )));
     }
+    options.sweep.check()?;
     let values = grid(from, to, options.steps);
-    let locus = sweep(model, coefficient, &values, &options.sweep)?;
+    let checked = check_values(model, slot, &values, "a sweep")?;
+    Ok((values, checked))
+}
+
+/// [`onsets`] on a checked grid `values` (from [`onset_grid`]).
+fn onsets_checked<M: Model + Clone>(
+    model: &M,
+    checked: (Admitted, String),
+    values: &[f64],
+    options: &OnsetOptions,
+) -> Result<Onsets, StudyError> {
+    let coefficient = checked.1.clone();
+    let (from, to) = (values[0], values[values.len() - 1]);
+    let locus = sweep_checked(model, checked, values, &options.sweep)?;
     let mut found: Vec<Onset> = Vec::new();
     let mut at_start = Vec::new();
     for (t, track) in locus.tracks.iter().enumerate() {
@@ -163,7 +193,7 @@ pub fn onsets<M: Model + Clone>(
             .then(a.track.cmp(&b.track))
     });
     Ok(Onsets {
-        coefficient: coefficient.to_string(),
+        coefficient,
         from,
         to,
         onsets: found,
@@ -199,17 +229,20 @@ pub struct StabilityBoundary {
 /// coefficient belong to one branch.
 const BRANCH_FREQUENCY: f64 = 0.15;
 
-/// [`onsets`] at each of `second_values` of coefficient `second`, joined into branches.
+/// [`onsets`] at each of `second_values` of the coefficient at `second_slot`, joined into
+/// branches. The grid of the searched coefficient and then the values of the second one are
+/// each checked against their rule once, before any solve.
 pub fn stability_boundary<M: Model + Clone>(
     model: &M,
-    coefficient: &str,
+    slot: Slot,
     from: f64,
     to: f64,
-    second: &str,
+    second_slot: Slot,
     second_values: &[f64],
     options: &OnsetOptions,
 ) -> Result<StabilityBoundary, StudyError> {
-    if second == coefficient {
+    let second = coefficient_name(model, second_slot)?;
+    if second_slot == slot {
         return Err(StudyError::Invalid(format!(
             "the stability boundary needs two different coefficients (both are `{second}`)"
         )));
@@ -219,20 +252,19 @@ pub fn stability_boundary<M: Model + Clone>(
             "the values of `{second}` must be finite, at least one"
         )));
     }
-    let mut probe = model.clone();
-    for &v in second_values {
-        probe.set_coefficient(second, v)?;
-    }
+    let (values, checked) = onset_grid(model, slot, from, to, options)?;
+    let second_range = admit(model, second_slot, second_values)?;
+    let coefficient = checked.1.clone();
     let mut scans = Vec::with_capacity(second_values.len());
     for &v in second_values {
         let mut m = model.clone();
-        m.set_coefficient(second, v)?;
-        scans.push(onsets(&m, coefficient, from, to, options)?);
+        put(&mut m, &second_range, v)?;
+        scans.push(onsets_checked(&m, checked.clone(), &values, options)?);
     }
     let branches = join_branches(&scans);
     Ok(StabilityBoundary {
-        coefficient: coefficient.to_string(),
-        second: second.to_string(),
+        coefficient,
+        second,
         second_values: second_values.to_vec(),
         scans,
         branches,

@@ -13,6 +13,7 @@
 use super::onset::{stability_boundary, BoundaryBranch, OnsetOptions, StabilityBoundary};
 use super::StudyError;
 use crate::assembly::RuntimeModel;
+use crate::model::Model;
 use crate::spec::{BodyKind, Param, Spec, Value};
 
 /// Which bodies' damping is scaled.
@@ -47,7 +48,8 @@ impl DampingPath {
 /// What the paradox study varies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParadoxOptions {
-    /// The coefficient searched for onsets (the friction coefficient `mu` of the paper's brake).
+    /// The coefficient searched for onsets (the friction coefficient `mu` of the paper's brake),
+    /// by name: every path is a model of its own, with its own slots.
     pub coefficient: String,
     /// First value searched.
     pub from: f64,
@@ -172,12 +174,15 @@ pub fn paradox(spec: &Spec, options: &ParadoxOptions) -> Result<Paradox, StudyEr
     for path in DampingPath::ALL {
         let damped = with_damping_path(spec, path)?;
         let model = RuntimeModel::new(&damped)?;
+        // Each path is its own model (its coefficient list gains the ratio): names are
+        // resolved once per model.
+        let (slot, zeta) = (model.slot(&options.coefficient)?, model.slot(ZETA)?);
         let boundary = stability_boundary(
             &model,
-            &options.coefficient,
+            slot,
             options.from,
             options.to,
-            ZETA,
+            zeta,
             &options.ratios,
             &options.onset,
         )?;

@@ -54,6 +54,7 @@
 use super::StudyError;
 use crate::assembly::{Groups, Part, Run};
 use crate::check::Coefficient;
+use crate::coefficient::{CoefficientError, Slot};
 use crate::model::{DampingParts, Derivatives, Model};
 use crate::modes::{solve_model, EigenSolution, Want};
 use nalgebra::DMatrix;
@@ -156,33 +157,36 @@ fn matrices<M: Model + ?Sized>(model: &M) -> (DMatrix<f64>, DMatrix<f64>, Option
 /// exact [`Model::derivatives`] when it gives them, else differences (module docs).
 pub fn matrix_derivatives<M: Model + Clone>(
     model: &M,
-    name: &str,
+    slot: Slot,
 ) -> Result<MatrixDerivatives, StudyError> {
-    let known = model.coefficients();
-    let Some(index) = known.iter().position(|c| c.name == name) else {
-        return Err(crate::model::unknown_coefficient(name, &known).into());
+    let Some(p) = model.value(slot) else {
+        return Err(CoefficientError::NoSlot {
+            index: slot.index(),
+            count: model.coefficients().len(),
+        }
+        .into());
     };
-    match model.derivatives(index) {
+    match model.derivatives(slot.index()) {
         Some(d) => Ok(d.into()),
-        None => differenced(model, name, known[index].value),
+        None => differenced(model, slot, p),
     }
 }
 
-/// The difference road of [`matrix_derivatives`] for coefficient `name` at value `p`.
+/// The difference road of [`matrix_derivatives`] for the coefficient at `slot`, at value `p`.
 fn differenced<M: Model + Clone>(
     model: &M,
-    name: &str,
+    slot: Slot,
     p: f64,
 ) -> Result<MatrixDerivatives, StudyError> {
     let d = if p == 0.0 { 1.0 } else { p.abs() };
     let mut m = model.clone();
-    m.set_coefficient(name, p + d)?;
+    m.set(slot, p + d)?;
     let plus = matrices(&m);
     // p - d may be refused (a value that must stay >= 0 or > 0): one-sided then.
-    let (minus, h) = match m.set_coefficient(name, p - d) {
+    let (minus, h) = match m.set(slot, p - d) {
         Ok(()) => (matrices(&m), 0.5 / d),
         Err(_) => {
-            m.set_coefficient(name, p)?;
+            m.set(slot, p)?;
             (matrices(&m), 1.0 / d)
         }
     };
@@ -250,7 +254,7 @@ pub fn sensitivities_of<M: Model + Clone>(
             sums.denominator_of(&basis, &sol.s, &mass, damping.as_ref().map(|d| &d.c))?;
             for (p, coef) in coefficients.iter().enumerate() {
                 let dp = if by_difference {
-                    differenced(model, &coef.name, coef.value)?
+                    differenced(model, Slot::at(p), coef.value)?
                 } else {
                     match model.derivatives(p) {
                         Some(d) => d.into(),

@@ -1,7 +1,8 @@
 //! Stability map: the largest growth rate on a grid of two runtime coefficients.
 
 use super::sweep::{tick, Progress};
-use super::{par_each, point_values, StudyError};
+use super::{admit, coefficient_name, par_each, point_values, put, StudyError};
+use crate::coefficient::Slot;
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable};
 
@@ -59,32 +60,37 @@ impl Default for MapOptions {
 /// use model_core::{brakes, RuntimeModel};
 /// use model_core::studies::stability_map;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
-/// let map = stability_map(&brake, "mu", &[0.0, 0.35], "n0", &[1e5, 2e5]).unwrap();
+/// let (mu, n0) = (brake.slot("mu").unwrap(), brake.slot("n0").unwrap());
+/// let map = stability_map(&brake, mu, &[0.0, 0.35], n0, &[1e5, 2e5]).unwrap();
 /// assert_eq!(map.unstable[0], 0); // no friction, no squeal
 /// assert!(map.growth(1, 0) > 0.0);
 /// ```
 pub fn stability_map<M: Model + Clone>(
     model: &M,
-    a: &str,
+    a: Slot,
     a_values: &[f64],
-    b: &str,
+    b: Slot,
     b_values: &[f64],
 ) -> Result<StabilityMap, StudyError> {
     stability_map_with(model, a, a_values, b, b_values, &MapOptions::default())
 }
 
 /// [`stability_map`] with options (serial solving, a progress callback). Every value of both
-/// axes is checked with the model's `set_coefficient` before any solve; memory is the result
+/// axes is checked against its coefficient's rule once, before any solve; memory is the result
 /// (three numbers per cell) plus one model per worker.
 pub fn stability_map_with<M: Model + Clone>(
     model: &M,
-    a: &str,
+    a_slot: Slot,
     a_values: &[f64],
-    b: &str,
+    b_slot: Slot,
     b_values: &[f64],
     options: &MapOptions,
 ) -> Result<StabilityMap, StudyError> {
-    if a == b {
+    let (a, b) = (
+        coefficient_name(model, a_slot)?,
+        coefficient_name(model, b_slot)?,
+    );
+    if a_slot == b_slot {
         return Err(StudyError::Invalid(format!(
             "a stability map needs two different coefficients (both are `{a}`)"
         )));
@@ -94,21 +100,20 @@ pub fn stability_map_with<M: Model + Clone>(
             "a stability map needs at least one value of each coefficient".into(),
         ));
     }
-    let mut probe = model.clone();
-    for (name, values) in [(a, a_values), (b, b_values)] {
+    let mut ranges = Vec::with_capacity(2);
+    for (slot, name, values) in [(a_slot, &a, a_values), (b_slot, &b, b_values)] {
         if let Some(v) = values.iter().find(|v| !v.is_finite()) {
             return Err(StudyError::Invalid(format!(
                 "stability map: `{name}` = {v} is not finite"
             )));
         }
-        for &v in values {
-            probe.set_coefficient(name, v)?;
-        }
+        ranges.push(admit(model, slot, values)?);
     }
+    let (a_range, b_range) = (ranges[0], ranges[1]);
     let nb = b_values.len();
     let cell = |m: &mut M, k: usize| -> Result<Cell, StudyError> {
-        m.set_coefficient(a, a_values[k / nb])?;
-        m.set_coefficient(b, b_values[k % nb])?;
+        put(m, &a_range, a_values[k / nb])?;
+        put(m, &b_range, b_values[k % nb])?;
         let s = point_values(m)?;
         tick(&options.progress, 1);
         let top = s
@@ -129,12 +134,40 @@ pub fn stability_map_with<M: Model + Clone>(
             .collect::<Result<_, _>>()?
     };
     Ok(StabilityMap {
-        a: a.to_string(),
-        b: b.to_string(),
+        a,
+        b,
         a_values: a_values.to_vec(),
         b_values: b_values.to_vec(),
         max_growth: solved.iter().map(|c| c.0).collect(),
         frequency_hz: solved.iter().map(|c| c.1).collect(),
         unstable: solved.iter().map(|c| c.2).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coefficient::validations;
+
+    /// Each value of each axis is checked once, not once per cell (serial: the checks run on
+    /// this thread, which the per-thread counter sees alone).
+    #[test]
+    fn a_map_checks_each_axis_value_once() {
+        let brake = crate::RuntimeModel::new(&crate::brakes::calibrated()).unwrap();
+        let (mu, n0) = (brake.slot("mu").unwrap(), brake.slot("n0").unwrap());
+        let options = MapOptions {
+            parallel: false,
+            ..MapOptions::default()
+        };
+        let before = validations();
+        let map =
+            stability_map_with(&brake, mu, &[0.0, 0.2, 0.35], n0, &[1e5, 2e5], &options).unwrap();
+        assert_eq!(validations() - before, 5);
+        assert_eq!(map.max_growth.len(), 6);
+        let e = stability_map_with(&brake, mu, &[0.1], n0, &[-1.0], &options).unwrap_err();
+        assert!(
+            e.to_string().contains("n0") && e.to_string().contains("-1"),
+            "{e}"
+        );
+    }
 }

@@ -60,7 +60,8 @@
 //!   frequencies, `4 sigma^2` after the merge);
 //! - an event of an undamped (neutral) mode: bisection on [`is_unstable`] itself.
 
-use super::{par_each, point_values, StudyError};
+use super::{admit, coefficient_name, par_each, point_values, put, StudyError};
+use crate::coefficient::{Admitted, Slot};
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable, DiscWave};
 use crate::modes::{by_frequency, nearest_assignment, solve_model, Want};
@@ -173,7 +174,7 @@ pub enum EventSearch {
 
 impl SweepOptions {
     /// Checks the options (every one bounds some loop).
-    fn check(&self) -> Result<(), StudyError> {
+    pub(crate) fn check(&self) -> Result<(), StudyError> {
         let bad = |what: &str| Err(StudyError::Invalid(format!("sweep options: {what}")));
         if self.max_refine > MAX_REFINE_LIMIT {
             return bad(&format!(
@@ -409,12 +410,12 @@ struct Snapshot {
 
 fn solve_point<M: Model>(
     model: &mut M,
-    name: &str,
+    range: &Admitted,
     value: f64,
     vectors: bool,
     progress: &Option<Progress>,
 ) -> Result<Snapshot, StudyError> {
-    model.set_coefficient(name, value)?;
+    put(model, range, value)?;
     let s = point_values(model)?;
     let x = if vectors {
         Some(vectors_for(model, &s)?)
@@ -425,14 +426,16 @@ fn solve_point<M: Model>(
     Ok(Snapshot { value, s, x })
 }
 
-/// Checks that `values` are finite and strictly monotone and that `model` accepts each of them
-/// for `name` (before any solve, so a bad value is reported at once).
-pub(crate) fn check_values<M: Model + Clone>(
+/// Checks that `values` are finite and strictly monotone and that the rule of the coefficient at
+/// `slot` admits each of them, once (before any solve, so a bad value is reported at once):
+/// the range every later point of the study lies in. Also returns the coefficient's name.
+pub(crate) fn check_values<M: Model + ?Sized>(
     model: &M,
-    name: &str,
+    slot: Slot,
     values: &[f64],
     what: &str,
-) -> Result<(), StudyError> {
+) -> Result<(Admitted, String), StudyError> {
+    let name = coefficient_name(model, slot)?;
     if values.is_empty() {
         return Err(StudyError::Invalid(format!(
             "{what} needs at least one value"
@@ -445,21 +448,19 @@ pub(crate) fn check_values<M: Model + Clone>(
             "{what} values of `{name}` must be finite and strictly monotone"
         )));
     }
-    let mut probe = model.clone();
-    for &v in values {
-        probe.set_coefficient(name, v)?;
-    }
-    Ok(())
+    Ok((admit(model, slot, values)?, name))
 }
 
-/// Sweeps coefficient `name` of `model` over `values` (strictly monotone) and tracks every mode.
+/// Sweeps the coefficient at `slot` of `model` over `values` (strictly monotone) and tracks
+/// every mode; each value is checked against the coefficient's rule once, before any solve.
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
 /// use model_core::studies::{sweep, SweepOptions};
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let mu: Vec<f64> = (0..=35).map(|i| i as f64 * 0.01).collect();
-/// let locus = sweep(&brake, "mu", &mu, &SweepOptions::default()).unwrap();
+/// let slot = brake.slot("mu").unwrap();
+/// let locus = sweep(&brake, slot, &mu, &SweepOptions::default()).unwrap();
 /// // The 8-nodal-diameter pair near 11.3 kHz has merged by mu = 0.35.
 /// let t = locus.track_near(0.35, 11_250.0, true).unwrap();
 /// let onset = locus.tracks[t].onset_crossings().next().unwrap();
@@ -468,24 +469,36 @@ pub(crate) fn check_values<M: Model + Clone>(
 /// ```
 pub fn sweep<M: Model + Clone>(
     model: &M,
-    name: &str,
+    slot: Slot,
     values: &[f64],
     options: &SweepOptions,
 ) -> Result<Sweep, StudyError> {
     options.check()?;
-    check_values(model, name, values, "a sweep")?;
+    let checked = check_values(model, slot, values, "a sweep")?;
+    sweep_checked(model, checked, values, options)
+}
+
+/// [`sweep`] over `values` already checked ([`check_values`]: their range and the name), with
+/// checked options.
+pub(crate) fn sweep_checked<M: Model + Clone>(
+    model: &M,
+    (range, name): (Admitted, String),
+    values: &[f64],
+    options: &SweepOptions,
+) -> Result<Sweep, StudyError> {
+    let range = &range;
     let vectors = options.vectors_everywhere;
     let progress = &options.progress;
     let mut serial = model.clone();
     let mut solve_chunk = |chunk: &[f64]| -> Result<Vec<Snapshot>, StudyError> {
         if options.parallel {
             par_each(model, chunk.len(), |m, k| {
-                solve_point(m, name, chunk[k], vectors, progress)
+                solve_point(m, range, chunk[k], vectors, progress)
             })
         } else {
             chunk
                 .iter()
-                .map(|&v| solve_point(&mut serial, name, v, vectors, progress))
+                .map(|&v| solve_point(&mut serial, range, v, vectors, progress))
                 .collect()
         }
     };
@@ -493,7 +506,7 @@ pub fn sweep<M: Model + Clone>(
     let first = solve_chunk(chunks.next().expect("at least one value"))?;
     let mut solved = first.into_iter();
     let start = solved.next().expect("at least one value");
-    let mut tracker = Tracker::new(model.clone(), name, options, start);
+    let mut tracker = Tracker::new(model.clone(), (*range, name), options, start);
     let track = |tracker: &mut Tracker<M>, points: std::vec::IntoIter<Snapshot>| {
         points
             .into_iter()
@@ -515,14 +528,16 @@ pub fn sweep<M: Model + Clone>(
     // With vectors everywhere, every solved point (grid and refinement) had its vectors.
     let vector_solves = tracker.vector_solves + if vectors { tracker.values.len() } else { 0 };
     let mut out = tracker.finish();
-    out.vector_solves = vector_solves + events_and_waves(model, &mut out, options)?;
+    out.vector_solves = vector_solves + events_and_waves(model, range, &mut out, options)?;
     Ok(out)
 }
 
 /// The serial tracking pass.
 struct Tracker<'a, M: Model> {
     model: M,
-    name: &'a str,
+    /// The swept coefficient's checked range and name.
+    range: Admitted,
+    name: String,
     options: &'a SweepOptions,
     layout: Layout,
     /// Current point and, per track, its index in it.
@@ -540,11 +555,17 @@ struct Tracker<'a, M: Model> {
 }
 
 impl<'a, M: Model> Tracker<'a, M> {
-    fn new(model: M, name: &'a str, options: &'a SweepOptions, first: Snapshot) -> Self {
+    fn new(
+        model: M,
+        (range, name): (Admitted, String),
+        options: &'a SweepOptions,
+        first: Snapshot,
+    ) -> Self {
         let n = first.s.len();
         let layout = model.layout();
         let mut t = Tracker {
             model,
+            range,
             name,
             options,
             layout,
@@ -581,7 +602,7 @@ impl<'a, M: Model> Tracker<'a, M> {
             Which::Next => b,
         };
         if snap.x.is_none() {
-            self.model.set_coefficient(self.name, snap.value)?;
+            put(&mut self.model, &self.range, snap.value)?;
             snap.x = Some(vectors_for(&self.model, &snap.s)?);
             self.vector_solves += 1;
             tick(&self.options.progress, 1);
@@ -647,7 +668,7 @@ impl<'a, M: Model> Tracker<'a, M> {
             if mid != self.cur.value && mid != b.value {
                 let m = solve_point(
                     &mut self.model,
-                    self.name,
+                    &self.range,
                     mid,
                     self.options.vectors_everywhere,
                     &self.options.progress,
@@ -686,7 +707,7 @@ impl<'a, M: Model> Tracker<'a, M> {
             })
             .collect();
         Sweep {
-            coefficient: self.name.to_string(),
+            coefficient: self.name,
             values: self.values,
             on_grid: self.on_grid,
             tracks,
@@ -1053,13 +1074,13 @@ fn same_count(found: usize, lo: &End, name: &str, v: f64) -> Result<(), StudyErr
 /// distance to their linear interpolation between `lo` and `hi`.
 fn identify<M: Model>(
     model: &mut M,
-    name: &str,
+    (range, name): (&Admitted, &str),
     v: f64,
     lo: &End,
     hi: &End,
     progress: &Option<Progress>,
 ) -> Result<Vec<Complex64>, StudyError> {
-    model.set_coefficient(name, v)?;
+    put(model, range, v)?;
     let s = point_values(model)?;
     tick(progress, 1);
     same_count(s.len(), lo, name, v)?;
@@ -1111,6 +1132,7 @@ pub const NEIGHBOURS: usize = 3;
 /// Refines one event inside its step (module docs, *Events*).
 fn refine<M: Model>(
     model: &mut M,
+    range: &Admitted,
     sweep: &Sweep,
     ev: &RawEvent,
     options: &SweepOptions,
@@ -1215,7 +1237,7 @@ fn refine<M: Model>(
             if !inside || solves >= MAX_EVENT_ITERATIONS {
                 continue;
             }
-            let s = identify(model, name, c, &lo, &hi, progress)?;
+            let s = identify(model, (range, name), c, &lo, &hi, progress)?;
             solves += 1;
             moved = true;
             let f = level.eval(&s);
@@ -1249,7 +1271,7 @@ fn refine<M: Model>(
         None => 0.5 * (lo.v + hi.v),
     };
     // The modes at the refined value and their vectors for the wave, from one vector solve.
-    model.set_coefficient(name, value)?;
+    put(model, range, value)?;
     let sol = solve_model(model, Want::RIGHT)?;
     tick(progress, 1);
     same_count(sol.s.len(), &lo, name, value)?;
@@ -1366,6 +1388,7 @@ enum Done {
 /// the number of vector solves.
 fn events_and_waves<M: Model + Clone>(
     model: &M,
+    range: &Admitted,
     sweep: &mut Sweep,
     options: &SweepOptions,
 ) -> Result<usize, StudyError> {
@@ -1414,9 +1437,11 @@ fn events_and_waves<M: Model + Clone>(
     let shared: &Sweep = sweep;
     let run = |m: &mut M, job: &Job| -> Result<Done, StudyError> {
         match job {
-            Job::Event(ev) => Ok(Done::Event(Box::new(refine(m, shared, ev, options)?))),
+            Job::Event(ev) => Ok(Done::Event(Box::new(refine(
+                m, range, shared, ev, options,
+            )?))),
             Job::Waves(i, ts) => {
-                m.set_coefficient(&shared.coefficient, shared.values[*i])?;
+                put(m, range, shared.values[*i])?;
                 let s: Vec<Complex64> = ts.iter().map(|&t| shared.tracks[t].s[*i]).collect();
                 let x = vectors_for(m, &s)?;
                 tick(&options.progress, 1);
@@ -1465,6 +1490,31 @@ fn events_and_waves<M: Model + Clone>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sweep of `mu` on the 66-dof brake runs the rule check once per grid value: not again
+    /// at the grid points, the refinement points, the event trials or the wave samples (all
+    /// inside the checked range). Serial, so every check runs on this thread (the counter is
+    /// per thread: tests running beside this one do not add to it).
+    #[test]
+    fn a_sweep_checks_each_value_once() {
+        use crate::coefficient::validations;
+        let brake = crate::RuntimeModel::new(&crate::brakes::calibrated()).unwrap();
+        assert_eq!(brake.ndof(), 66);
+        let mu = brake.slot("mu").unwrap();
+        let values: Vec<f64> = (0..=35).map(|i| i as f64 * 0.01).collect();
+        let options = SweepOptions {
+            parallel: false,
+            ..SweepOptions::default()
+        };
+        let before = validations();
+        let locus = sweep(&brake, mu, &values, &options).unwrap();
+        assert_eq!(validations() - before, values.len());
+        // Points beyond the grid were set too (events refined, waves sampled), unchecked.
+        assert!(!locus.coalescences.is_empty() && locus.vector_solves > 0);
+        // A value the rule refuses is reported before any solve, naming it.
+        let e = sweep(&brake, mu, &[-0.1, 0.2], &options).unwrap_err();
+        assert!(e.to_string().contains("got -0.1"), "{e}");
+    }
 
     /// Lists of eigenvalue-like numbers with exact ties, near ties (a few ulp apart) and NaN,
     /// from a fixed linear congruential sequence.

@@ -95,7 +95,7 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             }
 
             /// Sets coefficient `i` of [`Self::COEFFICIENT_NAMES`] as a field assignment would
-            /// (no rule applied; no-op out of range). `Model::set_coefficient` validates.
+            /// (no rule applied; no-op out of range). `Model::set` validates.
             pub fn set_coefficient_at(&mut self, i: usize, value: f64) {
                 match i {
                     #(#writes)*
@@ -206,19 +206,17 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
                 #name::reassemble(self, r)
             }
-            fn set_coefficient(
-                &mut self,
-                name: &str,
-                value: f64,
-            ) -> ::core::result::Result<(), ::model_core::CoefficientError> {
-                let i = #bm::find_checked(
-                    Self::COEFFICIENT_NAMES.iter().copied(),
-                    |i| __BM_RULES[i],
-                    name,
-                    value,
-                )?;
-                self.set_coefficient_at(i, value);
-                ::core::result::Result::Ok(())
+            fn slot(&self, name: &str) -> ::core::result::Result<::model_core::Slot, ::model_core::CoefficientError> {
+                #bm::find_slot(Self::COEFFICIENT_NAMES.iter().copied(), name)
+            }
+            fn rule(&self, slot: ::model_core::Slot) -> ::core::option::Option<#bm::Rule> {
+                __BM_RULES.get(slot.index()).copied()
+            }
+            fn value(&self, slot: ::model_core::Slot) -> ::core::option::Option<f64> {
+                self.coefficient_values().get(slot.index()).copied()
+            }
+            fn apply(&mut self, value: ::model_core::Checked) {
+                self.set_coefficient_at(value.slot().index(), value.value());
             }
         }
     }

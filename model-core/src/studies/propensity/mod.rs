@@ -32,6 +32,7 @@ pub use tally::{Estimate, SobolIndex, Tally};
 pub use vectors::Vectors;
 
 use super::StudyError;
+use crate::coefficient::Admitted;
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
 use crate::modes::eigenvalues_of;
@@ -154,23 +155,24 @@ const CHUNK_PER_WORKER: u64 = 64;
 type SampleResult = Result<(SampleRecord, Contribution), StudyError>;
 
 /// Checks a scatter against a model: known, distinct coefficients and values the coefficient's
-/// rules allow over the whole (truncated) support, as the model's `set_coefficient` judges them.
+/// rules allow over the whole (truncated) support, as the model's [`Model::check`] judges them.
 pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result<(), ScatterError> {
-    let known = model.coefficients();
+    admitted_scatter(model, scatter).map(|_| ())
+}
+
+/// [`check_scatter`], returning each entry's slot and checked support.
+fn admitted_scatter<M: Model + ?Sized>(
+    model: &M,
+    scatter: &[Scatter],
+) -> Result<Vec<Admitted>, ScatterError> {
+    let mut out = Vec::with_capacity(scatter.len());
     for (i, s) in scatter.iter().enumerate() {
         let entry = format!("scatter[{i}] ({})", s.coefficient);
         let bad = |message: String| ScatterError {
             entry: entry.clone(),
             message,
         };
-        if !known.iter().any(|c| c.name == s.coefficient) {
-            let mut probe = model.clone();
-            let message = match probe.set_coefficient(&s.coefficient, 0.0) {
-                Err(e) => e.to_string(),
-                Ok(()) => format!("`{}` is not a runtime coefficient", s.coefficient),
-            };
-            return Err(bad(message));
-        }
+        let slot = model.slot(&s.coefficient).map_err(|e| bad(e.to_string()))?;
         if scatter[..i].iter().any(|o| o.coefficient == s.coefficient) {
             return Err(bad(format!(
                 "`{}` is declared twice; give each coefficient one distribution",
@@ -178,19 +180,23 @@ pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result
             )));
         }
         let (lo, hi) = scatter::support(s);
+        let mut range: Option<Admitted> = None;
         for x in [lo, hi] {
             // An infinite end stands for "arbitrarily large": the largest finite number.
             let x = x.clamp(-f64::MAX, f64::MAX);
-            let mut probe = model.clone();
-            if let Err(e) = probe.set_coefficient(&s.coefficient, x) {
-                return Err(bad(format!(
-                    "{} can give {x:e}, which the coefficient does not allow ({e}); truncate it, e.g. [LO,HI]",
-                    s.distribution
-                )));
+            match model.check(slot, x) {
+                Ok(c) => range = Some(range.map_or(Admitted::of(c), |r| r.with(c))),
+                Err(e) => {
+                    return Err(bad(format!(
+                        "{} can give {x:e}, which the coefficient does not allow ({e}); truncate it, e.g. [LO,HI]",
+                        s.distribution
+                    )))
+                }
             }
         }
+        out.extend(range);
     }
-    Ok(())
+    Ok(out)
 }
 
 /// Samples the scatter and tallies the squeal of each sample.
@@ -260,7 +266,7 @@ pub fn propensity<M: Model + Clone>(
         }
         _ => {}
     }
-    check_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
+    let ranges = admitted_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
     let samplers: Vec<Sampler> = scatter
         .iter()
         .map(Sampler::new)
@@ -277,6 +283,7 @@ pub fn propensity<M: Model + Clone>(
     let plan = Plan {
         samplers: &samplers,
         names: &names,
+        ranges: &ranges,
         layout: &layout,
         options,
     };
@@ -330,6 +337,8 @@ pub fn propensity<M: Model + Clone>(
 struct Plan<'a> {
     samplers: &'a [Sampler],
     names: &'a [String],
+    /// Per input: its slot and the support checked against its rule.
+    ranges: &'a [Admitted],
     layout: &'a Layout,
     options: &'a PropensityOptions,
 }
@@ -341,10 +350,16 @@ struct Worker<M> {
 
 impl<M: Model> Worker<M> {
     fn set(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<(), StudyError> {
-        for (name, &v) in plan.names.iter().zip(x) {
-            self.model
-                .set_coefficient(name, v)
-                .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?;
+        for ((name, range), &v) in plan.names.iter().zip(plan.ranges).zip(x) {
+            // Inside the support checked up front: no second rule check. A draw rounded just
+            // outside it is checked as any other setting.
+            match range.at(v) {
+                Some(c) => self.model.apply(c),
+                None => self
+                    .model
+                    .set(range.slot(), v)
+                    .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?,
+            }
         }
         Ok(())
     }
