@@ -4,7 +4,7 @@
 //! plain bisection, on the built-in brakes, the example spec and every declared variant of the
 //! `specs` crate (generated road).
 
-use model_core::studies::{sweep, EventSearch, Progress, Sweep, SweepOptions};
+use model_core::studies::{sweep, Control, EventSearch, Sweep, SweepOptions};
 use model_core::{brakes, Model, RuntimeModel, Spec};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -205,9 +205,9 @@ fn against_bisection<M: Model + Clone>(name: &str, model: &M, values: &[f64]) ->
         slot(model, "mu"),
         values,
         &SweepOptions {
-            progress: Some(Progress::new(move |n| {
+            control: Control::new().with_progress(move |n| {
                 seen.fetch_add(n, Ordering::Relaxed);
-            })),
+            }),
             ..Default::default()
         },
     )

@@ -4,11 +4,13 @@
 
 use model_core::modes::complex_modes;
 use model_core::studies::propensity::{
-    parse_vary, propensity, Control, Criterion, Method, Propensity, PropensityOptions,
-    SampleRecord, Scatter, Tally,
+    parse_vary, propensity, Criterion, Method, Propensity, PropensityOptions, SampleRecord,
+    Scatter, Tally,
 };
+use model_core::studies::Control;
 use model_core::{brakes, Model, RuntimeModel};
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// Sets coefficient `name` of `model` through its slot (the one setter).
 fn set_named<M: model_core::Model + ?Sized>(
@@ -29,7 +31,7 @@ fn run_with(
     scatter: &[Scatter],
     options: &PropensityOptions,
 ) -> (Propensity, Vec<SampleRecord>) {
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let mut records = Vec::new();
     let mut keep = |r: &SampleRecord| {
         records.push(r.clone());
@@ -39,11 +41,8 @@ fn run_with(
         model,
         scatter,
         options,
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut keep,
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut keep,
     )
     .unwrap();
     (run, records)
@@ -243,16 +242,13 @@ fn latin_hypercube_strata_hold_one_sample_each() {
 fn bad_declarations_against_the_model_are_errors() {
     let model = brake();
     let run = |s: &str| {
-        let stop = AtomicBool::new(false);
+        let stop = Arc::new(AtomicBool::new(false));
         propensity(
             &model,
             &[parse_vary(s).unwrap()],
             &PropensityOptions::new(Method::MonteCarlo, 4, 1),
-            Control {
-                progress: &|_| {},
-                stop: &stop,
-                on_sample: &mut |_| Ok(()),
-            },
+            &Control::new().with_stop(stop.clone()),
+            &mut |_| Ok(()),
         )
         .map(|_| ())
         .unwrap_err()
@@ -267,16 +263,13 @@ fn bad_declarations_against_the_model_are_errors() {
     );
     assert!(run("mu=uniform(-0.1,0.3)").contains("-1e-1"));
     // Truncated, the same normal is fine.
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let ok = propensity(
         &model,
         &[parse_vary("mu=normal(0.35,0.05)[0,1]").unwrap()],
         &PropensityOptions::new(Method::MonteCarlo, 4, 1),
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut |_| Ok(()),
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut |_| Ok(()),
     );
     assert!(ok.is_ok());
 }
@@ -287,7 +280,7 @@ fn a_stop_request_ends_the_run_with_what_was_done() {
     let scatter = [parse_vary("mu=uniform(0.2,0.4)").unwrap()];
     let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
     options.sobol_samples = 0;
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let mut seen = 0u64;
     let mut count = |_: &SampleRecord| {
         seen += 1;
@@ -300,11 +293,8 @@ fn a_stop_request_ends_the_run_with_what_was_done() {
         &model,
         &scatter,
         &options,
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut count,
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut count,
     )
     .unwrap();
     assert!(run.stopped);

@@ -3,7 +3,7 @@
 
 use model_core::modes::classify::frequency_hz;
 use model_core::modes::complex_modes;
-use model_core::studies::{sweep, CoalescenceKind, Progress, Sweep, SweepOptions};
+use model_core::studies::{sweep, CoalescenceKind, Control, Sweep, SweepOptions};
 use model_core::{brakes, Model, RuntimeModel};
 use num_complex::Complex64;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -228,9 +228,9 @@ fn the_progress_callback_counts_every_solve_and_changes_nothing() {
     let count = Arc::new(AtomicUsize::new(0));
     let seen = count.clone();
     let options = SweepOptions {
-        progress: Some(Progress::new(move |n| {
+        control: Control::new().with_progress(move |n| {
             seen.fetch_add(n, Ordering::Relaxed);
-        })),
+        }),
         ..Default::default()
     };
     let with = locus(0.01, options);

@@ -65,6 +65,7 @@ impl From<StudyError> for CliError {
             // A spec the study built (a test-function count, a coefficient value) is bad input.
             StudyError::Spec(p) => p.into(),
             StudyError::Invalid(m) => CliError::usage(m),
+            StudyError::Stopped => CliError::failure("stopped before the study finished"),
         }
     }
 }

@@ -7,7 +7,7 @@ use super::grid::{parse_axis, slot_of, study_error, Axis};
 use super::json::Lazy;
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, err};
-use super::progress::{bar, callback};
+use super::progress::{bar, control};
 use super::table::{Align, Table};
 use clap::Args;
 use model_core::studies::{stability_map_with, MapOptions, StabilityMap};
@@ -62,7 +62,7 @@ pub fn run(args: &MapArgs) -> Result<String, CliError> {
     let count = (args.x.values.len() * args.y.values.len()) as u64;
     let progress = bar(count, "stability map");
     let options = MapOptions {
-        progress: Some(callback(&progress)),
+        control: control(&progress),
         ..MapOptions::default()
     };
     let result = stability_map_with(

@@ -13,7 +13,7 @@ use super::format;
 use super::grid::{parse_axis, slot_of, study_error, Axis, RangeArgs};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, axis_label, colour, err, legend, padded, Key};
-use super::progress::{bar, callback};
+use super::progress::{bar, control};
 use super::table::{Align, Table};
 use clap::Args;
 use model_core::modes::wave_name;
@@ -104,7 +104,7 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
     let options = OnsetOptions {
         steps: args.range.steps as usize,
         sweep: SweepOptions {
-            progress: Some(callback(&progress)),
+            control: control(&progress),
             ..SweepOptions::default()
         },
     };
@@ -186,7 +186,7 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
         onset: OnsetOptions {
             steps: args.range.steps as usize,
             sweep: SweepOptions {
-                progress: Some(callback(&progress)),
+                control: control(&progress),
                 ..SweepOptions::default()
             },
         },

@@ -1,8 +1,8 @@
-//! Progress of long studies: a bar on stderr, hidden when stderr is not a terminal, ticked by the
-//! studies' own progress callback.
+//! Progress of long studies: a bar on stderr, hidden when stderr is not a terminal, ticked through
+//! the studies' own [`Control`].
 
 use indicatif::{ProgressBar, ProgressStyle};
-use model_core::studies::Progress;
+use model_core::studies::Control;
 
 /// A progress bar of `len` solves with a message.
 pub fn bar(len: u64, message: &str) -> ProgressBar {
@@ -17,10 +17,10 @@ pub fn bar(len: u64, message: &str) -> ProgressBar {
     bar
 }
 
-/// The study callback that ticks `bar` by the solves reported.
-pub fn callback(bar: &ProgressBar) -> Progress {
+/// The study control that ticks `bar` by the solves reported.
+pub fn control(bar: &ProgressBar) -> Control {
     let bar = bar.clone();
-    Progress::new(move |n| {
+    Control::new().with_progress(move |n| {
         bar.inc(n as u64);
         // Refinement points and events add solves the bar did not plan for.
         if bar.length().is_some_and(|len| bar.position() > len) {

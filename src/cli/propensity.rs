@@ -12,16 +12,17 @@ use indicatif::{ProgressBar, ProgressStyle};
 use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::studies::propensity::tally::{band_edges, band_label};
 use model_core::studies::propensity::{
-    parse_vary, propensity, Control, Criterion, Estimate, Method, PropensityOptions, SampleRecord,
-    Scatter, ScatterFile, Tally,
+    parse_vary, propensity, Criterion, Estimate, Method, PropensityOptions, SampleRecord, Scatter,
+    ScatterFile, Tally,
 };
-use model_core::studies::StudyError;
+use model_core::studies::{Control, StudyError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, LazyLock};
 
 /// Layout version of the shard document; bumped when a field changes meaning.
 pub const SHARD_SCHEMA: u32 = 1;
@@ -168,8 +169,8 @@ pub struct ShardFile {
     pub stopped: bool,
 }
 
-/// Set by Ctrl-C.
-static STOP: AtomicBool = AtomicBool::new(false);
+/// Set by Ctrl-C (the study's stop flag).
+static STOP: LazyLock<Arc<AtomicBool>> = LazyLock::new(Arc::default);
 
 /// Runs `squeal propensity` and returns what goes to stdout (CSV rows are streamed instead).
 pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
@@ -221,10 +222,6 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
     // A second handler cannot be installed (tests run the command once per process); then
     // Ctrl-C keeps its default meaning.
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.map_or(0, |t| t as usize))
-        .build()
-        .map_err(|e| CliError::failure(format!("starting the worker threads: {e}")))?;
     let total = options.range[1] - options.range[0];
     let bar = progress_bar(total);
     let mut csv = if args.output.csv {
@@ -263,19 +260,13 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
         Ok(())
     };
     let bar_tick = bar.clone();
-    let progress = move |done: u64| bar_tick.set_position(done);
-    let result = pool.install(|| {
-        propensity(
-            &loaded.model,
-            &scatter,
-            &options,
-            Control {
-                progress: &progress,
-                stop: &STOP,
-                on_sample: &mut on_sample,
-            },
-        )
-    });
+    let mut control = Control::new()
+        .with_progress(move |n| bar_tick.inc(n as u64))
+        .with_stop(STOP.clone());
+    if let Some(t) = args.threads {
+        control = control.with_threads(t as usize);
+    }
+    let result = propensity(&loaded.model, &scatter, &options, &control, &mut on_sample);
     bar.finish_and_clear();
     if let Some(mut w) = csv.take() {
         let _ = w.flush();

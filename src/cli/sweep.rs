@@ -7,7 +7,7 @@ use super::grid::{slot_of, study_error, RangeArgs};
 use super::json::{Complex, Lazy};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot::{self, colour, err, padded, STABLE};
-use super::progress::{bar, callback};
+use super::progress::{bar, control};
 use super::table::{Align, Table};
 use clap::Args;
 use model_core::modes::classify::frequency_hz;
@@ -87,7 +87,7 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     // study keeps one chunk of vectors at a time).
     let options = SweepOptions {
         vectors_everywhere: out.mode != Mode::Text,
-        progress: Some(callback(&progress)),
+        control: control(&progress),
         ..SweepOptions::default()
     };
     let result = sweep(&loaded.model, slot, &values, &options);

@@ -6,7 +6,7 @@
 //! among the modes with the same dominant nodal-diameter count (any mode when it has no disc
 //! wave or none matches).
 
-use super::StudyError;
+use super::{Control, StudyError};
 use crate::assembly::RuntimeModel;
 use crate::model::Model;
 use crate::modes::{complex_modes, ComplexMode};
@@ -86,6 +86,17 @@ pub fn convergence<M: Model>(
     bodies: &[&str],
     counts: &[usize],
 ) -> Result<Convergence, StudyError> {
+    convergence_with(model, bodies, counts, &Control::default())
+}
+
+/// [`convergence`] with a [`Control`]: ticked once per count solved, stopped before the next
+/// count, on the thread pool it asks for.
+pub fn convergence_with<M: Model>(
+    model: &M,
+    bodies: &[&str],
+    counts: &[usize],
+    control: &Control,
+) -> Result<Convergence, StudyError> {
     if counts.is_empty() || bodies.is_empty() {
         return Err(StudyError::Invalid(
             "a convergence study needs bodies and counts".into(),
@@ -96,25 +107,27 @@ pub fn convergence<M: Model>(
             "a convergence study rebuilds the brake with other test-function counts; this model is given as matrices and has none".into(),
         )
     })?;
-    let points: Vec<ConvergencePoint> = counts
-        .par_iter()
-        .map(|&count| -> Result<ConvergencePoint, StudyError> {
-            let mut spec = base.clone();
-            for b in bodies {
-                if !spec.set_functions(b, count) {
-                    return Err(StudyError::Invalid(format!(
-                        "body `{b}` has no test-function count to set"
-                    )));
-                }
+    let point = |count: usize| -> Result<ConvergencePoint, StudyError> {
+        control.check()?;
+        let mut spec = base.clone();
+        for b in bodies {
+            if !spec.set_functions(b, count) {
+                return Err(StudyError::Invalid(format!(
+                    "body `{b}` has no test-function count to set"
+                )));
             }
-            let m = RuntimeModel::new(&spec)?;
-            Ok(ConvergencePoint {
-                count,
-                ndof: m.ndof(),
-                modes: complex_modes(&m)?.modes,
-            })
+        }
+        let m = RuntimeModel::new(&spec)?;
+        let modes = complex_modes(&m)?.modes;
+        control.tick(1);
+        Ok(ConvergencePoint {
+            count,
+            ndof: m.ndof(),
+            modes,
         })
-        .collect::<Result<_, _>>()?;
+    };
+    let points: Vec<ConvergencePoint> =
+        control.install(|| counts.par_iter().map(|&c| point(c)).collect())?;
     let reference = (0..points.len())
         .max_by_key(|&i| (points[i].count, usize::MAX - i))
         .expect("non-empty");

@@ -13,6 +13,7 @@
 //!
 //! Every list of modes in the studies is sorted by [`crate::modes::by_frequency`].
 
+pub mod control;
 pub mod convergence;
 pub mod mechanism;
 pub mod onset;
@@ -23,7 +24,8 @@ pub mod shapes;
 pub mod stability_map;
 pub mod sweep;
 
-pub use convergence::{convergence, Convergence, ConvergencePoint};
+pub use control::Control;
+pub use convergence::{convergence, convergence_with, Convergence, ConvergencePoint};
 pub use mechanism::{mechanism_split, MechanismSplit};
 pub use onset::{
     onsets, stability_boundary, BoundaryBranch, Onset, OnsetOptions, Onsets, StabilityBoundary,
@@ -33,8 +35,8 @@ pub use sensitivity::{sensitivities, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
 pub use stability_map::{stability_map, stability_map_with, MapOptions, StabilityMap};
 pub use sweep::{
-    sweep, Coalescence, CoalescenceKind, Crossing, CrossingKind, EventSearch, Progress, Sweep,
-    SweepOptions, Track, WaveSample,
+    sweep, Coalescence, CoalescenceKind, Crossing, CrossingKind, EventSearch, Sweep, SweepOptions,
+    Track, WaveSample,
 };
 
 use crate::check::Problems;
@@ -58,6 +60,9 @@ pub enum StudyError {
     /// The study's own inputs are unusable (the message says which and why).
     #[error("{0}")]
     Invalid(String),
+    /// The study's [`Control`] asked it to stop (e.g. Ctrl-C) before it finished.
+    #[error("stopped before the study finished")]
+    Stopped,
 }
 
 /// Runs `job(model, k)` for every `k` in `0..count` on rayon's current pool and returns the

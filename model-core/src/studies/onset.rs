@@ -119,7 +119,10 @@ pub fn onsets<M: Model + Clone>(
     options: &OnsetOptions,
 ) -> Result<Onsets, StudyError> {
     let (values, checked) = onset_grid(model, slot, from, to, options)?;
-    onsets_checked(model, checked, &values, options)
+    options
+        .sweep
+        .control
+        .install(|| onsets_checked(model, checked, &values, options))
 }
 
 /// The grid of an onset search, checked (options, range, the coefficient's rule).
@@ -255,12 +258,15 @@ pub fn stability_boundary<M: Model + Clone>(
     let (values, checked) = onset_grid(model, slot, from, to, options)?;
     let second_range = admit(model, second_slot, second_values)?;
     let coefficient = checked.1.clone();
-    let mut scans = Vec::with_capacity(second_values.len());
-    for &v in second_values {
-        let mut m = model.clone();
-        put(&mut m, &second_range, v)?;
-        scans.push(onsets_checked(&m, checked.clone(), &values, options)?);
-    }
+    let scans = options.sweep.control.install(|| {
+        let mut scans = Vec::with_capacity(second_values.len());
+        for &v in second_values {
+            let mut m = model.clone();
+            put(&mut m, &second_range, v)?;
+            scans.push(onsets_checked(&m, checked.clone(), &values, options)?);
+        }
+        Ok(scans)
+    })?;
     let branches = join_branches(&scans);
     Ok(StabilityBoundary {
         coefficient,

@@ -1,7 +1,6 @@
 //! Stability map: the largest growth rate on a grid of two runtime coefficients.
 
-use super::sweep::{tick, Progress};
-use super::{admit, coefficient_name, par_each, point_values, put, StudyError};
+use super::{admit, coefficient_name, par_each, point_values, put, Control, StudyError};
 use crate::coefficient::Slot;
 use crate::model::Model;
 use crate::modes::classify::{frequency_hz, is_unstable};
@@ -40,15 +39,15 @@ type Cell = (f64, f64, usize);
 pub struct MapOptions {
     /// Solve the cells in parallel (rayon's current pool).
     pub parallel: bool,
-    /// Called as cells are solved (with the number just finished).
-    pub progress: Option<Progress>,
+    /// Progress (ticked as cells are solved), the stop flag and the thread count.
+    pub control: Control,
 }
 
 impl Default for MapOptions {
     fn default() -> Self {
         MapOptions {
             parallel: true,
-            progress: None,
+            control: Control::default(),
         }
     }
 }
@@ -112,10 +111,11 @@ pub fn stability_map_with<M: Model + Clone>(
     let (a_range, b_range) = (ranges[0], ranges[1]);
     let nb = b_values.len();
     let cell = |m: &mut M, k: usize| -> Result<Cell, StudyError> {
+        options.control.check()?;
         put(m, &a_range, a_values[k / nb])?;
         put(m, &b_range, b_values[k % nb])?;
         let s = point_values(m)?;
-        tick(&options.progress, 1);
+        options.control.tick(1);
         let top = s
             .iter()
             .copied()
@@ -125,14 +125,14 @@ pub fn stability_map_with<M: Model + Clone>(
         Ok((top.re, frequency_hz(top), count))
     };
     let cells = a_values.len() * nb;
-    let solved: Vec<Cell> = if options.parallel {
-        par_each(model, cells, cell)?
-    } else {
-        let mut m = model.clone();
-        (0..cells)
-            .map(|k| cell(&mut m, k))
-            .collect::<Result<_, _>>()?
-    };
+    let solved: Vec<Cell> = options.control.install(|| {
+        if options.parallel {
+            par_each(model, cells, cell)
+        } else {
+            let mut m = model.clone();
+            (0..cells).map(|k| cell(&mut m, k)).collect()
+        }
+    })?;
     Ok(StabilityMap {
         a,
         b,

@@ -31,7 +31,7 @@ pub use scatter::{
 pub use tally::{Estimate, SobolIndex, Tally};
 pub use vectors::Vectors;
 
-use super::StudyError;
+use super::{Control, StudyError};
 use crate::coefficient::Admitted;
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
@@ -39,7 +39,7 @@ use crate::modes::eigenvalues_of;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use tally::Contribution;
 
 /// When a mode counts as squealing.
@@ -127,16 +127,6 @@ pub struct SampleRecord {
     pub wave: Option<&'static str>,
 }
 
-/// Callbacks of a run: progress, stop request, and each sample in index order.
-pub struct Control<'a> {
-    /// Called after each chunk with the samples done so far in this run.
-    pub progress: &'a (dyn Fn(u64) + Sync),
-    /// When set (e.g. by Ctrl-C), the run stops after the samples in progress.
-    pub stop: &'a AtomicBool,
-    /// Each sample, in index order (e.g. a CSV row); an error stops the run with it.
-    pub on_sample: &'a mut dyn FnMut(&SampleRecord) -> Result<(), String>,
-}
-
 /// The result of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Propensity {
@@ -199,20 +189,20 @@ fn admitted_scatter<M: Model + ?Sized>(
     Ok(out)
 }
 
-/// Samples the scatter and tallies the squeal of each sample.
+/// Samples the scatter and tallies the squeal of each sample. `control` is ticked by the samples
+/// done and, once its stop flag is set, ends the run after the samples in progress (the result
+/// then holds every sample before the first one not done); `on_sample` gets each sample in index
+/// order (e.g. a CSV row), and its error stops the run with it.
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
-/// use model_core::studies::propensity::{parse_vary, propensity, Control, Method, PropensityOptions};
-/// use std::sync::atomic::AtomicBool;
+/// use model_core::studies::propensity::{parse_vary, propensity, Method, PropensityOptions};
+/// use model_core::studies::Control;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let scatter = [parse_vary("mu=uniform(0.3,0.4)").unwrap()];
 /// let mut options = PropensityOptions::new(Method::Sobol, 16, 1);
 /// options.sobol_samples = 0;
-/// let stop = AtomicBool::new(false);
-/// let run = propensity(&brake, &scatter, &options, Control {
-///     progress: &|_| {}, stop: &stop, on_sample: &mut |_| Ok(()),
-/// }).unwrap();
+/// let run = propensity(&brake, &scatter, &options, &Control::new(), &mut |_| Ok(())).unwrap();
 /// assert_eq!(run.tally.samples, 16);
 /// assert_eq!(run.tally.squeal, 16); // the calibrated brake squeals at every mu in [0.3, 0.4]
 /// ```
@@ -220,7 +210,19 @@ pub fn propensity<M: Model + Clone>(
     model: &M,
     scatter: &[Scatter],
     options: &PropensityOptions,
-    control: Control<'_>,
+    control: &Control,
+    on_sample: &mut (dyn FnMut(&SampleRecord) -> Result<(), String> + Send),
+) -> Result<Propensity, StudyError> {
+    control.install(|| run(model, scatter, options, control, on_sample))
+}
+
+/// [`propensity`] on the current thread pool.
+fn run<M: Model + Clone>(
+    model: &M,
+    scatter: &[Scatter],
+    options: &PropensityOptions,
+    control: &Control,
+    on_sample: &mut (dyn FnMut(&SampleRecord) -> Result<(), String> + Send),
 ) -> Result<Propensity, StudyError> {
     let invalid = |m: String| StudyError::Invalid(m);
     if scatter.is_empty() {
@@ -292,7 +294,7 @@ pub fn propensity<M: Model + Clone>(
     let mut next = start;
     let mut stopped = false;
     while next < end {
-        if control.stop.load(Ordering::Relaxed) {
+        if control.stopped() {
             stopped = true;
             break;
         }
@@ -307,7 +309,7 @@ pub fn propensity<M: Model + Clone>(
             .par_iter_mut()
             .map(|worker| {
                 let mut done = Vec::new();
-                while !control.stop.load(Ordering::Relaxed) {
+                while !control.stopped() {
                     let i = counter.fetch_add(1, Ordering::Relaxed);
                     if i >= hi {
                         break;
@@ -325,10 +327,10 @@ pub fn propensity<M: Model + Clone>(
         for r in ordered.into_iter().flatten() {
             let (record, contribution) = r?;
             tally.add(&contribution);
-            (control.on_sample)(&record).map_err(invalid)?;
+            on_sample(&record).map_err(invalid)?;
         }
         next += taken;
-        (control.progress)(next - start);
+        control.tick(taken as usize);
     }
     Ok(Propensity { tally, stopped })
 }
