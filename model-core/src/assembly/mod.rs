@@ -1,6 +1,8 @@
 //! From a checked spec to matrices: the shared plan, table evaluation, the grouped summing
 //! engine (`K(p) = sum_g c_g(p) T_g`), re-assembly buffers and the runtime assembler.
 
+#[cfg(feature = "linalg")]
+pub(crate) mod bilinear;
 pub(crate) mod engine;
 pub mod groups;
 pub(crate) mod plan;
