@@ -103,7 +103,7 @@ fn grid(from: f64, to: f64, steps: usize) -> Vec<f64> {
 /// (every grid value checked against its rule once, before any solve).
 ///
 /// ```
-/// use model_core::{brakes, RuntimeModel};
+/// use model_core::{brakes, Model, RuntimeModel};
 /// use model_core::studies::{onsets, OnsetOptions};
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let mu = brake.slot("mu").unwrap();

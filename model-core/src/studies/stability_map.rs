@@ -56,7 +56,7 @@ impl Default for MapOptions {
 /// not depend on the thread count) and keeps the most unstable mode of each.
 ///
 /// ```
-/// use model_core::{brakes, RuntimeModel};
+/// use model_core::{brakes, Model, RuntimeModel};
 /// use model_core::studies::stability_map;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let (mu, n0) = (brake.slot("mu").unwrap(), brake.slot("n0").unwrap());

@@ -428,7 +428,7 @@ pub(crate) fn check_values<M: Model + ?Sized>(
 /// every mode; each value is checked against the coefficient's rule once, before any solve.
 ///
 /// ```
-/// use model_core::{brakes, RuntimeModel};
+/// use model_core::{brakes, Model, RuntimeModel};
 /// use model_core::studies::{sweep, SweepOptions};
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let mu: Vec<f64> = (0..=35).map(|i| i as f64 * 0.01).collect();
