@@ -493,7 +493,7 @@ impl Slot {
 }
 
 /// A value that the rule of its slot's coefficient admits: made only by `Model::check` (or,
-/// inside a range already checked, by [`Admitted::at`]), so `Model::apply` need not check it
+/// inside a range already checked, by a study inside the range it checked), so `Model::apply` need not check it
 /// again.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Checked {

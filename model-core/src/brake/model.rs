@@ -2,9 +2,9 @@
 
 use super::open::{Brake, Inner};
 use crate::assembly::{Groups, Reassembly};
+use crate::coefficient::{Checked, Rule, Slot};
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
-use crate::coefficient::{Checked, Rule, Slot};
 use crate::{Coefficient, CoefficientError};
 use nalgebra::DMatrix;
 
