@@ -492,9 +492,8 @@ impl Slot {
     }
 }
 
-/// A value that the rule of its slot's coefficient admits: made only by `Model::check` (or,
-/// inside a range already checked, by a study inside the range it checked), so `Model::apply` need not check it
-/// again.
+/// A value that the rule of its slot's coefficient admits: made only by `Model::check` (or by a
+/// study, inside the range it checked), so `Model::apply` need not check it again.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Checked {
     slot: Slot,
