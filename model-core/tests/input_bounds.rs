@@ -4,9 +4,19 @@
 
 use model_core::matrix_model::{read_matrix_market, MatrixModel, MatrixPart};
 use model_core::spec::{BodyKind, Value};
-use model_core::{brakes, Model, RuntimeModel, Spec};
+use model_core::{brakes, RuntimeModel, Spec};
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
+
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
 
 /// The validation message of `spec` (it must be refused).
 fn refused(spec: &Spec) -> String {
@@ -78,15 +88,15 @@ fn absurd_magnitudes_are_refused_naming_the_field() {
 #[test]
 fn set_coefficient_applies_the_magnitude_bounds() {
     let mut m = RuntimeModel::new(&brakes::calibrated()).unwrap();
-    let e = m.set_coefficient("k_p6", 1e200).unwrap_err().to_string();
+    let e = set_named(&mut m, "k_p6", 1e200).unwrap_err().to_string();
     assert!(e.contains("k_p6") && e.contains("at most 1e150"), "{e}");
-    let e = m.set_coefficient("k_p6", 1e-200).unwrap_err().to_string();
+    let e = set_named(&mut m, "k_p6", 1e-200).unwrap_err().to_string();
     assert!(e.contains("at least 1e-150"), "{e}");
-    m.set_coefficient("k_p6", 1e150).unwrap();
-    m.set_coefficient("k_p6", 1e-150).unwrap();
+    set_named(&mut m, "k_p6", 1e150).unwrap();
+    set_named(&mut m, "k_p6", 1e-150).unwrap();
     // mu >= 0 allows 0 and tiny values (its rule has no lower magnitude bound).
-    m.set_coefficient("mu", 0.0).unwrap();
-    m.set_coefficient("mu", 1e-300).unwrap();
+    set_named(&mut m, "mu", 0.0).unwrap();
+    set_named(&mut m, "mu", 1e-300).unwrap();
 }
 
 /// A fresh scratch folder.
@@ -142,9 +152,9 @@ fn a_negative_mu_of_a_matrix_model_is_refused() {
         "{e}"
     );
     let mut m = MatrixModel::load(mtx(&dir, "m.toml", &manifest("0.3"))).unwrap();
-    let e = m.set_coefficient("mu", -0.3).unwrap_err().to_string();
+    let e = set_named(&mut m, "mu", -0.3).unwrap_err().to_string();
     assert!(e.contains(">= 0"), "{e}");
-    m.set_coefficient("mu", 0.0).unwrap();
+    set_named(&mut m, "mu", 0.0).unwrap();
     // Other coefficient names stay only finite.
     let other = manifest("-0.3").replace("\"mu\"", "\"p\"");
     MatrixModel::load(mtx(&dir, "p.toml", &other)).unwrap();

@@ -3,6 +3,16 @@
 use model_core::studies::mechanism_split;
 use model_core::{brakes, RuntimeModel};
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 #[test]
 fn removing_kff_keeps_the_unstable_set_removing_kld_leaves_none() {
     let split = mechanism_split(&RuntimeModel::new(&brakes::calibrated()).unwrap()).unwrap();
@@ -52,8 +62,7 @@ fn all_terms_equals_analyze_on_every_damped_example() {
         let path = root.join(format!("examples/minimal_2dof/model_damped_{name}.toml"));
         let mut m = model_core::matrix_model::MatrixModel::load(&path).unwrap();
         for mu in [0.0, 0.2, 0.4, 0.6] {
-            use model_core::Model as _;
-            m.set_coefficient("mu", mu).unwrap();
+            set_named(&mut m, "mu", mu).unwrap();
             let n = all_terms_is_analyze(&m, &format!("{name} at mu = {mu}"));
             if name == "first" && mu == 0.4 {
                 assert_eq!(n, 1);

@@ -5,12 +5,24 @@
 use model_core::matrix_model::{MatrixModel, MatrixPart};
 use model_core::modes::complex_modes;
 use model_core::studies::propensity::{
-    parse_vary, propensity, Control, Criterion, Method, Propensity, PropensityOptions,
-    SampleRecord, Scatter, Tally,
+    parse_vary, propensity, Criterion, Method, Propensity, PropensityOptions, SampleRecord,
+    Scatter, Tally,
 };
+use model_core::studies::Control;
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
 
 fn brake() -> RuntimeModel {
     RuntimeModel::new(&brakes::calibrated()).unwrap()
@@ -21,7 +33,7 @@ fn run_with(
     scatter: &[Scatter],
     options: &PropensityOptions,
 ) -> (Propensity, Vec<SampleRecord>) {
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let mut records = Vec::new();
     let mut keep = |r: &SampleRecord| {
         records.push(r.clone());
@@ -31,11 +43,8 @@ fn run_with(
         model,
         scatter,
         options,
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut keep,
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut keep,
     )
     .unwrap();
     (run, records)
@@ -44,7 +53,7 @@ fn run_with(
 /// Whether a mode of 8 nodal diameters squeals at this `mu`, from the full vector solve and the
 /// classifier of `complex_modes` (not the propensity study's values-only road).
 fn eight_squeals(model: &mut RuntimeModel, mu: f64) -> bool {
-    model.set_coefficient("mu", mu).unwrap();
+    set_named(model, "mu", mu).unwrap();
     complex_modes(model)
         .unwrap()
         .unstable()
@@ -242,16 +251,13 @@ fn latin_hypercube_strata_hold_one_sample_each() {
 fn bad_declarations_against_the_model_are_errors() {
     let model = brake();
     let run = |s: &str| {
-        let stop = AtomicBool::new(false);
+        let stop = Arc::new(AtomicBool::new(false));
         propensity(
             &model,
             &[parse_vary(s).unwrap()],
             &PropensityOptions::new(Method::MonteCarlo, 4, 1),
-            Control {
-                progress: &|_| {},
-                stop: &stop,
-                on_sample: &mut |_| Ok(()),
-            },
+            &Control::new().with_stop(stop.clone()),
+            &mut |_| Ok(()),
         )
         .map(|_| ())
         .unwrap_err()
@@ -295,16 +301,13 @@ fn bad_declarations_against_the_model_are_errors() {
     let e = run("k_l=normal(1.2e10,1e10)");
     assert!(e.contains("reaches 0 and below"), "{e}");
     // Truncated, the same normal is fine.
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let ok = propensity(
         &model,
         &[parse_vary("mu=normal(0.35,0.05)[0,1]").unwrap()],
         &PropensityOptions::new(Method::MonteCarlo, 4, 1),
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut |_| Ok(()),
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut |_| Ok(()),
     );
     assert!(ok.is_ok());
 }
@@ -315,7 +318,7 @@ fn a_stop_request_ends_the_run_with_what_was_done() {
     let scatter = [parse_vary("mu=uniform(0.2,0.4)").unwrap()];
     let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
     options.sobol_samples = 0;
-    let stop = AtomicBool::new(false);
+    let stop = Arc::new(AtomicBool::new(false));
     let mut seen = 0u64;
     let mut count = |_: &SampleRecord| {
         seen += 1;
@@ -328,11 +331,8 @@ fn a_stop_request_ends_the_run_with_what_was_done() {
         &model,
         &scatter,
         &options,
-        Control {
-            progress: &|_| {},
-            stop: &stop,
-            on_sample: &mut count,
-        },
+        &Control::new().with_stop(stop.clone()),
+        &mut count,
     )
     .unwrap();
     assert!(run.stopped);
@@ -367,19 +367,8 @@ fn samples_that_cannot_be_trusted_are_counted_not_tallied() {
     let scatter = [parse_vary("mu=uniform(0.1,0.9)").unwrap()];
     let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
     options.sobol_samples = 0;
-    let stop = AtomicBool::new(false);
     let run = |model: &MatrixModel, options: &PropensityOptions| {
-        propensity(
-            model,
-            &scatter,
-            options,
-            Control {
-                progress: &|_| {},
-                stop: &stop,
-                on_sample: &mut |_| Ok(()),
-            },
-        )
-        .unwrap()
+        propensity(model, &scatter, options, &Control::new(), &mut |_| Ok(())).unwrap()
     };
     let bad = run(&minimal(1e300, 1.0), &options);
     let t = &bad.tally;

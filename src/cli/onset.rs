@@ -9,12 +9,12 @@
 
 use super::brake::{non_negative, unit_of, BrakeArgs};
 use super::error::CliError;
-use super::grid::{check_values, parse_axis, Axis, RangeArgs};
+use super::grid::{parse_axis, slot_of, study_error, Axis, RangeArgs};
 use super::onset_plot::{draw_boundary, draw_paradox};
 use super::onset_table::{boundary_text, paradox_text, text};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::plot;
-use super::progress::{bar, callback};
+use super::progress::{bar, control};
 use clap::Args;
 use model_core::modes::wave_name;
 use model_core::studies::{
@@ -94,11 +94,15 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
         }
     }
     let loaded = args.brake.model()?;
-    // Every value of both coefficients is checked by the model's own rules before any solve.
-    check_values(&loaded.model, &args.range.param, &values, "--param")?;
-    if let Some(vs) = &args.vs {
-        check_values(&loaded.model, &vs.name, &vs.values, "--vs")?;
-    }
+    // The study checks every value of both coefficients by the model's own rules once, before
+    // any solve.
+    let slot = slot_of(&loaded.model, &args.range.param, "--param")?;
+    let second = match &args.vs {
+        Some(vs) => Some((slot_of(&loaded.model, &vs.name, "--vs")?, vs)),
+        None => None,
+    };
+    let mut flags = vec![("--param", args.range.param.as_str())];
+    flags.extend(args.vs.as_ref().map(|vs| ("--vs", vs.name.as_str())));
     let searches = args.vs.as_ref().map_or(1, |vs| vs.values.len());
     let progress = bar(
         (values.len() * searches) as u64,
@@ -107,40 +111,40 @@ pub fn run(args: &OnsetArgs) -> Result<String, CliError> {
     let options = OnsetOptions {
         steps: args.range.steps as usize,
         sweep: SweepOptions {
-            progress: Some(callback(&progress)),
+            control: control(&progress),
             ..SweepOptions::default()
         },
     };
     let title = loaded.brake.title();
     let what = format!("onsets of {}", args.range.param);
-    match &args.vs {
+    match second {
         None => {
             let result = onsets(
                 &loaded.model,
-                &args.range.param,
+                slot,
                 args.range.from,
                 args.range.to,
                 &options,
             );
             progress.finish_and_clear();
-            let found = result.map_err(|e| CliError::from(e).within(&what))?;
+            let found = result.map_err(|e| study_error(e, &flags, &what))?;
             match out.mode {
                 Mode::Json => output::json(&OnsetsJson::new(&found, &title, args.range.steps)),
                 _ => Ok(text(&found, &title, args.range.steps)),
             }
         }
-        Some(vs) => {
+        Some((second, vs)) => {
             let result = stability_boundary(
                 &loaded.model,
-                &args.range.param,
+                slot,
                 args.range.from,
                 args.range.to,
-                &vs.name,
+                second,
                 &vs.values,
                 &options,
             );
             progress.finish_and_clear();
-            let b = result.map_err(|e| CliError::from(e).within(&what))?;
+            let b = result.map_err(|e| study_error(e, &flags, &what))?;
             if let Some((path, _)) = &out.plot {
                 let units = (
                     unit_of(&loaded.brake, &loaded.model, &b.second),
@@ -179,7 +183,8 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
     let values = args.range.values("no range to search")?;
     let probe = model_core::RuntimeModel::new(&spec)
         .map_err(|p| CliError::from(p).within(&brake.source))?;
-    check_values(&probe, &args.range.param, &values, "--param")?;
+    // The name is resolved on the undamped brake; the study checks every value on each path.
+    slot_of(&probe, &args.range.param, "--param")?;
     let progress = bar(
         (3 * values.len() * args.ratios.len()) as u64,
         "onsets along three damping paths",
@@ -192,14 +197,15 @@ fn run_paradox(args: &OnsetArgs, out: &output::Output) -> Result<String, CliErro
         onset: OnsetOptions {
             steps: args.range.steps as usize,
             sweep: SweepOptions {
-                progress: Some(callback(&progress)),
+                control: control(&progress),
                 ..SweepOptions::default()
             },
         },
     };
     let result = paradox(&spec, &options);
     progress.finish_and_clear();
-    let study = result.map_err(|e| CliError::from(e).within("paradox study"))?;
+    let flags = [("--param", args.range.param.as_str())];
+    let study = result.map_err(|e| study_error(e, &flags, "paradox study"))?;
     let title = brake.title();
     if let Some((path, _)) = &out.plot {
         plot::render(

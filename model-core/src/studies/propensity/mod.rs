@@ -36,13 +36,14 @@ pub use scatter::{
 pub use tally::{Estimate, SobolIndex, Tally};
 pub use vectors::Vectors;
 
-use super::StudyError;
+use super::{Control, StudyError};
+use crate::coefficient::Admitted;
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use tally::Contribution;
 
 /// When a mode counts as squealing.
@@ -133,16 +134,6 @@ pub struct SampleRecord {
     pub untrusted: Option<String>,
 }
 
-/// Callbacks of a run: progress, stop request, and each sample in index order.
-pub struct Control<'a> {
-    /// Called after each chunk with the samples done so far in this run.
-    pub progress: &'a (dyn Fn(u64) + Sync),
-    /// When set (e.g. by Ctrl-C), the run stops after the samples in progress.
-    pub stop: &'a AtomicBool,
-    /// Each sample, in index order (e.g. a CSV row); an error stops the run with it.
-    pub on_sample: &'a mut dyn FnMut(&SampleRecord) -> Result<(), String>,
-}
-
 /// The result of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Propensity {
@@ -165,23 +156,24 @@ const CHUNK_PER_WORKER: u64 = 64;
 type SampleResult = Result<(SampleRecord, Contribution), StudyError>;
 
 /// Checks a scatter against a model: known, distinct coefficients and values the coefficient's
-/// rules allow over the whole (truncated) support, as the model's `set_coefficient` judges them.
+/// rules allow over the whole (truncated) support, as the model's [`Model::check`] judges them.
 pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result<(), ScatterError> {
-    let known = model.coefficients();
+    admitted_scatter(model, scatter).map(|_| ())
+}
+
+/// [`check_scatter`], returning each entry's slot and checked support.
+fn admitted_scatter<M: Model + ?Sized>(
+    model: &M,
+    scatter: &[Scatter],
+) -> Result<Vec<Admitted>, ScatterError> {
+    let mut out = Vec::with_capacity(scatter.len());
     for (i, s) in scatter.iter().enumerate() {
         let entry = format!("scatter[{i}] ({})", s.coefficient);
         let bad = |message: String| ScatterError {
             entry: entry.clone(),
             message,
         };
-        if !known.iter().any(|c| c.name == s.coefficient) {
-            let mut probe = model.clone();
-            let message = match probe.set_coefficient(&s.coefficient, 0.0) {
-                Err(e) => e.to_string(),
-                Ok(()) => format!("`{}` is not a runtime coefficient", s.coefficient),
-            };
-            return Err(bad(message));
-        }
+        let slot = model.slot(&s.coefficient).map_err(|e| bad(e.to_string()))?;
         if scatter[..i].iter().any(|o| o.coefficient == s.coefficient) {
             return Err(bad(format!(
                 "`{}` is declared twice; give each coefficient one distribution",
@@ -189,37 +181,36 @@ pub fn check_scatter<M: Model + Clone>(model: &M, scatter: &[Scatter]) -> Result
             )));
         }
         let (lo, hi) = scatter::support(s);
-        let rule = known
-            .iter()
-            .find(|c| c.name == s.coefficient)
-            .map(|c| c.rule);
-        let allowed = |v: f64| model.clone().set_coefficient(&s.coefficient, v).is_ok();
+        let rule = model.rule(slot);
+        let allowed = |v: f64| model.check(slot, v).is_ok();
+        let mut range: Option<Admitted> = None;
         for end in [lo, hi] {
             // An infinite end stands for "arbitrarily large": the largest finite number.
             let x = end.clamp(-f64::MAX, f64::MAX);
-            let mut probe = model.clone();
-            if let Err(e) = probe.set_coefficient(&s.coefficient, x) {
-                return Err(bad(refusal::refusal(s, end, rule, &e, &allowed)));
+            match model.check(slot, x) {
+                Ok(c) => range = Some(range.map_or(Admitted::of(c), |r| r.with(c))),
+                Err(e) => return Err(bad(refusal::refusal(s, end, rule, &e, &allowed))),
             }
         }
+        out.extend(range);
     }
-    Ok(())
+    Ok(out)
 }
 
-/// Samples the scatter and tallies the squeal of each sample.
+/// Samples the scatter and tallies the squeal of each sample. `control` is ticked by the samples
+/// done and, once its stop flag is set, ends the run after the samples in progress (the result
+/// then holds every sample before the first one not done); `on_sample` gets each sample in index
+/// order (e.g. a CSV row), and its error stops the run with it.
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
-/// use model_core::studies::propensity::{parse_vary, propensity, Control, Method, PropensityOptions};
-/// use std::sync::atomic::AtomicBool;
+/// use model_core::studies::propensity::{parse_vary, propensity, Method, PropensityOptions};
+/// use model_core::studies::Control;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let scatter = [parse_vary("mu=uniform(0.3,0.4)").unwrap()];
 /// let mut options = PropensityOptions::new(Method::Sobol, 16, 1);
 /// options.sobol_samples = 0;
-/// let stop = AtomicBool::new(false);
-/// let run = propensity(&brake, &scatter, &options, Control {
-///     progress: &|_| {}, stop: &stop, on_sample: &mut |_| Ok(()),
-/// }).unwrap();
+/// let run = propensity(&brake, &scatter, &options, &Control::new(), &mut |_| Ok(())).unwrap();
 /// assert_eq!(run.tally.samples, 16);
 /// assert_eq!(run.tally.squeal, 16); // the calibrated brake squeals at every mu in [0.3, 0.4]
 /// ```
@@ -227,7 +218,19 @@ pub fn propensity<M: Model + Clone>(
     model: &M,
     scatter: &[Scatter],
     options: &PropensityOptions,
-    control: Control<'_>,
+    control: &Control,
+    on_sample: &mut (dyn FnMut(&SampleRecord) -> Result<(), String> + Send),
+) -> Result<Propensity, StudyError> {
+    control.install(|| run(model, scatter, options, control, on_sample))
+}
+
+/// [`propensity`] on the current thread pool.
+fn run<M: Model + Clone>(
+    model: &M,
+    scatter: &[Scatter],
+    options: &PropensityOptions,
+    control: &Control,
+    on_sample: &mut (dyn FnMut(&SampleRecord) -> Result<(), String> + Send),
 ) -> Result<Propensity, StudyError> {
     let invalid = |m: String| StudyError::Invalid(m);
     if scatter.is_empty() {
@@ -273,7 +276,7 @@ pub fn propensity<M: Model + Clone>(
         }
         _ => {}
     }
-    check_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
+    let ranges = admitted_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
     let samplers: Vec<Sampler> = scatter
         .iter()
         .map(Sampler::new)
@@ -290,6 +293,7 @@ pub fn propensity<M: Model + Clone>(
     let plan = Plan {
         samplers: &samplers,
         names: &names,
+        ranges: &ranges,
         layout: &layout,
         options,
     };
@@ -301,7 +305,7 @@ pub fn propensity<M: Model + Clone>(
     while next < end {
         // Once the untrusted samples exceed the share of the whole slice, the run fails
         // whatever the rest gives: stop instead of solving them.
-        if control.stop.load(Ordering::Relaxed) || tally.untrusted_exceed(end - start) {
+        if control.stopped() || tally.untrusted_exceed(end - start) {
             stopped = true;
             break;
         }
@@ -316,7 +320,7 @@ pub fn propensity<M: Model + Clone>(
             .par_iter_mut()
             .map(|worker| {
                 let mut done = Vec::new();
-                while !control.stop.load(Ordering::Relaxed) {
+                while !control.stopped() {
                     let i = counter.fetch_add(1, Ordering::Relaxed);
                     if i >= hi {
                         break;
@@ -334,13 +338,13 @@ pub fn propensity<M: Model + Clone>(
         for r in ordered.into_iter().flatten() {
             let (record, contribution) = r?;
             tally.add(&contribution);
-            (control.on_sample)(&record).map_err(invalid)?;
+            on_sample(&record).map_err(invalid)?;
             if record.untrusted.is_some() && first_untrusted.is_none() {
                 first_untrusted = Some(record);
             }
         }
         next += taken;
-        (control.progress)(next - start);
+        control.tick(taken as usize);
     }
     Ok(Propensity {
         tally,
@@ -353,6 +357,8 @@ pub fn propensity<M: Model + Clone>(
 struct Plan<'a> {
     samplers: &'a [Sampler],
     names: &'a [String],
+    /// Per input: its slot and the support checked against its rule.
+    ranges: &'a [Admitted],
     layout: &'a Layout,
     options: &'a PropensityOptions,
 }
@@ -364,10 +370,16 @@ struct Worker<M> {
 
 impl<M: Model> Worker<M> {
     fn set(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<(), StudyError> {
-        for (name, &v) in plan.names.iter().zip(x) {
-            self.model
-                .set_coefficient(name, v)
-                .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?;
+        for ((name, range), &v) in plan.names.iter().zip(plan.ranges).zip(x) {
+            // Inside the support checked up front: no second rule check. A draw rounded just
+            // outside it is checked as any other setting.
+            match range.at(v) {
+                Some(c) => self.model.apply(c),
+                None => self
+                    .model
+                    .set(range.slot(), v)
+                    .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?,
+            }
         }
         Ok(())
     }
