@@ -142,3 +142,93 @@ fn an_untrustworthy_mode_is_an_error_not_a_result() {
         ),
     }
 }
+
+/// The paper brake with one stiffness entry or one diagonal mass entry overwritten: a model
+/// whose matrices hold what spec checks would refuse, to see what the solver's errors name.
+struct Poisoned {
+    inner: RuntimeModel,
+    stiffness: Option<(usize, usize, f64)>,
+    mass: Option<(usize, f64)>,
+}
+
+impl Model for Poisoned {
+    fn ndof(&self) -> usize {
+        self.inner.ndof()
+    }
+    fn dof_labels(&self) -> Vec<String> {
+        self.inner.dof_labels()
+    }
+    fn layout(&self) -> model_core::model::Layout {
+        self.inner.layout()
+    }
+    fn mass(&self) -> DMatrix<f64> {
+        let mut m = self.inner.mass();
+        if let Some((i, v)) = self.mass {
+            // Diagonal, so the refusal can name the dof.
+            m = DMatrix::from_diagonal(&m.diagonal());
+            m[(i, i)] = v;
+        }
+        m
+    }
+    fn stiffness_parts(&self) -> model_core::StiffnessParts {
+        let mut p = self.inner.stiffness_parts();
+        if let Some((i, j, v)) = self.stiffness {
+            p.k0[(i, j)] = v;
+        }
+        p
+    }
+    fn spec(&self) -> Option<model_core::Spec> {
+        self.inner.spec()
+    }
+    fn coefficients(&self) -> Vec<model_core::Coefficient> {
+        self.inner.coefficients()
+    }
+    fn set_coefficient(
+        &mut self,
+        name: &str,
+        value: f64,
+    ) -> Result<(), model_core::CoefficientError> {
+        self.inner.set_coefficient(name, value)
+    }
+}
+
+fn poisoned(stiffness: Option<(usize, usize, f64)>, mass: Option<(usize, f64)>) -> Poisoned {
+    Poisoned {
+        inner: RuntimeModel::new(&brakes::calibrated()).unwrap(),
+        stiffness,
+        mass,
+    }
+}
+
+#[test]
+fn a_model_error_names_the_dofs_by_body_and_function() {
+    let model = poisoned(Some((19, 20, f64::INFINITY)), None);
+    let want = "the stiffness matrix holds a non-finite entry \
+                (inf at disc: cos 10 / outer: translation)";
+    let e = modes::eigenvalues_of(&model).unwrap_err();
+    assert_eq!(e.to_string(), want);
+    let e = modes::solve_model(&model, Want::BOTH).unwrap_err();
+    assert_eq!(e.to_string(), want);
+    let e = modes::complex_modes(&model).unwrap_err();
+    assert_eq!(e.to_string(), want);
+    // The fields still hold the 0-based matrix position.
+    assert!(
+        matches!(
+            e,
+            SolveError::NonFinite {
+                row: 19,
+                col: 20,
+                ..
+            }
+        ),
+        "{e}"
+    );
+
+    let model = poisoned(None, Some((65, 0.0)));
+    let e = modes::complex_modes(&model).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the mass matrix is not symmetric positive definite \
+         (the diagonal entry of finger: pitch is not positive)"
+    );
+}

@@ -79,22 +79,34 @@ pub enum SolveError {
         n: usize,
     },
     /// A matrix holds NaN or infinity.
-    #[error("the {matrix} matrix holds a non-finite entry ({value} at row {row}, column {col})")]
+    #[error(
+        "the {matrix} matrix holds a non-finite entry ({value} at {} / {})",
+        super::labels::dof_name(.labels, 0, .row),
+        super::labels::dof_name(.labels, 1, .col)
+    )]
     NonFinite {
         /// Which matrix.
         matrix: &'static str,
-        /// Row of the first such entry.
+        /// Row of the first such entry (0-based).
         row: usize,
-        /// Its column.
+        /// Its column (0-based).
         col: usize,
         /// The entry.
         value: f64,
+        /// `body: function` labels of the row and column dofs ([`SolveError::with_labels`]);
+        /// empty: the message says `dof i`, 1-based.
+        labels: Vec<String>,
     },
     /// `M` is not symmetric positive definite.
-    #[error("the mass matrix is not symmetric positive definite{}", dof_note(.dof))]
+    #[error(
+        "the mass matrix is not symmetric positive definite{}",
+        super::labels::dof_note(.dof, .labels)
+    )]
     MassNotPositive {
-        /// The dof of a non-positive diagonal entry, when that is the reason.
+        /// The dof (0-based) of a non-positive diagonal entry, when that is the reason.
         dof: Option<usize>,
+        /// `body: function` label of that dof ([`SolveError::with_labels`]); empty: `dof i`.
+        labels: Vec<String>,
     },
     /// The standard form `M^-1/2 K M^-1/2` (or the damped first-order form) overflowed.
     #[error("the scaled stiffness overflows{magnitudes}")]
@@ -156,7 +168,7 @@ pub enum SolveError {
         TRUSTED_RESIDUAL
     )]
     Inaccurate {
-        /// Index of the mode (by frequency).
+        /// 1-based position of the mode by frequency, as the tables count.
         mode: usize,
         /// Its eigenvalue `s`.
         s: Complex64,
@@ -165,14 +177,6 @@ pub enum SolveError {
         /// Magnitudes of the inputs.
         magnitudes: Magnitudes,
     },
-}
-
-/// ` (diagonal entry d is not positive)` when the dof is known.
-fn dof_note(dof: &Option<usize>) -> String {
-    match dof {
-        Some(d) => format!(" (diagonal entry {d} is not positive)"),
-        None => String::new(),
-    }
 }
 
 impl SolveError {
@@ -277,7 +281,7 @@ pub(crate) fn check_residuals(
         .position(|r| r.is_nan() || *r > TRUSTED_RESIDUAL)
     {
         Some(mode) => Err(SolveError::Inaccurate {
-            mode,
+            mode: mode + 1,
             s: s[mode],
             residual: residuals[mode],
             magnitudes: Magnitudes::of(matrices),
@@ -557,7 +561,13 @@ mod tests {
         let mut bad = m.clone();
         bad[(2, 2)] = 0.0;
         let e = eigenvalues(&bad, &m).unwrap_err();
-        assert_eq!(e, SolveError::MassNotPositive { dof: Some(2) });
+        assert_eq!(
+            e,
+            SolveError::MassNotPositive {
+                dof: Some(2),
+                labels: Vec::new()
+            }
+        );
         // Entries 1e300 apart: a tiny mass under a huge stiffness overflows the scaling.
         let mut tiny = m.clone();
         tiny[(0, 0)] = 1e-300;

@@ -16,6 +16,7 @@ pub mod classify;
 pub mod contrast;
 pub mod damped;
 pub mod eigen;
+mod labels;
 #[cfg(feature = "serde")]
 mod record;
 pub mod schur;
@@ -173,9 +174,10 @@ pub fn complex_modes(model: &dyn Model) -> Result<Modes, SolveError> {
     contrast::check(model)?;
     let (m, k, d) = (model.mass(), model.stiffness(), model.damping_parts());
     let sol = match &d {
-        None => solve(&m, &k, Want::BOTH)?,
-        Some(d) => solve_damped(&m, &k, d, Want::BOTH)?,
-    };
+        None => solve(&m, &k, Want::BOTH),
+        Some(d) => solve_damped(&m, &k, d, Want::BOTH),
+    }
+    .map_err(|e| e.with_labels(&model.dof_labels()))?;
     Ok(classified(
         sol,
         &Problem::new(&m, &k, d.as_ref()),
@@ -191,6 +193,7 @@ pub fn solve_model<M: Model + ?Sized>(model: &M, want: Want) -> Result<EigenSolu
         None => solve(&m, &k, want),
         Some(d) => solve_damped(&m, &k, &d, want),
     }
+    .map_err(|e| e.with_labels(&model.dof_labels()))
 }
 
 /// Eigenvalues `s` of a model (no vectors), sorted by [`by_frequency`]; damped when it declares
@@ -202,6 +205,7 @@ pub fn eigenvalues_of<M: Model + ?Sized>(model: &M) -> Result<Vec<Complex64>, So
         None => eigenvalues(&m, &k),
         Some(d) => damped_eigenvalues(&m, &k, &d),
     }
+    .map_err(|e| e.with_labels(&model.dof_labels()))
 }
 
 /// Right vectors of a model (columns, unit 2-norm) in the order of `s` (a list from

@@ -54,6 +54,7 @@ pub fn check_matrix(what: &'static str, x: &DMatrix<f64>, n: usize) -> Result<()
                     row: i,
                     col: j,
                     value: v,
+                    labels: Vec::new(),
                 });
             }
         }
@@ -82,19 +83,24 @@ impl MassMetric {
         let n = mass.nrows();
         if is_diagonal(mass) {
             if let Some(dof) = (0..n).find(|&i| mass[(i, i)] <= 0.0) {
-                return Err(SolveError::MassNotPositive { dof: Some(dof) });
+                return Err(SolveError::MassNotPositive {
+                    dof: Some(dof),
+                    labels: Vec::new(),
+                });
             }
             return Ok(MassMetric::Diagonal(
                 (0..n).map(|i| mass[(i, i)].sqrt().recip()).collect(),
             ));
         }
-        let chol = nalgebra::Cholesky::new(mass.clone())
-            .ok_or(SolveError::MassNotPositive { dof: None })?;
+        let chol = nalgebra::Cholesky::new(mass.clone()).ok_or(SolveError::MassNotPositive {
+            dof: None,
+            labels: Vec::new(),
+        })?;
         let l = chol.l();
-        let l_inv = l
-            .clone()
-            .try_inverse()
-            .ok_or(SolveError::MassNotPositive { dof: None })?;
+        let l_inv = l.clone().try_inverse().ok_or(SolveError::MassNotPositive {
+            dof: None,
+            labels: Vec::new(),
+        })?;
         Ok(MassMetric::Cholesky { l, l_inv })
     }
 
