@@ -183,12 +183,14 @@ impl Model for Poisoned {
     fn coefficients(&self) -> Vec<model_core::Coefficient> {
         self.inner.coefficients()
     }
-    fn set_coefficient(
-        &mut self,
-        name: &str,
-        value: f64,
-    ) -> Result<(), model_core::CoefficientError> {
-        self.inner.set_coefficient(name, value)
+    fn rule(&self, slot: model_core::Slot) -> Option<model_core::coefficient::Rule> {
+        self.inner.rule(slot)
+    }
+    fn value(&self, slot: model_core::Slot) -> Option<f64> {
+        self.inner.value(slot)
+    }
+    fn apply(&mut self, value: model_core::Checked) {
+        self.inner.apply(value)
     }
 }
 
