@@ -376,7 +376,7 @@ impl MatrixModel {
         let text = read_limited(path, MAX_MANIFEST_BYTES)?;
         let m: Manifest = toml::from_str(&text).map_err(|e| MatrixModelError::Manifest {
             file: file.clone(),
-            message: e.to_string().trim_end().to_string(),
+            message: crate::brake::reader::toml_message(&text, &e),
         })?;
         let dir = path.parent().unwrap_or(Path::new(""));
         let source = |p: PathBuf| Source::File(dir.join(p));

@@ -33,6 +33,7 @@
 //! a quantity of another dimension is an error naming the field:
 //! `bodies.outer.length: expects a length (m), got N/m`.
 
+use crate::brake::reader::echo;
 use crate::check::did_you_mean;
 use std::fmt;
 use thiserror::Error;
@@ -212,16 +213,16 @@ pub enum UnitError {
     #[error("empty quantity")]
     Empty,
     /// Longer than [`MAX_TEXT`].
-    #[error("`{0}...` is too long for a quantity ({MAX_TEXT} characters at most)")]
+    #[error("`{}...` is too long for a quantity ({MAX_TEXT} characters at most)", echo(.0))]
     TooLong(String),
     /// The text does not start with a number.
-    #[error("`{0}` is not a number with a unit (like `250 mm`)")]
+    #[error("`{}` is not a number with a unit (like `250 mm`)", echo(.0))]
     NotANumber(String),
     /// The number converted to SI is not a finite `f64`.
-    #[error("`{0}` is out of range for a number")]
+    #[error("`{}` is out of range for a number", echo(.0))]
     OutOfRange(String),
     /// A unit symbol that is not known.
-    #[error("unknown unit `{unit}`{hint}")]
+    #[error("unknown unit `{}`{hint}", echo(unit))]
     UnknownUnit {
         /// The symbol as written.
         unit: String,
@@ -229,13 +230,13 @@ pub enum UnitError {
         hint: String,
     },
     /// `^` after a bare number.
-    #[error("`{0}`: a power needs a unit (`^` follows a number without one)")]
+    #[error("`{}`: a power needs a unit (`^` follows a number without one)", echo(.0))]
     PowerOnNumber(String),
     /// A product after a quotient.
-    #[error("`{0}` is ambiguous: a product after `/`; write the numerator first (`N s/m`) or use parentheses (`N/(m s)`)")]
+    #[error("`{}` is ambiguous: a product after `/`; write the numerator first (`N s/m`) or use parentheses (`N/(m s)`)", echo(.0))]
     Ambiguous(String),
     /// Any other malformed unit expression.
-    #[error("cannot read unit `{unit}`: {why}")]
+    #[error("cannot read unit `{}`: {why}", echo(unit))]
     Syntax {
         /// The unit expression.
         unit: String,
@@ -545,7 +546,8 @@ impl Parser<'_> {
         let p: i32 = p
             .parse()
             .ok()
-            .filter(|p: &i32| p.abs() <= MAX_POWER)
+            // `unsigned_abs`: `i32::MIN.abs()` overflows (`m^-2147483648`).
+            .filter(|p: &i32| p.unsigned_abs() <= MAX_POWER.unsigned_abs())
             .ok_or_else(|| self.syntax(format!("power `{p}` out of range")))?;
         atom.pow(p).ok_or_else(|| self.overflow())
     }

@@ -129,7 +129,7 @@ pub fn resolve(path: &Path) -> Result<Resolved, VariantError> {
         let text = read_limited(&p)?;
         let mut table: toml::Table = toml::from_str(&text).map_err(|e| VariantError::Parse {
             path: p.clone(),
-            message: e.to_string().trim_end().to_string(),
+            message: crate::brake::reader::toml_message(&text, &e),
         })?;
         match table.remove("base") {
             None => {}

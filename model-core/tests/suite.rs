@@ -27,6 +27,14 @@ mod modes_damped;
 mod modes_degenerate;
 #[path = "mutation.rs"]
 mod mutation;
+#[path = "mutation_bases.rs"]
+mod mutation_bases;
+#[path = "mutation_matrices.rs"]
+mod mutation_matrices;
+#[path = "mutation_scatter.rs"]
+mod mutation_scatter;
+#[path = "mutation_units.rs"]
+mod mutation_units;
 #[path = "propensity_shards.rs"]
 mod propensity_shards;
 #[path = "roads_agree.rs"]

@@ -21,9 +21,44 @@ pub fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
 }
 
-/// What `squeal` printed on stderr.
+/// What `squeal` printed on stderr; for a failed run, checked to be a short error
+/// ([`short_error`]), so every CLI test that reads a failure enforces the rule.
 pub fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+    let text = String::from_utf8(o.stderr.clone()).expect("utf-8 stderr");
+    if !o.status.success() {
+        if let Err(why) = short_error(&text) {
+            panic!("{why}");
+        }
+    }
+    text
+}
+
+/// Most lines of an error message (issue 18), blank lines not counted.
+pub const MAX_ERROR_LINES: usize = 4;
+/// Most characters of one line of an error message.
+pub const MAX_ERROR_WIDTH: usize = 160;
+
+/// `Err` unless `message` is a non-empty error of at most [`MAX_ERROR_LINES`] lines of at most
+/// [`MAX_ERROR_WIDTH`] characters (the rule of every error message; lists a user asks for are
+/// output, not errors).
+pub fn short_error(message: &str) -> Result<(), String> {
+    let lines: Vec<&str> = message.lines().filter(|l| !l.trim().is_empty()).collect();
+    if lines.is_empty() {
+        return Err("a failed run said nothing on stderr".into());
+    }
+    if lines.len() > MAX_ERROR_LINES {
+        return Err(format!(
+            "an error of {} lines (at most {MAX_ERROR_LINES}):\n{message}",
+            lines.len()
+        ));
+    }
+    match lines.iter().find(|l| l.chars().count() > MAX_ERROR_WIDTH) {
+        Some(l) => Err(format!(
+            "an error line of {} characters (at most {MAX_ERROR_WIDTH}):\n{message}",
+            l.chars().count()
+        )),
+        None => Ok(()),
+    }
 }
 
 /// The JSON document of a run that must succeed.

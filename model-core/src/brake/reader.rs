@@ -150,9 +150,66 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
 }
 
 /// A path as a message shows it: control characters (ANSI escapes, NUL, newlines) escaped, so
-/// that a file name cannot rewrite the terminal or forge lines of the message.
+/// that a file name cannot rewrite the terminal or forge lines of the message, and a path
+/// longer than [`MAX_SHOWN_PATH`] characters cut in the middle, so the message stays short.
 pub fn shown(path: &Path) -> String {
-    escape_controls(&path.display().to_string())
+    let text = escape_controls(&path.display().to_string());
+    let n = text.chars().count();
+    if n <= MAX_SHOWN_PATH {
+        return text;
+    }
+    // Both ends say which file it is: the folder it starts in and the file name.
+    let half = (MAX_SHOWN_PATH - 3) / 2;
+    let head: String = text.chars().take(half).collect();
+    let tail: String = text.chars().skip(n - half).collect();
+    format!("{head}...{tail}")
+}
+
+/// Longest path a message shows whole, in characters.
+pub const MAX_SHOWN_PATH: usize = 100;
+
+/// Longest piece of user text (a unit string, a `--vary` declaration) a message echoes.
+pub const MAX_ECHO: usize = 40;
+
+/// User text as a message echoes it: control characters escaped and, past [`MAX_ECHO`]
+/// characters, cut with `...`; enough to find it, short enough for one line.
+pub fn echo(text: &str) -> String {
+    let text = escape_controls(text);
+    if text.chars().count() <= MAX_ECHO {
+        return text;
+    }
+    let mut out: String = text.chars().take(MAX_ECHO - 3).collect();
+    out.push_str("...");
+    out
+}
+
+/// A TOML reader's error in one line, `line L, column C: what` (`text` is what it read): the
+/// reader's own message draws the line with a caret over five lines, however long the line.
+pub fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let what: Vec<&str> = e
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let what = what.join("; ");
+    // The message may quote the input (an unknown key): at most two echoes' worth.
+    let what = if what.chars().count() > 2 * MAX_ECHO {
+        let mut w: String = what.chars().take(2 * MAX_ECHO - 3).collect();
+        w.push_str("...");
+        w
+    } else {
+        what
+    };
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+            format!("line {line}, column {column}: {what}")
+        }
+        None => what,
+    }
 }
 
 /// `text` with every control character written as an escape (`\x1b`, `\0`, `\n`, `\u{85}`).
@@ -235,5 +292,21 @@ mod tests {
         assert_eq!(shown(p), "a\\x1b[31mred\\0\\n.toml");
         assert_eq!(shown(Path::new("plain/µ file.toml")), "plain/µ file.toml");
         assert_eq!(escape_controls("x\u{85}"), "x\\u{85}");
+    }
+
+    #[test]
+    fn long_paths_and_echoes_are_cut_and_toml_errors_take_one_line() {
+        let long = format!("/d/{}.toml", "a".repeat(300));
+        let s = shown(Path::new(&long));
+        assert_eq!(s.chars().count(), MAX_SHOWN_PATH - 1);
+        assert!(s.starts_with("/d/aaa") && s.ends_with("aaa.toml") && s.contains("..."));
+        assert_eq!(echo("mu=normal(1,2)"), "mu=normal(1,2)");
+        assert_eq!(echo(&"x".repeat(200)).chars().count(), MAX_ECHO);
+        assert_eq!(echo("\u{1b}[31m"), "\\x1b[31m");
+        let text = "a = 1\nthis is not TOML\n";
+        let e = toml::from_str::<toml::Table>(text).unwrap_err();
+        let m = toml_message(text, &e);
+        assert!(m.starts_with("line 2, column "), "{m}");
+        assert!(!m.contains('\n'), "{m}");
     }
 }

@@ -14,7 +14,8 @@ pub const MAX_PROBLEMS: usize = 100;
 /// Parses a spec: the TOML syntax first, then each body, lining, spring and parameter on its
 /// own, so that every one with a problem is reported, each under its path.
 pub fn parse_spec(text: &str) -> Result<Spec, Vec<String>> {
-    let table: toml::Table = toml::from_str(text).map_err(|e| vec![e.to_string()])?;
+    let table: toml::Table =
+        toml::from_str(text).map_err(|e| vec![super::reader::toml_message(text, &e)])?;
     let mut problems = Vec::new();
     let mut top = table.clone();
     for key in ["bodies", "linings", "springs", "params"] {

@@ -236,7 +236,9 @@ impl ScatterEntry {
 /// Parses a command-line declaration `NAME=DIST(A,B[,C])[LO,HI]`, e.g. `mu=uniform(0.1,0.5)` or
 /// `k_l=normal(1.215e10,1e9)[1e10,1.4e10]` (the bracket truncates).
 pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
-    let entry = format!("--vary '{text}'");
+    use crate::brake::reader::echo;
+    // Echoed cut and escaped: a pasted wall of text or an escape sequence stays out.
+    let entry = format!("--vary '{}'", echo(text));
     let bad = |message: String| ScatterError {
         entry: entry.clone(),
         message,
@@ -251,20 +253,21 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
     let rest = rest.trim();
     let open = rest.find('(').ok_or_else(|| {
         bad(format!(
-            "`{rest}`: expected DIST(ARGS), e.g. uniform(0.1,0.5)"
+            "`{}`: expected DIST(ARGS), e.g. uniform(0.1,0.5)",
+            echo(rest)
         ))
     })?;
     let close = rest
         .find(')')
         .filter(|&c| c > open)
-        .ok_or_else(|| bad(format!("`{rest}`: missing `)`")))?;
+        .ok_or_else(|| bad(format!("`{}`: missing `)`", echo(rest))))?;
     let kind = rest[..open].trim();
     let numbers = |list: &str, what: &str| -> Result<Vec<f64>, ScatterError> {
         list.split(',')
             .map(|t| {
                 let t = t.trim();
                 t.parse::<f64>()
-                    .map_err(|_| bad(format!("{what}: `{t}` is not a number")))
+                    .map_err(|_| bad(format!("{}: `{}` is not a number", echo(what), echo(t))))
             })
             .collect()
     };
@@ -278,7 +281,8 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
             .and_then(|t| t.strip_suffix(']'))
             .ok_or_else(|| {
                 bad(format!(
-                    "`{tail}` after the distribution: expected a truncation [LO,HI]"
+                    "`{}` after the distribution: expected a truncation [LO,HI]",
+                    echo(tail)
                 ))
             })?;
         match numbers(inner, "truncation")?[..] {
@@ -291,7 +295,8 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
             Ok(())
         } else {
             Err(bad(format!(
-                "{kind} takes {n} numbers ({names}); got {}",
+                "{} takes {n} numbers ({names}); got {}",
+                echo(kind),
                 args.len()
             )))
         }
@@ -328,7 +333,8 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
         }
         other => {
             return Err(bad(format!(
-                "unknown distribution `{other}`; known: normal, lognormal, uniform, triangular"
+                "unknown distribution `{}`; known: normal, lognormal, uniform, triangular",
+                echo(other)
             )))
         }
     };
@@ -348,7 +354,7 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(format!("{name} = {v} is not a finite number"))
+            Err(format!("{name} = {} is not a finite number", num(v)))
         }
     };
     match s.distribution {
@@ -356,24 +362,24 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
             finite("mean", mean)?;
             finite("sd", sd)?;
             if sd <= 0.0 {
-                return Err(format!("sd = {sd} must be > 0"));
+                return Err(format!("sd = {} must be > 0", num(sd)));
             }
         }
         Distribution::Lognormal { median, sd_log } => {
             finite("median", median)?;
             finite("sd_log", sd_log)?;
             if median <= 0.0 {
-                return Err(format!("median = {median} must be > 0"));
+                return Err(format!("median = {} must be > 0", num(median)));
             }
             if sd_log <= 0.0 {
-                return Err(format!("sd_log = {sd_log} must be > 0"));
+                return Err(format!("sd_log = {} must be > 0", num(sd_log)));
             }
         }
         Distribution::Uniform { lo, hi } => {
             finite("lo", lo)?;
             finite("hi", hi)?;
             if lo >= hi {
-                return Err(format!("lo = {lo} must be < hi = {hi}"));
+                return Err(format!("lo = {} must be < hi = {}", num(lo), num(hi)));
             }
         }
         Distribution::Triangular { lo, mode, hi } => {
@@ -381,10 +387,15 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
             finite("mode", mode)?;
             finite("hi", hi)?;
             if lo >= hi {
-                return Err(format!("lo = {lo} must be < hi = {hi}"));
+                return Err(format!("lo = {} must be < hi = {}", num(lo), num(hi)));
             }
             if !(lo..=hi).contains(&mode) {
-                return Err(format!("mode = {mode} must lie in [lo, hi] = [{lo}, {hi}]"));
+                return Err(format!(
+                    "mode = {} must lie in [lo, hi] = [{}, {}]",
+                    num(mode),
+                    num(lo),
+                    num(hi)
+                ));
             }
         }
     }
@@ -392,16 +403,32 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
         finite("truncation lo", lo)?;
         finite("truncation hi", hi)?;
         if lo >= hi {
-            return Err(format!("truncation lo = {lo} must be < hi = {hi}"));
+            return Err(format!(
+                "truncation lo = {} must be < hi = {}",
+                num(lo),
+                num(hi)
+            ));
         }
         let sampler = Sampler::new(s)?;
         // A window holding almost nothing would make every draw a far-tail quantile.
         if sampler.mass < 1e-9 {
             return Err(format!(
-                "truncation [{lo}, {hi}] keeps {:.1e} of the distribution {}: nothing to sample",
-                sampler.mass, s.distribution
+                "truncation [{}, {}] keeps {:.1e} of the distribution {}: nothing to sample",
+                num(lo),
+                num(hi),
+                sampler.mass,
+                s.distribution
             ));
         }
+    }
+    // Quantiles past the largest double (`normal(0, 1e308)`, `lognormal(1, 1e3)`) are no values.
+    let sampler = Sampler::new(s)?;
+    let (a, b) = (sampler.at(1e-15), sampler.at(1.0 - 1e-15));
+    if a.abs() >= f64::MAX || b.abs() >= f64::MAX {
+        return Err(format!(
+            "{} reaches beyond the largest number (1.8e308); narrow it or truncate it",
+            s.distribution
+        ));
     }
     Ok(())
 }
@@ -476,6 +503,14 @@ impl Sampler {
         let (lo, hi) = s
             .truncate
             .map_or((f64::NEG_INFINITY, f64::INFINITY), |[a, b]| (a, b));
+        // A log-normal's values are positive: a far-tail quantile that underflows to 0 is kept
+        // at the smallest positive number (the support `support` states).
+        // Every value finite: a draw or far-tail quantile past the largest double is kept at it
+        // (the range check below refuses a distribution that gets there within 1e-15).
+        let (lo, hi) = match s.distribution {
+            Distribution::Lognormal { .. } => (lo.max(f64::MIN_POSITIVE), hi.min(f64::MAX)),
+            _ => (lo.max(f64::MIN), hi.min(f64::MAX)),
+        };
         let mut out = Sampler {
             pair,
             lo,
