@@ -50,7 +50,8 @@ impl fmt::Display for Magnitudes {
         if self.entries.is_empty() {
             return Ok(());
         }
-        write!(f, "; non-zero entry magnitudes:")?;
+        // On a line of its own: the line before names the failure and is long enough.
+        write!(f, ";\n  non-zero entry magnitudes:")?;
         for (i, (name, lo, hi)) in self.entries.iter().enumerate() {
             let sep = if i == 0 { "" } else { "," };
             if *hi == 0.0 {
@@ -150,13 +151,14 @@ pub enum SolveError {
     },
     /// A mode's residual is too large for its values to be trusted.
     #[error(
-        "mode {mode} (s = {s:.6e}, {:.6e} Hz) has residual {residual:.1e} > {:.0e}: \
+        "mode {} (s = {s:.6e}, {:.6e} Hz) has residual {residual:.1e} > {:.0e}: \
          the solution cannot be trusted{magnitudes}",
+        .mode + 1,
         .s.im / (2.0 * std::f64::consts::PI),
         TRUSTED_RESIDUAL
     )]
     Inaccurate {
-        /// Index of the mode (by frequency).
+        /// Index of the mode (by frequency, 0-based; messages count from 1 as tables do).
         mode: usize,
         /// Its eigenvalue `s`.
         s: Complex64,
