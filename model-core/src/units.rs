@@ -663,7 +663,10 @@ pub fn parse(text: &str) -> Result<Quantity, UnitError> {
         (u.decade, Some(u.dimension))
     };
     // The unit's power of ten joins the written exponent: one correctly rounded parse.
-    let shifted = exponent + i64::from(decade);
+    // Checked: `1e9223372036854775807 km` would overflow the sum.
+    let shifted = exponent
+        .checked_add(i64::from(decade))
+        .ok_or_else(|| UnitError::OutOfRange(t.to_string()))?;
     let value: f64 = format!("{}e{shifted}", &t[..mantissa])
         .parse()
         .map_err(|_| UnitError::NotANumber(t.to_string()))?;

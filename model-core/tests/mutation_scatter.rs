@@ -95,6 +95,9 @@ fn vary(rng: &mut Rng) -> String {
             rng.pick(ARGS).to_string()
         }
     };
+    if rng.chance(40) {
+        return plausible(rng);
+    }
     let args: Vec<String> = (0..n).map(|_| arg(rng)).collect();
     let mut text = format!("{name}={kind}({})", args.join(","));
     if rng.chance(40) {
@@ -117,6 +120,36 @@ fn vary(rng: &mut Rng) -> String {
         }
         8 => text.push_str("[0.1,0.5][0.2,0.3]"),
         _ => {}
+    }
+    text
+}
+
+/// A well-formed declaration with numbers of every magnitude, most of which read: what the
+/// sampler is tested on.
+fn plausible(rng: &mut Rng) -> String {
+    const MAGNITUDES: &[f64] = &[
+        1e-300, 1e-30, 1e-6, 0.01, 0.05, 0.35, 1.0, 3.0, 1e3, 1.215e10, 1e30, 1e100, 1e300,
+    ];
+    let x = |rng: &mut Rng| {
+        let v = *rng.pick(MAGNITUDES);
+        if rng.chance(20) {
+            -v
+        } else {
+            v
+        }
+    };
+    let (a, b, c) = (x(rng), x(rng), x(rng));
+    let (lo, hi) = (a.min(b), a.max(b));
+    let body = match rng.below(4) {
+        0 => format!("normal({a:e},{:e})", b.abs()),
+        1 => format!("lognormal({:e},{:e})", a.abs(), b.abs().min(50.0)),
+        2 => format!("uniform({lo:e},{hi:e})"),
+        _ => format!("triangular({lo:e},{:e},{hi:e})", c.clamp(lo, hi)),
+    };
+    let mut text = format!("{}={body}", rng.pick(&NAMES[..4]));
+    if rng.chance(40) {
+        let (t1, t2) = (x(rng), x(rng));
+        text.push_str(&format!("[{:e},{:e}]", t1.min(t2), t1.max(t2)));
     }
     text
 }

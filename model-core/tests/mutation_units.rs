@@ -150,8 +150,24 @@ const POWERS: &[&str] = &[
     "(2)",
 ];
 
+/// Unit symbols that read, for expressions that mostly do.
+const GOOD: &[&str] = &[
+    "m", "mm", "um", "µm", "km", "Gm", "kg", "g", "s", "ms", "N", "kN", "Pa", "GPa", "Hz", "rad",
+];
+
 /// A random unit expression.
 fn unit(rng: &mut Rng) -> String {
+    if rng.chance(40) {
+        let mut u = rng.pick(GOOD).to_string();
+        for _ in 0..rng.below(3) {
+            u.push_str(*rng.pick(&[" ", "*", "/"]));
+            u.push_str(*rng.pick(GOOD));
+            if rng.chance(30) {
+                u.push_str(*rng.pick(&["^2", "^-1", "^3", "^12", "^-12"]));
+            }
+        }
+        return u;
+    }
     let mut u = String::new();
     let depth = if rng.chance(15) { rng.below(20) } else { 0 };
     u.push_str(&"(".repeat(depth));

@@ -413,7 +413,7 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
         // A window holding almost nothing would make every draw a far-tail quantile.
         if sampler.mass < 1e-9 {
             return Err(format!(
-                "truncation [{}, {}] keeps {:.1e} of the distribution {}: nothing to sample",
+                "truncation [{}, {}] keeps {:.1e} of {}: nothing to sample",
                 num(lo),
                 num(hi),
                 sampler.mass,
@@ -500,17 +500,11 @@ impl Sampler {
                 statrs::distribution::Triangular::new(lo, hi, mode).map_err(|x| e(&x))?,
             ),
         };
-        let (lo, hi) = s
-            .truncate
-            .map_or((f64::NEG_INFINITY, f64::INFINITY), |[a, b]| (a, b));
-        // A log-normal's values are positive: a far-tail quantile that underflows to 0 is kept
-        // at the smallest positive number (the support `support` states).
-        // Every value finite: a draw or far-tail quantile past the largest double is kept at it
-        // (the range check below refuses a distribution that gets there within 1e-15).
-        let (lo, hi) = match s.distribution {
-            Distribution::Lognormal { .. } => (lo.max(f64::MIN_POSITIVE), hi.min(f64::MAX)),
-            _ => (lo.max(f64::MIN), hi.min(f64::MAX)),
-        };
+        // Values are kept in the support (the inverse CDF of a triangular distribution rounds
+        // below its lower end) and finite: a far-tail quantile past the largest double is kept at
+        // it (`validate` refuses a distribution that gets there within 1e-15).
+        let (lo, hi) = support(s);
+        let (lo, hi) = (lo.max(f64::MIN), hi.min(f64::MAX));
         let mut out = Sampler {
             pair,
             lo,
@@ -523,6 +517,14 @@ impl Sampler {
             out.f_lo = out.cdf_raw(lo);
             out.f_hi = out.cdf_raw(hi);
             out.mass = out.f_hi - out.f_lo;
+            // Ends far apart (`triangular(-1e300, 0, 1e300)`) overflow the CDF into NaN, which
+            // the inverse CDF would panic on.
+            if !(out.f_lo.is_finite() && out.f_hi.is_finite() && out.mass.is_finite()) {
+                return Err(format!(
+                    "{}: its distribution function cannot be evaluated at the truncation",
+                    s.distribution
+                ));
+            }
         }
         Ok(out)
     }
