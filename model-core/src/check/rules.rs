@@ -356,8 +356,11 @@ fn check_linings(cx: &Cx, out: &mut Out) {
                     out.push(
                         if l.pad == GROUND { p("span") } else { p("pad") },
                         format!(
-                            "lining over [{a}, {b}] lies outside the disc [{}, {}]",
-                            s.0, s.1
+                            "lining over [{}, {}] lies outside the disc [{}, {}]",
+                            plain(a),
+                            plain(b),
+                            plain(s.0),
+                            plain(s.1)
                         ),
                     );
                 }
@@ -471,5 +474,15 @@ fn check_damping(cx: &Cx, out: &mut Out) {
     if let Some(d) = &cx.spec.damping {
         out.value(cx, Owner::Global, Field::Alpha, &d.alpha);
         out.value(cx, Owner::Global, Field::Beta, &d.beta);
+    }
+}
+
+/// A position as a message prints it: as written for everyday magnitudes, in exponent form for
+/// huge or tiny ones (never the 309 digits of `1.8e308` in plain notation).
+fn plain(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
