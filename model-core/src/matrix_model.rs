@@ -203,7 +203,10 @@ pub enum MatrixModelError {
         cols: usize,
     },
     /// A matrix whose size differs from the mass matrix's.
-    #[error("{file}: the matrix is {size} x {size}, but the mass matrix {mass_file} is {expected} x {expected}")]
+    #[error(
+        "{file}: the matrix is {size} x {size}, but the mass matrix {} is {expected} x {expected}",
+        beside(mass_file, file)
+    )]
     SizeMismatch {
         /// The file.
         file: String,
@@ -250,6 +253,15 @@ pub enum MatrixModelError {
         /// Which entry or why.
         detail: String,
     },
+}
+
+/// `other` as a message names it after `file`: its file name alone when both are in one folder
+/// (the folder is already on the line), else as it is.
+fn beside<'a>(other: &'a str, file: &str) -> &'a str {
+    match (other.rsplit_once('/'), file.rsplit_once('/')) {
+        (Some((d1, name)), Some((d2, _))) if d1 == d2 => name,
+        _ => other,
+    }
 }
 
 /// One coefficient-affine part: `p K_i` in the stiffness, `p C_i` in the damping.

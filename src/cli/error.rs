@@ -80,7 +80,7 @@ impl From<CoefficientError> for CliError {
         match e {
             // The message lists only the parameters; the command lists every name.
             CoefficientError::Unknown { .. } => {
-                CliError::usage(format!("{e}; `squeal coefficients` lists every one"))
+                CliError::usage(format!("{e}; `squeal coefficients` lists them"))
             }
             e => CliError::usage(e.to_string()),
         }

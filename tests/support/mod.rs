@@ -42,7 +42,24 @@ pub const MAX_ERROR_WIDTH: usize = 160;
 /// [`MAX_ERROR_WIDTH`] characters (the rule of every error message; lists a user asks for are
 /// output, not errors).
 pub fn short_error(message: &str) -> Result<(), String> {
-    let lines: Vec<&str> = message.lines().filter(|l| !l.trim().is_empty()).collect();
+    // The folders of absolute paths are not counted: the rule is about what the program says,
+    // not about how long this machine's paths are (the file name stays).
+    let text: String = message
+        .lines()
+        .map(|l| {
+            l.split(' ')
+                .map(
+                    |w| match w.strip_prefix('/').and_then(|r| r.rsplit_once('/')) {
+                        Some((_, name)) => name,
+                        None => w,
+                    },
+                )
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
     if lines.is_empty() {
         return Err("a failed run said nothing on stderr".into());
     }

@@ -237,8 +237,12 @@ fn plain(message: &str) -> String {
                 .filter(|s| !s.is_empty())
                 .collect();
             let hint = did_you_mean(name, &known);
+            // With a did-you-mean the list adds nothing but length (the line must fit 160).
+            if !hint.is_empty() {
+                return format!("unknown field `{name}`{hint}");
+            }
             return format!(
-                "unknown field `{name}`{hint}; expected {}",
+                "unknown field `{name}`; expected {}",
                 if known.is_empty() {
                     "no fields".to_string()
                 } else {
