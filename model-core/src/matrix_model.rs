@@ -205,7 +205,10 @@ pub enum MatrixModelError {
         cols: usize,
     },
     /// A matrix whose size differs from the mass matrix's.
-    #[error("{file}: the matrix is {size} x {size}, but the mass matrix {mass_file} is {expected} x {expected}")]
+    #[error(
+        "{file}: the matrix is {size} x {size}, but the mass matrix {} is {expected} x {expected}",
+        beside(mass_file, file)
+    )]
     SizeMismatch {
         /// The file.
         file: String,
@@ -252,6 +255,15 @@ pub enum MatrixModelError {
         /// Which entry or why.
         detail: String,
     },
+}
+
+/// `other` as a message names it after `file`: its file name alone when both are in one folder
+/// (the folder is already on the line), else as it is.
+fn beside<'a>(other: &'a str, file: &str) -> &'a str {
+    match (other.rsplit_once('/'), file.rsplit_once('/')) {
+        (Some((d1, name)), Some((d2, _))) if d1 == d2 => name,
+        _ => other,
+    }
 }
 
 /// One coefficient-affine part: `p K_i` in the stiffness, `p C_i` in the damping.
@@ -378,7 +390,7 @@ impl MatrixModel {
         let text = read_limited(path, MAX_MANIFEST_BYTES)?;
         let m: Manifest = toml::from_str(&text).map_err(|e| MatrixModelError::Manifest {
             file: file.clone(),
-            message: e.to_string().trim_end().to_string(),
+            message: crate::brake::reader::toml_message(&text, &e),
         })?;
         let dir = path.parent().unwrap_or(Path::new(""));
         let source = |p: PathBuf| Source::File(dir.join(p));

@@ -50,7 +50,8 @@ impl fmt::Display for Magnitudes {
         if self.entries.is_empty() {
             return Ok(());
         }
-        write!(f, "; non-zero entry magnitudes:")?;
+        // On a line of its own: the line before names the failure and is long enough.
+        write!(f, ";\n  non-zero entry magnitudes:")?;
         for (i, (name, lo, hi)) in self.entries.iter().enumerate() {
             let sep = if i == 0 { "" } else { "," };
             if *hi == 0.0 {
