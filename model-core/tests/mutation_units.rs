@@ -160,10 +160,10 @@ fn unit(rng: &mut Rng) -> String {
     if rng.chance(40) {
         let mut u = rng.pick(GOOD).to_string();
         for _ in 0..rng.below(3) {
-            u.push_str(rng.pick(&[" ", "*", "/"]));
-            u.push_str(rng.pick(GOOD));
+            u.push_str(rng.pick::<&str>(&[" ", "*", "/"]));
+            u.push_str(rng.pick::<&str>(GOOD));
             if rng.chance(30) {
-                u.push_str(rng.pick(&["^2", "^-1", "^3", "^12", "^-12"]));
+                u.push_str(rng.pick::<&str>(&["^2", "^-1", "^3", "^12", "^-12"]));
             }
         }
         return u;
@@ -173,12 +173,12 @@ fn unit(rng: &mut Rng) -> String {
     u.push_str(&"(".repeat(depth));
     for k in 0..=rng.below(4) {
         if k > 0 {
-            u.push_str(rng.pick(OPERATORS));
+            u.push_str(rng.pick::<&str>(OPERATORS));
         }
-        u.push_str(rng.pick(ATOMS));
+        u.push_str(rng.pick::<&str>(ATOMS));
         if rng.chance(25) {
             u.push('^');
-            u.push_str(rng.pick(POWERS));
+            u.push_str(rng.pick::<&str>(POWERS));
         }
     }
     if rng.chance(80) {
