@@ -8,15 +8,8 @@ use model_core::{brakes, RuntimeModel, Spec};
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
+mod common;
+use common::set_named;
 
 /// The validation message of `spec` (it must be refused).
 fn refused(spec: &Spec) -> String {

@@ -11,22 +11,13 @@
 //! precision can do better there) and to the largest `|s|` elsewhere (1e-12), printing both.
 
 mod common;
+use common::set_named;
 
 use model_core::model::DampingParts;
 use model_core::modes::{self, nearest_assignment, solve_damped, Want};
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
 
 fn brake() -> (DMatrix<f64>, DMatrix<f64>) {
     let b = RuntimeModel::new(&brakes::calibrated()).unwrap();

@@ -6,15 +6,8 @@ use model_core::modes::{self, SolveError, StandardForm, Want};
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
+mod common;
+use common::set_named;
 
 /// Every outcome allowed for a degenerate input: finite modes, or one of the typed errors.
 fn ends_cleanly(what: &str, r: Result<Vec<num_complex::Complex64>, SolveError>) {

@@ -3,15 +3,8 @@
 use model_core::studies::mechanism_split;
 use model_core::{brakes, RuntimeModel};
 
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
+mod common;
+use common::set_named;
 
 #[test]
 fn removing_kff_keeps_the_unstable_set_removing_kld_leaves_none() {

@@ -14,15 +14,8 @@ use nalgebra::DMatrix;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
+mod common;
+use common::set_named;
 
 fn brake() -> RuntimeModel {
     RuntimeModel::new(&brakes::calibrated()).unwrap()

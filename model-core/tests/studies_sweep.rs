@@ -9,19 +9,12 @@ use num_complex::Complex64;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
+mod common;
+use common::set_named;
+
 /// The slot of coefficient `name` of `model` (names are resolved once; studies take slots).
 fn slot<M: model_core::Model + ?Sized>(model: &M, name: &str) -> model_core::Slot {
     model.slot(name).expect(name)
-}
-
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
 }
 
 fn brake() -> RuntimeModel {

@@ -4,15 +4,8 @@ use model_core::brakes;
 use model_core::check::{check, Problems, MAX_FUNCTIONS};
 use model_core::spec::*;
 
-/// Sets coefficient `name` of `model` through its slot (the one setter).
-fn set_named<M: model_core::Model + ?Sized>(
-    model: &mut M,
-    name: &str,
-    value: f64,
-) -> Result<(), model_core::CoefficientError> {
-    let slot = model.slot(name)?;
-    model.set(slot, value)
-}
+mod common;
+use common::set_named;
 
 fn problems(spec: &Spec) -> Vec<String> {
     match check(spec) {

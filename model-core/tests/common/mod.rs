@@ -3,6 +3,16 @@
 
 use model_core::spec::*;
 
+/// Sets coefficient `name` of `model` through its slot (the one setter).
+pub fn set_named<M: model_core::Model + ?Sized>(
+    model: &mut M,
+    name: &str,
+    value: f64,
+) -> Result<(), model_core::CoefficientError> {
+    let slot = model.slot(name)?;
+    model.set(slot, value)
+}
+
 /// The calibrated disc of docs/model.md section 6 with `n` functions.
 pub fn disc(n: usize) -> Body {
     Body {
