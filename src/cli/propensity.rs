@@ -351,8 +351,8 @@ fn read_scatter(args: &PropensityArgs) -> Result<Vec<Scatter>, CliError> {
         let file: ScatterFile = toml::from_str(&text).map_err(|e| {
             CliError::usage(format!(
                 "{} is not a valid scatter file:\n{}",
-                path.display(),
-                e.to_string().trim_end()
+                model_core::brake::shown(path),
+                model_core::brake::reader::toml_message(&text, &e)
             ))
         })?;
         if file.scatter.is_empty() {

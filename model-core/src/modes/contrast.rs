@@ -19,13 +19,12 @@
 //! matrices have no such fields; their modes carry error bounds ([`super::certify`]) and come out
 //! unresolved instead.
 
-use super::eigen::SolveError;
+use super::error::SolveError;
 use crate::coefficient::{value_fields, CoefficientId, Field, Owner};
 use crate::model::Model;
 use crate::spec::{BodyKind, Spec, Value};
 
-/// Largest stiffness (N/m) relative to the softest body's `EI / L^3` that a model may hold.
-pub const MAX_CONTRAST: f64 = 1e12;
+pub use super::error::MAX_CONTRAST;
 
 /// Refuses a model whose spec holds a stiffness beyond [`MAX_CONTRAST`] (module docs); a model
 /// without a spec (given as matrices) passes.

@@ -30,9 +30,9 @@
 
 use super::classify::by_frequency;
 use super::eigen::{
-    check_finite, check_residuals, frequency_order, normalize, EigenSolution, Magnitudes,
-    SolveError, Want,
+    check_finite, check_residuals, frequency_order, normalize, EigenSolution, Want,
 };
+use super::error::{Magnitudes, SolveError};
 use super::schur::{iteration_limit, left_vectors, real_schur, right_vectors};
 use super::standard::{check_matrix, MassMetric};
 use crate::model::DampingParts;

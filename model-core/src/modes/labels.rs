@@ -2,7 +2,7 @@
 //! 0-based rows; the entry points that have the model label them `body: function`, and without
 //! labels (a model given as matrices) the message counts dofs from 1, as the tables do.
 
-use super::eigen::SolveError;
+use super::error::SolveError;
 
 impl SolveError {
     /// The same error with the dofs it names labelled from `labels` (one `body: function` per
@@ -35,28 +35,10 @@ impl SolveError {
     }
 }
 
-/// ` (the diagonal entry of disc: cos 3 is not positive)` when the dof is known.
-pub(crate) fn dof_note(dof: &Option<usize>, labels: &[String]) -> String {
-    match dof {
-        Some(d) => format!(
-            " (the diagonal entry of {} is not positive)",
-            dof_name(labels, 0, d)
-        ),
-        None => String::new(),
-    }
-}
-
-/// Label `k` of `labels`, or `dof i` (1-based, as the tables count) for a 0-based `index`.
-pub(crate) fn dof_name(labels: &[String], k: usize, index: &usize) -> String {
-    labels
-        .get(k)
-        .cloned()
-        .unwrap_or_else(|| format!("dof {}", index + 1))
-}
-
 #[cfg(test)]
 mod tests {
-    use super::super::eigen::{check_residuals, SolveError};
+    use super::super::eigen::check_residuals;
+    use super::super::error::SolveError;
     use num_complex::Complex64;
 
     fn labels() -> Vec<String> {

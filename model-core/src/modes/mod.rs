@@ -16,6 +16,7 @@ pub mod classify;
 pub mod contrast;
 pub mod damped;
 pub mod eigen;
+pub mod error;
 mod labels;
 #[cfg(feature = "serde")]
 mod record;

@@ -12,7 +12,7 @@
 //! The Hessenberg reduction is nalgebra's (Householder); the matrices are column-major, and the
 //! loops below index the raw column-major storage because they are the whole cost of a solve.
 
-use super::eigen::SolveError;
+use super::error::SolveError;
 use nalgebra::{DMatrix, Hessenberg};
 use num_complex::Complex64;
 

@@ -7,7 +7,7 @@
 //! conditioned than a generalized (QZ) solve; otherwise a Cholesky factor. Damped problems map
 //! `C` and `K_imag` with the same congruence (docs/model.md, damping).
 
-use super::eigen::{Magnitudes, SolveError};
+use super::error::{Magnitudes, SolveError};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 

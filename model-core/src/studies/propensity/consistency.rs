@@ -160,7 +160,7 @@ impl Tally {
             if !(BAND_MIN..=BAND_MAX).contains(&b) {
                 return Err(format!(
                     "tally.bands has key \"{b}\", not a third-octave band ({BAND_MIN} to \
-                     {BAND_MAX}, 1e-3 Hz to the largest finite frequency)"
+                     {BAND_MAX})"
                 ));
             }
             within_squeal(format!("tally.bands[\"{b}\"] ({} Hz)", band_label(b)), c)?;
