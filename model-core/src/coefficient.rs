@@ -487,7 +487,7 @@ pub fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> 
     CoefficientError::Unknown {
         name: name.to_string(),
         known: names.join(", "),
-        suggestion: crate::check::did_you_mean(name, &names),
+        suggestion: crate::suggest::did_you_mean(name, &names),
     }
 }
 

@@ -28,6 +28,7 @@ pub mod modes;
 pub mod spec;
 #[cfg(feature = "linalg")]
 pub mod studies;
+mod suggest;
 pub mod units;
 pub mod variant;
 
@@ -53,10 +54,10 @@ pub mod __private {
     #[cfg(feature = "linalg")]
     pub use crate::assembly::reassembly::Reassembly;
     pub use crate::assembly::tables::{bake, evaluate_one, Method, Table};
-    pub use crate::check::rules::{did_you_mean, edit_distance};
     pub use crate::coefficient::{
         find_slot, for_each_value_mut, value_fields, Checked, Field, Owner, Rule, Slot,
     };
+    pub use crate::suggest::{did_you_mean, edit_distance};
     #[cfg(feature = "linalg")]
     pub use nalgebra;
 }

@@ -34,7 +34,7 @@
 //! `bodies.outer.length: expects a length (m), got N/m`.
 
 use crate::brake::reader::echo;
-use crate::check::did_you_mean;
+use crate::suggest::did_you_mean;
 use std::fmt;
 use thiserror::Error;
 
@@ -400,7 +400,7 @@ fn hint(sym: &str, expected: Option<Dimension>) -> String {
     }
     let scored: Vec<(usize, &str)> = all
         .iter()
-        .map(|c| (crate::check::rules::edit_distance(sym, c), c.as_str()))
+        .map(|c| (crate::suggest::edit_distance(sym, c), c.as_str()))
         .filter(|(d, c)| *d <= 2.max(sym.len() / 3) && *d < c.chars().count().max(1))
         .collect();
     let best = scored.iter().map(|(d, _)| *d).min();

@@ -33,8 +33,8 @@
 //! [`Spec`].
 
 use crate::brake::shown;
-use crate::check::did_you_mean;
 use crate::spec::Spec;
+use crate::suggest::did_you_mean;
 use crate::units::{self, fields, Section, UnitProblem};
 use std::path::{Path, PathBuf};
 use thiserror::Error;

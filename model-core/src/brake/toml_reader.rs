@@ -3,8 +3,8 @@
 //! (`bodies.outer.functions: expected an integer, got 20.5`) and a did-you-mean for unknown keys.
 
 use super::templates;
-use crate::check::did_you_mean;
 use crate::spec::Spec;
+use crate::suggest::did_you_mean;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 

@@ -12,7 +12,6 @@ mod site;
 pub use site::{BodyField, LiningField, Site, SpringField};
 
 pub use crate::coefficient::{for_each_value_mut, value_fields, Coefficient};
-pub(crate) use rules::did_you_mean;
 
 use crate::basis::{Basis, CyclicBasis, FreeFreeBasis, RigidBasis};
 use crate::coefficient::{CoefficientId, Field, Owner, Rule};

@@ -3,6 +3,7 @@
 use super::{Problem, Site, MAX_DOFS, MAX_FUNCTIONS};
 use crate::coefficient::{CoefficientId, Field, Owner};
 use crate::spec::{BodyKind, Spec, Value, GROUND};
+use crate::suggest::did_you_mean;
 use std::collections::HashMap;
 
 /// Slack on span checks, so that a spring at a pad's end (`x = l/2`) is inside.
@@ -99,33 +100,6 @@ impl<'s> Cx<'s> {
     fn body(&self, name: &str) -> Option<&'s BodyKind> {
         self.bodies.get(name).map(|&i| &self.spec.bodies[i].kind)
     }
-}
-
-/// ` (did you mean `x`?)` for the closest candidate within two edits, or nothing.
-pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {
-    candidates
-        .iter()
-        .map(|c| (edit_distance(name, c), *c))
-        .filter(|(d, c)| *d <= 2.max(name.len() / 3) && *d < c.len().max(1))
-        .min()
-        .map(|(_, c)| format!(" (did you mean `{c}`?)"))
-        .unwrap_or_default()
-}
-
-/// Levenshtein distance.
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 /// The span `[lo, hi]` a body's positions must lie in (`None`: any position, a translating
