@@ -5,15 +5,6 @@ use super::refinement::*;
 use super::tracking::*;
 use super::*;
 
-/// An event found on the grid, before refinement.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct RawEvent {
-    pub(super) track: usize,
-    pub(super) step: usize,
-    pub(super) onset: bool,
-    pub(super) partner: Option<usize>,
-}
-
 /// Onsets, restabilizations and coalescences between consecutive values of the tracked paths.
 pub(super) fn raw_events(len: usize, tracks: &[Track]) -> Vec<RawEvent> {
     let mut out = Vec::new();

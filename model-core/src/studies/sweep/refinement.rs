@@ -1,9 +1,17 @@
 //! Refinement of one event inside its step: bracketed root finding on a level function of the
 //! tracked mode(s), by inverse interpolation or bisection (module docs of the sweep, *Events*).
 
-use super::events::*;
 use super::tracking::*;
 use super::*;
+
+/// An event found on the grid, before refinement.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RawEvent {
+    pub(super) track: usize,
+    pub(super) step: usize,
+    pub(super) onset: bool,
+    pub(super) partner: Option<usize>,
+}
 
 /// The function whose sign change marks an event (module docs, *Events*).
 #[derive(Clone, Copy, Debug)]
