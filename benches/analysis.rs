@@ -24,8 +24,8 @@ mod common;
 
 use common::MUS;
 use criterion::{criterion_group, criterion_main, Criterion};
+use model_core::__private::studies::sensitivity::{sensitivities, sensitivities_of, Road};
 use model_core::modes::{self, Want};
-use model_core::studies::sensitivity::{sensitivities, sensitivities_of, Road};
 use model_core::{brakes, Model, RuntimeModel};
 use std::hint::black_box;
 

@@ -1,7 +1,7 @@
 //! Assembly of the 66-dof brake: what it costs to get `K0`, `K_FF`, `K_LD` for a new `mu`.
 //!
 //! Both roads sum `K(p) = sum_g c_g(p) T_g` (groups of terms by coefficient product, pre-summed,
-//! sparse: `model_core::assembly::Groups`).
+//! sparse: `model_core::__private::assembly::Groups`).
 //!
 //! - `generated_reassemble`: `brake.mu = x; brake.reassemble(&mut buffers)` (rewrites only the
 //!   groups' patterns of `K_FF` and `K_LD`, into caller-owned buffers);
@@ -25,9 +25,9 @@ mod common;
 
 use common::MUS;
 use criterion::{criterion_group, criterion_main, Criterion};
+use model_core::__private::assembly::{GroupedTables, Reassembly};
+use model_core::__private::check::{self, CheckOptions};
 use model_core::__private::{bake, Block, Method, Part, Plan};
-use model_core::assembly::{GroupedTables, Reassembly};
-use model_core::check::{self, CheckOptions};
 use model_core::{brakes, Model, RuntimeModel, StiffnessParts};
 use nalgebra::DMatrix;
 use std::hint::black_box;

@@ -10,7 +10,7 @@
 //! - `faer_gen_right`: faer's generalized (QZ) solver on `(K, M)` (`generalized_eigen`); its
 //!   values-only path returns NaN on this pair (printed before timing), so it is not timed;
 //! - `nalgebra_values`: nalgebra's `complex_eigenvalues` (Schur, no iteration limit) on `A`;
-//! - `damped_*`: `modes::solve_damped` / `damped_eigenvalues` on the 132 x 132 first-order form,
+//! - `damped_*`: `internals::damped::solve_damped` / `damped_eigenvalues` on the 132 x 132 first-order form,
 //!   real with `C = 10 M` (`damped_real_*`), complex with a loss factor 0.01 on `K`
 //!   (`damped_complex_*`).
 //!
@@ -30,7 +30,8 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::linalg::gevd;
 use faer::{Mat, Par};
-use model_core::model::DampingParts;
+use model_core::__private::model::DampingParts;
+use model_core::__private::modes as internals;
 use model_core::modes::{self, Want};
 use model_core::Model;
 use nalgebra::DMatrix;
@@ -102,7 +103,7 @@ fn faer_gen(k: &Mat<f64>, m: &Mat<f64>, right: bool, mem: &mut MemBuffer) -> Vec
 /// Largest `|a_i - b_j| / max|b|` over the closest-pairs-first matching of `a` to `b`.
 fn max_rel(a: Vec<Complex64>, b: Vec<Complex64>) -> f64 {
     let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let order = modes::nearest_assignment(&a, &b);
+    let order = internals::classify::nearest_assignment(&a, &b);
     a.iter()
         .zip(order)
         .map(|(x, j)| (x - b[j]).norm() / scale)
@@ -213,7 +214,7 @@ fn eigen(c: &mut Criterion) {
         assert!(d < tol, "{what}: eigenvalues differ by {d:e}");
     }
     for (what, d) in [("viscous", &viscous), ("structural", &structural)] {
-        let sol = modes::solve_damped(&m, &k, d, Want::RIGHT).expect("solves");
+        let sol = internals::damped::solve_damped(&m, &k, d, Want::RIGHT).expect("solves");
         eprintln!(
             "damped ({what}): {} modes, largest residual {:.1e}",
             sol.s.len(),
@@ -273,10 +274,15 @@ fn eigen(c: &mut Criterion) {
     });
     for (what, d) in [("real", &viscous), ("complex", &structural)] {
         g.bench_function(format!("damped_{what}_values"), |b| {
-            b.iter(|| modes::damped_eigenvalues(black_box(&m), black_box(&k), d).unwrap())
+            b.iter(|| {
+                internals::damped::damped_eigenvalues(black_box(&m), black_box(&k), d).unwrap()
+            })
         });
         g.bench_function(format!("damped_{what}_right"), |b| {
-            b.iter(|| modes::solve_damped(black_box(&m), black_box(&k), d, Want::RIGHT).unwrap())
+            b.iter(|| {
+                internals::damped::solve_damped(black_box(&m), black_box(&k), d, Want::RIGHT)
+                    .unwrap()
+            })
         });
     }
     g.finish();
@@ -304,7 +310,7 @@ fn median_ms(mut f: impl FnMut()) -> f64 {
 
 /// Per-call medians of every road and of the stages of `modes::solve`.
 fn medians() {
-    use model_core::modes::schur::{left_vectors, real_schur, right_vectors_packed};
+    use model_core::__private::modes::schur::{left_vectors, real_schur, right_vectors_packed};
     faer::set_global_parallelism(Par::Seq);
     let model = common::brake66();
     let (m, k) = (model.mass(), model.stiffness());
@@ -318,7 +324,7 @@ fn medians() {
         Par::Seq,
         Default::default(),
     ));
-    let sf = modes::StandardForm::new(&m, &k).unwrap();
+    let sf = internals::standard::StandardForm::new(&m, &k).unwrap();
     let schur = real_schur(sf.a.clone(), true).unwrap();
     let p = right_vectors_packed(&schur);
     let nu = schur.eigenvalues();
@@ -362,7 +368,7 @@ fn medians() {
         (
             "  stage: standard form",
             median_ms(|| {
-                black_box(modes::StandardForm::new(&m, &k).unwrap());
+                black_box(internals::standard::StandardForm::new(&m, &k).unwrap());
             }),
         ),
         (
@@ -398,7 +404,7 @@ fn medians() {
         (
             "  stage: residuals",
             median_ms(|| {
-                black_box(modes::eigen::packed_residuals(&m, &k, &nu, &p));
+                black_box(internals::eigen::packed_residuals(&m, &k, &nu, &p));
             }),
         ),
     ];

@@ -1,11 +1,11 @@
 //! The closed-form integrator the macro calls at compile time
-//! (`model_core::integrals::exact::integrate_product` on `Basis::terms`) against high-order
+//! (`model_core::__private::integrals::exact::integrate_product` on `Basis::terms`) against high-order
 //! Gauss-Legendre quadrature of the pointwise functions (`Basis::eval`), on random basis pairs,
 //! random derivative orders and intervals, pads and discs up to 60 functions.
 
-use model_core::basis::{Basis, CyclicBasis, FreeFreeBasis};
-use model_core::integrals::exact::integrate_product;
-use model_core::integrals::gauss::{order_for, GaussRule};
+use model_core::__private::basis::{Basis, CyclicBasis, FreeFreeBasis};
+use model_core::__private::integrals::exact::integrate_product;
+use model_core::__private::integrals::gauss::{order_for, GaussRule};
 use proptest::prelude::*;
 
 /// A random disc or pad with one of its functions.

@@ -435,13 +435,13 @@ fn exact_derivatives_match_central_differences_on_both_roads() {
 /// The generated groups are the runtime road's on exact integrals, bit for bit (the same grouping
 /// function on the same baked tables), and so are the matrices and a re-assembly after a change.
 fn same_groups_as_runtime_exact(generated: &mut dyn Model) {
-    use model_core::assembly::Method;
+    use model_core::__private::assembly::Method;
     let bits = |m: &DMatrix<f64>| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     let spec = generated.spec().expect("a beam brake");
     let name = spec.name.clone();
     let runtime = RuntimeModel::with(
         &spec,
-        model_core::check::CheckOptions::default(),
+        model_core::__private::check::CheckOptions::default(),
         Method::Exact,
     )
     .expect("valid");
@@ -485,7 +485,7 @@ fn same_groups_as_runtime_exact(generated: &mut dyn Model) {
         assert_eq!(bits(&a.k_imag), bits(&b.k_imag), "{name}: K_imag");
     }
     // Re-assembly into buffers equals stiffness_parts bit for bit after each change.
-    let mut buffers = model_core::assembly::Reassembly::new(generated.ndof());
+    let mut buffers = model_core::__private::assembly::Reassembly::new(generated.ndof());
     let names: Vec<String> = generated
         .coefficients()
         .into_iter()

@@ -64,7 +64,7 @@ fn the_paper_brake_with_units_equals_the_si_declaration_bit_for_bit() {
 fn the_declared_spec_reads_like_the_toml_road() {
     // The same quantities through the TOML road (model-core's normalize_units) agree too.
     let text = include_str!("../examples/heavy_vehicle.toml");
-    let toml_spec = model_core::variant::spec_from_str(text).unwrap();
+    let toml_spec = model_core::__private::variant::spec_from_str(text).unwrap();
     let mut a = Model::spec(&WithUnits::default()).unwrap();
     a.name.clone_from(&toml_spec.name);
     a.doc.clone_from(&toml_spec.doc);

@@ -2,10 +2,10 @@
 //! generator bakes into `static`s equals the dense `derivatives()` road, undamped and with every
 //! kind of damping, and the runtime brake of the same spec (exact integrals) agrees.
 
-use model_core::assembly::Method;
-use model_core::check::CheckOptions;
+use model_core::__private::assembly::Method;
+use model_core::__private::check::CheckOptions;
+use model_core::__private::studies::sensitivity::{sensitivities_of, Road, Sensitivity};
 use model_core::modes::{solve_model, Want};
-use model_core::studies::sensitivity::{sensitivities_of, Road, Sensitivity};
 use model_core::{Model, RuntimeModel};
 
 /// Worst entry difference, each against the largest `|ds/dp|` of its coefficient's column.

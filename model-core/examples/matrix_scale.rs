@@ -11,7 +11,7 @@
 //!
 //! `diagonal` makes `M` diagonal (the scaling road instead of the Cholesky road).
 
-use model_core::matrix_model::MatrixModel;
+use model_core::__private::matrix_model::MatrixModel;
 use model_core::{modes, Model};
 use std::fmt::Write as _;
 use std::time::Instant;

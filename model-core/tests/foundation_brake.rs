@@ -3,9 +3,9 @@
 mod common;
 
 use common::rel;
-use model_core::assembly::Method;
+use model_core::__private::assembly::Method;
+use model_core::__private::check::CheckOptions;
 use model_core::brakes;
-use model_core::check::CheckOptions;
 use model_core::modes::complex_modes;
 use model_core::spec::MomentForm;
 use model_core::{Model, RuntimeModel};

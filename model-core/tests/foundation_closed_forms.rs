@@ -4,10 +4,10 @@
 mod common;
 
 use common::*;
-use model_core::assembly::Method;
-use model_core::basis::{Basis, FreeFreeBasis};
-use model_core::check::CheckOptions;
-use model_core::integrals::{exact, GaussRule};
+use model_core::__private::assembly::Method;
+use model_core::__private::basis::{Basis, FreeFreeBasis};
+use model_core::__private::check::CheckOptions;
+use model_core::__private::integrals::{exact, GaussRule};
 use model_core::modes::{complex_modes, eigenvalues};
 use model_core::spec::MomentForm;
 use model_core::{Model, RuntimeModel};
@@ -33,7 +33,7 @@ fn free_pad_frequencies_match_the_closed_form_and_table_2() {
     // Two rigid-body modes at 0 Hz, then f = (beta l)^2 / (2 pi l^2) sqrt(EI / m).
     assert!(hz[0].abs() < 1e-3 && hz[1].abs() < 1e-3, "{:?}", &hz[..2]);
     for (m, f) in hz[2..].iter().enumerate() {
-        let bl = model_core::basis::free_free::beta_l(m + 1);
+        let bl = model_core::__private::basis::free_free::beta_l(m + 1);
         let closed = bl * bl / (2.0 * PI * 0.25 * 0.25) * (1.179e3f64 / 7.873).sqrt();
         assert!(
             (f - closed).abs() < 1e-9 * closed,

@@ -1,9 +1,9 @@
 //! The grouped engine (`K(p) = sum_g c_g(p) T_g`) against the term-by-term sum it replaces,
 //! against central differences, and against what the plan implies for its groups and patterns.
 
+use model_core::__private::assembly::{GroupedTables, Groups, Method, Reassembly};
+use model_core::__private::check::{self, CheckOptions, CheckedSpec};
 use model_core::__private::{bake, Baked, Block, Integrand, Part, Plan};
-use model_core::assembly::{GroupedTables, Groups, Method, Reassembly};
-use model_core::check::{self, CheckOptions, CheckedSpec};
 use model_core::spec::Spec;
 use model_core::{brakes, Model, RuntimeModel};
 use std::collections::{BTreeSet, HashMap};
@@ -25,7 +25,7 @@ const PARTS: [Part; 6] = [
 fn brakes() -> Vec<Spec> {
     let damped_text = include_str!("../../specs/brakes/heavy_vehicle_damped.toml");
     let base = include_str!("../../examples/heavy_vehicle.toml");
-    let damped = model_core::variant::spec_from_texts(
+    let damped = model_core::__private::variant::spec_from_texts(
         damped_text,
         &[("../../examples/heavy_vehicle.toml", base)],
     )

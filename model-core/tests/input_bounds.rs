@@ -2,7 +2,7 @@
 //! whose products overflow, a negative `mu` of a matrix model, Matrix Market files the reader
 //! words badly; and the sensitivity of a model with a tiny mass, computed rather than NaN.
 
-use model_core::matrix_model::{read_matrix_market, MatrixModel, MatrixPart};
+use model_core::__private::matrix_model::{read_matrix_market, MatrixModel, MatrixPart};
 use model_core::spec::{BodyKind, Value};
 use model_core::{brakes, RuntimeModel, Spec};
 use nalgebra::DMatrix;

@@ -2,8 +2,8 @@
 //! Hoffmann et al. held to its closed forms (undamped eigenvalues, the undamped critical
 //! friction, and the Routh-Hurwitz boundary with damping).
 
-use model_core::coefficient::CoefficientError;
-use model_core::matrix_model::{MatrixModel, MatrixModelError, MatrixPart};
+use model_core::__private::coefficient::CoefficientError;
+use model_core::__private::matrix_model::{MatrixModel, MatrixModelError, MatrixPart};
 use model_core::{modes, Model};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -719,7 +719,7 @@ fn bad_inputs_are_errors_naming_the_file() {
         ),
         (
             "too_many_parts",
-            (0..=model_core::matrix_model::MAX_PARTS).fold(GOOD.to_string(), |m, i| {
+            (0..=model_core::__private::matrix_model::MAX_PARTS).fold(GOOD.to_string(), |m, i| {
                 m + &format!("[[parts]]\ncoefficient = \"p{i}\"\nvalue = 0.0\nstiffness = \"Kmu.mtx\"\n")
             }),
             vec![],
@@ -755,7 +755,7 @@ fn files_above_the_size_limit_are_not_read() {
     valid_files(&dir);
     // A sparse file: its length is above the limit, its blocks are not written.
     let big = std::fs::File::create(dir.join("K.mtx")).expect("create");
-    big.set_len(model_core::matrix_model::MAX_MATRIX_FILE_BYTES + 1)
+    big.set_len(model_core::__private::matrix_model::MAX_MATRIX_FILE_BYTES + 1)
         .expect("set_len");
     let path = write(&dir, "model.toml", &GOOD.replace("K0.mtx", "K.mtx"));
     let err = MatrixModel::load(&path).expect_err("refused");
@@ -892,7 +892,7 @@ proptest! {
         }
         let dir = scratch("fuzz");
         let path = write(&dir, "A.mtx", &text);
-        match model_core::matrix_model::read_matrix_market(&path) {
+        match model_core::__private::matrix_model::read_matrix_market(&path) {
             Ok(m) => prop_assert!(m.nrows() <= 3000 && m.ncols() <= 3000),
             Err(e) => prop_assert!(e.to_string().contains("A.mtx"), "{e}"),
         }

@@ -13,8 +13,8 @@
 mod common;
 use common::set_named;
 
-use model_core::model::DampingParts;
-use model_core::modes::{self, nearest_assignment, solve_damped, Want};
+use model_core::__private::model::DampingParts;
+use model_core::__private::modes::{self, nearest_assignment, solve_damped, Want};
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 use num_complex::Complex64;

@@ -1,8 +1,8 @@
 //! Degenerate and bad models end in modes or a typed error after a bounded number of iterations,
 //! never a hang: zero stiffness, a disc with `ei = 1e-6`, entries `1e300` apart, NaN.
 
-use model_core::modes::schur::{iteration_limit, real_schur};
-use model_core::modes::{self, SolveError, StandardForm, Want};
+use model_core::__private::modes::schur::{iteration_limit, real_schur};
+use model_core::__private::modes::{self, SolveError, StandardForm, Want};
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;
 
@@ -151,7 +151,7 @@ impl Model for Poisoned {
     fn dof_labels(&self) -> Vec<String> {
         self.inner.dof_labels()
     }
-    fn layout(&self) -> model_core::model::Layout {
+    fn layout(&self) -> model_core::__private::model::Layout {
         self.inner.layout()
     }
     fn mass(&self) -> DMatrix<f64> {
@@ -176,7 +176,7 @@ impl Model for Poisoned {
     fn coefficients(&self) -> Vec<model_core::Coefficient> {
         self.inner.coefficients()
     }
-    fn rule(&self, slot: model_core::Slot) -> Option<model_core::coefficient::Rule> {
+    fn rule(&self, slot: model_core::Slot) -> Option<model_core::__private::coefficient::Rule> {
         self.inner.rule(slot)
     }
     fn value(&self, slot: model_core::Slot) -> Option<f64> {

@@ -16,7 +16,7 @@
 
 mod mutation_edits;
 
-use model_core::check::check;
+use model_core::__private::check::check;
 use model_core::modes::complex_modes;
 use model_core::{Model, RuntimeModel, Spec};
 use mutation_edits::{cases, damped_example, drive, EXAMPLE};

@@ -13,8 +13,8 @@
 mod fuzz;
 
 use fuzz::{guarded, scratch, short_message, Rng, Tally};
-use model_core::brake::{Brake, Source};
-use model_core::variant::MAX_BASE_DEPTH;
+use model_core::__private::brake::{Brake, Source};
+use model_core::__private::variant::MAX_BASE_DEPTH;
 use model_core::Model;
 use std::path::Path;
 

@@ -13,7 +13,7 @@
 mod fuzz;
 
 use fuzz::{guarded, scratch, short_message, Rng, Tally};
-use model_core::brake::{Brake, Source};
+use model_core::__private::brake::{Brake, Source};
 use model_core::modes::complex_modes;
 use model_core::Model;
 use std::path::Path;

@@ -11,7 +11,7 @@
 mod fuzz;
 
 use fuzz::{guarded, short_message, Rng, Tally};
-use model_core::studies::propensity::scatter::{parse_vary, support, Sampler, Scatter};
+use model_core::__private::studies::propensity::scatter::{parse_vary, support, Sampler, Scatter};
 use rand::SeedableRng;
 
 /// Coefficient names.

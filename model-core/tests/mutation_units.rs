@@ -12,8 +12,8 @@
 mod fuzz;
 
 use fuzz::{guarded, short_message, Rng, Tally};
-use model_core::brake::{Brake, Source};
-use model_core::units;
+use model_core::__private::brake::{Brake, Source};
+use model_core::__private::units;
 use model_core::Model;
 
 /// The spec a unit string is put into.

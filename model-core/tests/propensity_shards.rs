@@ -3,7 +3,9 @@
 //! renamed) is refused, or passes and merges into figures within their ranges; never a panic.
 //! And the share of untrusted samples a run may hold.
 
-use model_core::studies::propensity::tally::{Contribution, Tally, MAX_UNTRUSTED_PERCENT};
+use model_core::__private::studies::propensity::tally::{
+    Contribution, Tally, MAX_UNTRUSTED_PERCENT,
+};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRng, TestRunner};
 use serde_json::{json, Value};

@@ -1,8 +1,8 @@
 //! The exact and quadrature roads build the same matrices on random valid brakes.
 
-use model_core::assembly::Method;
+use model_core::__private::assembly::Method;
+use model_core::__private::check::CheckOptions;
 use model_core::brakes;
-use model_core::check::CheckOptions;
 use model_core::spec::*;
 use model_core::{Model, RuntimeModel};
 use proptest::prelude::*;
@@ -95,9 +95,9 @@ proptest! {
         switches in (any::<bool>(), any::<bool>(), any::<bool>()),
     ) {
         use model_core::__private::{bake, Part, Plan};
-        use model_core::assembly::GroupedTables;
+        use model_core::__private::assembly::GroupedTables;
         let spec = variant(counts, geometry, switches);
-        let c = model_core::check::check_with(&spec, CheckOptions::default()).unwrap();
+        let c = model_core::__private::check::check_with(&spec, CheckOptions::default()).unwrap();
         let n = c.ndof();
         let values: Vec<f64> = c.coefficients().iter().map(|k| k.value).collect();
         for method in [Method::Exact, Method::Quadrature] {
@@ -129,7 +129,7 @@ proptest! {
 /// declared zero damping adds nothing.
 #[test]
 fn damping_terms_are_the_declared_multiples_of_the_blocks() {
-    use model_core::check::CheckOptions;
+    use model_core::__private::check::CheckOptions;
     let plain = RuntimeModel::new(&brakes::calibrated()).unwrap();
     let m = plain.mass();
     let k = plain.stiffness_parts();

@@ -53,7 +53,7 @@ fn all_terms_equals_analyze_on_every_damped_example() {
     // the undamped split called stable (issue: "analyze finds 1 and mechanisms 0").
     for name in ["first", "even", "uneven"] {
         let path = root.join(format!("examples/minimal_2dof/model_damped_{name}.toml"));
-        let mut m = model_core::matrix_model::MatrixModel::load(&path).unwrap();
+        let mut m = model_core::__private::matrix_model::MatrixModel::load(&path).unwrap();
         for mu in [0.0, 0.2, 0.4, 0.6] {
             set_named(&mut m, "mu", mu).unwrap();
             let n = all_terms_is_analyze(&m, &format!("{name} at mu = {mu}"));
@@ -63,8 +63,10 @@ fn all_terms_equals_analyze_on_every_damped_example() {
         }
     }
     // The specs crate's damped variant, read from its TOML difference.
-    let spec = model_core::variant::load_spec(&root.join("specs/brakes/heavy_vehicle_damped.toml"))
-        .unwrap();
+    let spec = model_core::__private::variant::load_spec(
+        &root.join("specs/brakes/heavy_vehicle_damped.toml"),
+    )
+    .unwrap();
     all_terms_is_analyze(&RuntimeModel::new(&spec).unwrap(), "heavy_vehicle_damped");
     // Modal damping 0.01 on disc and pads: damping quietens four of the five undamped modes
     // (analyze finds 1; the undamped split said 5).
@@ -84,7 +86,7 @@ fn all_terms_equals_analyze_on_every_damped_example() {
 /// Entries near 1e154 overflow `sum x^2`; the scaled sum keeps the norm finite and right.
 #[test]
 fn frobenius_norm_does_not_overflow() {
-    use model_core::studies::mechanism::frobenius;
+    use model_core::__private::studies::mechanism::frobenius;
     let m = nalgebra::DMatrix::<f64>::from_element(3, 3, 1e160);
     assert!(m.norm().is_infinite());
     let f = frobenius(&m);

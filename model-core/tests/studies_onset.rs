@@ -3,7 +3,7 @@
 //! undamped, the coalescence `mu0 = (k12 + (k11 - k22)^2 / (4 k21)) / kn`; damped, the
 //! Hurwitz condition of the characteristic quartic.
 
-use model_core::matrix_model::{MatrixModel, MatrixPart};
+use model_core::__private::matrix_model::{MatrixModel, MatrixPart};
 use model_core::studies::{
     onsets, stability_boundary, sweep, CoalescenceKind, CrossingKind, OnsetOptions, SweepOptions,
 };
@@ -225,7 +225,7 @@ fn sweeps_longer_than_a_chunk_are_the_same_serial_and_on_two_threads() {
             )
         })
         .unwrap();
-    assert!(values.len() > 3 * model_core::studies::sweep::CHUNK);
+    assert!(values.len() > 3 * model_core::__private::studies::sweep::CHUNK);
     assert_eq!(a, b);
 }
 

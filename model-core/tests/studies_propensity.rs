@@ -2,12 +2,12 @@
 //! onset, the Wilson interval's 1/sqrt(N) shrinkage, Sobol indices where one input decides,
 //! thread-count independence and the exact merge of shards.
 
-use model_core::matrix_model::{MatrixModel, MatrixPart};
-use model_core::modes::complex_modes;
-use model_core::studies::propensity::{
+use model_core::__private::matrix_model::{MatrixModel, MatrixPart};
+use model_core::__private::studies::propensity::{
     parse_vary, propensity, Criterion, Method, Propensity, PropensityOptions, SampleRecord,
     Scatter, Tally,
 };
+use model_core::modes::complex_modes;
 use model_core::studies::Control;
 use model_core::{brakes, Model, RuntimeModel};
 use nalgebra::DMatrix;

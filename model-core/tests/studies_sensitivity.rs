@@ -4,14 +4,14 @@
 
 mod common;
 
-use model_core::assembly::Method;
-use model_core::check::CheckOptions;
-use model_core::model::{DampingParts, Derivatives, Layout};
-use model_core::modes::{self, solve, solve_damped, solve_model, Want};
-use model_core::studies::sensitivities;
-use model_core::studies::sensitivity::{
+use model_core::__private::assembly::Method;
+use model_core::__private::check::CheckOptions;
+use model_core::__private::model::{DampingParts, Derivatives, Layout};
+use model_core::__private::modes::{self, solve, solve_damped, solve_model, Want};
+use model_core::__private::studies::sensitivity::{
     eigenvalue_derivatives, sensitivities_of, MatrixDerivatives, Road, Sensitivity,
 };
+use model_core::studies::sensitivities;
 use model_core::{brakes, Coefficient, Model, RuntimeModel, Spec, StiffnessParts};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -26,7 +26,7 @@ fn brake() -> RuntimeModel {
 fn damped_every_kind() -> RuntimeModel {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/brakes/heavy_vehicle_damped.toml");
-    let spec = model_core::variant::load_spec(&path).unwrap();
+    let spec = model_core::__private::variant::load_spec(&path).unwrap();
     RuntimeModel::new(&spec).unwrap()
 }
 
@@ -367,7 +367,7 @@ impl Model for Plain {
         self.0.coefficients()
     }
     // `slot`, `check` and `set` are the trait's defaults.
-    fn rule(&self, slot: model_core::Slot) -> Option<model_core::coefficient::Rule> {
+    fn rule(&self, slot: model_core::Slot) -> Option<model_core::__private::coefficient::Rule> {
         self.0.rule(slot)
     }
     fn value(&self, slot: model_core::Slot) -> Option<f64> {
@@ -494,7 +494,7 @@ fn damped_sensitivities_from_left_and_right_vectors_agree_with_central_differenc
 
 #[test]
 fn matrix_derivatives_are_the_models_exact_ones() {
-    use model_core::studies::sensitivity::matrix_derivatives;
+    use model_core::__private::studies::sensitivity::matrix_derivatives;
     let b = damped_every_kind();
     for (i, c) in b.coefficients().iter().enumerate().step_by(7) {
         let d: Derivatives = b.derivatives(i).unwrap();
@@ -509,7 +509,7 @@ fn matrix_derivatives_are_the_models_exact_ones() {
 fn a_brake_given_as_matrices_takes_the_exact_derivatives_road() {
     // K = K0 + mu K_mu: dK/dmu = K_mu exactly, which the differences of the matrices (exact for
     // an affine model) confirm to round-off.
-    use model_core::matrix_model::MatrixModel;
+    use model_core::__private::matrix_model::MatrixModel;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/minimal_2dof");
     for manifest in ["model.toml", "model_damped_uneven.toml"] {
         let model = MatrixModel::load(dir.join(manifest)).unwrap();

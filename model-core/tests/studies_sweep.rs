@@ -1,7 +1,7 @@
 //! Sweep and tracking on the calibrated brake: Fig. 6, identity along the locus, step
 //! independence, parallel = serial, refined onsets, reported waves, progress.
 
-use model_core::modes::classify::frequency_hz;
+use model_core::__private::modes::classify::frequency_hz;
 use model_core::modes::complex_modes;
 use model_core::studies::{sweep, CoalescenceKind, Control, Sweep, SweepOptions};
 use model_core::{brakes, Model, RuntimeModel};

@@ -1,7 +1,7 @@
 //! One test per validation rule: each problem names the field path and the offending value.
 
+use model_core::__private::check::{check, Problems, MAX_FUNCTIONS};
 use model_core::brakes;
-use model_core::check::{check, Problems, MAX_FUNCTIONS};
 use model_core::spec::*;
 
 mod common;
@@ -287,7 +287,7 @@ fn one_bad_length_is_one_problem() {
 /// `Model::set` applies the spec's own rules (one rule table) on the runtime road.
 #[test]
 fn set_validates_with_the_spec_rules() {
-    use model_core::coefficient::Rule;
+    use model_core::__private::coefficient::Rule;
     use model_core::{CoefficientError, Model, RuntimeModel};
     let mut m = RuntimeModel::new(&brakes::calibrated()).unwrap();
     // `mu` is used only as a friction coefficient: its rule is friction's.

@@ -66,7 +66,7 @@ pub struct Num {
     pub tokens: TokenStream,
     /// The dimension of its unit, when one was written (`250 mm`; the value is SI), or why the
     /// unit does not read (reported with the field path by `crate::units::check`).
-    pub unit: Option<Result<model_core::units::Dimension, String>>,
+    pub unit: Option<Result<model_core::__private::units::Dimension, String>>,
 }
 
 /// A field value.

@@ -3,8 +3,8 @@
 
 use crate::errors::Errors;
 use crate::lower::Lowered;
+use model_core::__private::check::{self, CheckedSpec, Site};
 use model_core::__private::value_fields;
-use model_core::check::{self, CheckedSpec, Site};
 use model_core::spec::Value;
 use model_core::CoefficientId;
 use std::collections::{HashMap, HashSet};

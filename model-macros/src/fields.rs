@@ -9,8 +9,8 @@
 
 use crate::errors::Errors;
 use crate::lower::Lowered;
+use model_core::__private::check::{CheckedSpec, Coefficient, Site};
 use model_core::__private::{Field, Owner};
-use model_core::check::{CheckedSpec, Coefficient, Site};
 use model_core::spec::{Spec, Spring, Value};
 use model_core::CoefficientId;
 use proc_macro2::{Ident, Span};

@@ -7,7 +7,7 @@
 //! `^` with an optionally signed integer, `1` before `/`, and parentheses. It ends at `,`, `]`,
 //! `}`, `;`, `--` and at the spring statement's words `at`, `stiffness` and `damping`.
 
-use model_core::units::{self, Dimension};
+use model_core::__private::units::{self, Dimension};
 use proc_macro2::TokenStream;
 use quote::ToTokens;
 use syn::ext::IdentExt;

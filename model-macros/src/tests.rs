@@ -156,7 +156,12 @@ fn a_negative_damping_is_an_error_on_its_token() {
 }
 
 /// The lowered declaration of `src` and the problems validation finds in it.
-fn lowered_problems(src: &str) -> (crate::lower::Lowered, Vec<model_core::check::Problem>) {
+fn lowered_problems(
+    src: &str,
+) -> (
+    crate::lower::Lowered,
+    Vec<model_core::__private::check::Problem>,
+) {
     let decl: crate::ast::ModelDecl = syn::parse_str(src).expect("parses");
     let mut errors = crate::errors::Errors::default();
     let lowered = match &decl.base {
@@ -166,7 +171,7 @@ fn lowered_problems(src: &str) -> (crate::lower::Lowered, Vec<model_core::check:
             based.expect("the variant merges").lowered
         }
     };
-    let problems = model_core::check::check(&lowered.spec)
+    let problems = model_core::__private::check::check(&lowered.spec)
         .expect_err("invalid")
         .0;
     (lowered, problems)
@@ -201,7 +206,7 @@ fn each_problem_lands_on_the_tokens_of_its_own_site() {
 /// value that came through it points at the override.
 #[test]
 fn a_variant_parameter_override_is_located() {
-    use model_core::check::Site;
+    use model_core::__private::check::Site;
     use model_core::CoefficientId;
     let src = "pub struct V: from \"../examples/heavy_vehicle.toml\";\nparams { mu = -0.5 }";
     let (lowered, problems) = lowered_problems(src);

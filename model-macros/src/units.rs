@@ -1,6 +1,6 @@
 //! Quantities with units in `brake_model!`: a number followed by unit tokens (`length: 250 mm`,
 //! `ei: 1.179e3 N m^2`, `stiffness: 1.215e10 N/m^2`, `preload: 100 kN/m`), read with
-//! model-core's one unit parser ([`model_core::units`]) and checked against its one dimension
+//! model-core's one unit parser ([`model_core::__private::units`]) and checked against its one dimension
 //! table, so the macro and the TOML loader cannot disagree. Values are SI from here on: the
 //! generated code never sees a unit.
 //!
@@ -9,7 +9,7 @@
 
 use crate::ast::{BodyDecl, Item, LiningDecl, ModelDecl, ParamDecl, SpringDecl, Val};
 use crate::errors::Errors;
-use model_core::units::{self, field_kind, FieldKind, ParamDimensions, Section};
+use model_core::__private::units::{self, field_kind, FieldKind, ParamDimensions, Section};
 use quote::ToTokens;
 
 /// Checks the dimension of every quantity written with a unit against its field, and that each

@@ -14,7 +14,7 @@
 //! Why a base file rather than a `macro_rules!` callback from another declared brake: the file
 //! is the one description the CLI, the specs and the docs share (a TOML spec, itself possibly
 //! a variant), it needs no macro ordering or `#[macro_export]` across crates, and model-core's
-//! one merge ([`model_core::variant`]) applies to both roads, with the same matching rules
+//! one merge ([`model_core::__private::variant`]) applies to both roads, with the same matching rules
 //! (bodies and params by name, linings by `disc ~ pad`, springs by `a -- b at positions`).
 //!
 //! The file is read at compile time relative to the crate's `CARGO_MANIFEST_DIR`; the expansion
@@ -26,7 +26,7 @@
 use crate::ast::{BodyDecl, DampingDecl, Item, LiningDecl, ModelDecl, ParamDecl, SpringDecl, Val};
 use crate::errors::Errors;
 use crate::lower::{self, Lowered, Statement};
-use model_core::variant;
+use model_core::__private::variant;
 use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 use std::path::PathBuf;
@@ -293,7 +293,7 @@ fn read_base(base: &LitStr, errors: &mut Errors) -> Option<(toml::Table, Vec<Pat
         }
     };
     let mut value = resolved.value;
-    if let Err(p) = model_core::units::normalize_units(&mut value) {
+    if let Err(p) = model_core::__private::units::normalize_units(&mut value) {
         let all: Vec<String> = p.iter().map(ToString::to_string).collect();
         errors.push(at_base(format!("{}: {}", path.display(), all.join("; "))));
         return None;

@@ -9,7 +9,7 @@ use super::json::{csv_of, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
 use super::output::{self, Mode, OutputArgs, Supports};
 use super::table::{Align, Table};
 use clap::Args;
-use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
+use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::modes::{wave_name, ComplexMode, ModeClass};
 use model_core::Model;
 

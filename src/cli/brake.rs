@@ -1,11 +1,13 @@
 //! Which brake a command works on: the clap options that choose and adjust it, turned into a
-//! [`model_core::brake::Source`] and [`Overrides`] and opened by model-core; then (for most
+//! [`model_core::Source`] and [`Overrides`] and opened by model-core; then (for most
 //! commands) solved, with the trust check.
 
 use super::error::CliError;
 use super::format;
 use clap::{Args, ValueEnum};
-use model_core::brake::{self as core, fields, LoadError, Override, Overrides, Setting, Source};
+use model_core::__private::brake::{
+    self as core, fields, LoadError, Override, Overrides, Setting, Source,
+};
 use model_core::modes::{complex_modes, Modes};
 use model_core::spec::{MomentForm, Spec};
 use model_core::Model;
@@ -14,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 /// Largest relative residual of a mode the CLI prints as a result: the solver's own bound (the
 /// check here also covers results a study assembles from several solves).
-pub const MAX_RESIDUAL: f64 = model_core::modes::eigen::TRUSTED_RESIDUAL;
+pub const MAX_RESIDUAL: f64 = model_core::__private::modes::eigen::TRUSTED_RESIDUAL;
 
 /// A built-in brake (docs/model.md, parameter sets).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -152,7 +154,7 @@ pub fn mu_value(brake: &Brake, model: &dyn Model) -> Option<f64> {
 }
 
 /// The SI unit of a runtime coefficient, for axis labels and headers
-/// ([`model_core::brake::fields::unit_of`]): `-` for a dimensionless one, `None` when unknown.
+/// ([`model_core::__private::brake::fields::unit_of`]): `-` for a dimensionless one, `None` when unknown.
 pub fn unit_of(brake: &Brake, model: &dyn Model, name: &str) -> Option<String> {
     fields::unit_of(brake.spec.as_ref(), model, name)
 }
@@ -284,7 +286,7 @@ impl BrakeArgs {
     }
 
     /// The files the command reads (an output must never replace one); the files they name
-    /// (bases, matrices) are in the input set once read ([`model_core::brake::files_read`]).
+    /// (bases, matrices) are in the input set once read ([`model_core::__private::brake::files_read`]).
     pub fn inputs(&self) -> Vec<&Path> {
         self.spec
             .iter()
@@ -423,9 +425,9 @@ pub fn mu_summary(spec: &Spec) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use model_core::brake::parse_spec;
+    use model_core::parse_spec;
+    use model_core::MatrixModel;
     use model_core::brakes;
-    use model_core::matrix_model::MatrixModel;
 
     fn example() -> String {
         crate::cli::spec::to_toml(&brakes::calibrated()).unwrap()
@@ -438,7 +440,7 @@ mod tests {
 
     /// A 2-dof matrix model: `M = I`, `K = diag(1, 4) + mu [[0, -1], [0, 0]]`.
     fn two_dof() -> BrakeModel {
-        use model_core::matrix_model::MatrixPart;
+        use model_core::__private::matrix_model::MatrixPart;
         let part = MatrixPart {
             coefficient: "mu".into(),
             value: 0.1,

@@ -6,7 +6,7 @@ use super::error::CliError;
 use super::format;
 use super::table::{Align, Table};
 use clap::Args;
-use model_core::coefficient::{value_fields, Coefficient, Owner};
+use model_core::__private::coefficient::{value_fields, Coefficient, Owner};
 use model_core::spec::{BodyKind, Spec, Value};
 use model_core::{CoefficientId, Model};
 use std::collections::BTreeMap;

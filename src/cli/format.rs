@@ -8,7 +8,7 @@
 //! `0`. Coefficient values print with up to nine decimals so that grid round-off
 //! (`0.30000000000000004`) disappears, in exponent form outside 1e-3 ..= 1e5.
 
-use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
+use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::modes::ComplexMode;
 
 /// `v` with `decimals` decimals; a value that rounds to zero has no sign.

@@ -4,7 +4,7 @@
 //! selection of those keys ([`csv_of`]).
 
 use super::error::CliError;
-use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
+use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::modes::Modes;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;

@@ -10,7 +10,7 @@
 use super::error::CliError;
 use super::plot;
 use clap::Args;
-use model_core::brake::{files_read, shown, FileId};
+use model_core::__private::brake::{files_read, shown, FileId};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -149,7 +149,7 @@ fn target_of(path: &Path) -> Result<PathBuf, CliError> {
 }
 
 /// Refuses an output whose target is one of the command's inputs: one of `inputs` or any file
-/// read so far ([`model_core::brake::files_read`]: variant bases, .mtx files, scatter files,
+/// read so far ([`model_core::__private::brake::files_read`]: variant bases, .mtx files, scatter files,
 /// shards), compared by canonical path and by (device, inode), so that neither a symlink nor a
 /// hard link to an input passes.
 pub fn refuse_inputs(path: &Path, target: &Path, inputs: &[&Path]) -> Result<(), CliError> {

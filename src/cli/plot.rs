@@ -49,7 +49,7 @@ pub fn format_of(path: &Path) -> Result<Format, CliError> {
         Some("png") => Ok(Format::Png),
         _ => Err(CliError::usage(format!(
             "--plot {}: the file name must end in .svg or .png",
-            model_core::brake::shown(path)
+            model_core::__private::brake::shown(path)
         ))),
     }
 }
@@ -68,7 +68,7 @@ pub fn render(
 ) -> Result<(), CliError> {
     register_font();
     let format = format_of(path)?;
-    let shown = model_core::brake::shown(path);
+    let shown = model_core::__private::brake::shown(path);
     let fail = |e: String| CliError::failure(format!("writing plot {shown}: {e}"));
     // Through a file beside it, renamed into place, never over an input (output::write_file).
     super::output::write_file(path, |tmp| match format {

@@ -9,9 +9,9 @@ use super::plot::{self, err};
 use super::table::{Align, Table};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use model_core::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
-use model_core::studies::propensity::tally::{band_edges, band_label};
-use model_core::studies::propensity::{
+use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
+use model_core::__private::studies::propensity::tally::{band_edges, band_label};
+use model_core::__private::studies::propensity::{
     parse_vary, propensity, Criterion, Estimate, Method, PropensityOptions, SampleRecord, Scatter,
     ScatterFile, Tally,
 };
@@ -351,8 +351,8 @@ fn read_scatter(args: &PropensityArgs) -> Result<Vec<Scatter>, CliError> {
         let file: ScatterFile = toml::from_str(&text).map_err(|e| {
             CliError::usage(format!(
                 "{} is not a valid scatter file:\n{}",
-                model_core::brake::shown(path),
-                model_core::brake::reader::toml_message(&text, &e)
+                model_core::__private::brake::shown(path),
+                model_core::__private::brake::reader::toml_message(&text, &e)
             ))
         })?;
         if file.scatter.is_empty() {
@@ -756,7 +756,7 @@ fn coarse(t: &Tally, n: usize) -> Vec<(f64, f64, f64)> {
         .map(|i| (lo + i as f64 * width, lo + (i + 1) as f64 * width, 0.0))
         .collect();
     for (&k, &c) in &t.growth {
-        let (a, b) = model_core::studies::propensity::tally::bin_range(k);
+        let (a, b) = model_core::__private::studies::propensity::tally::bin_range(k);
         let (a, b) = (a.clamp(lo, hi), b.clamp(lo, hi));
         if b <= a {
             let i = (((a - lo) / width) as usize).min(n - 1);

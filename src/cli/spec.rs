@@ -22,7 +22,8 @@ pub fn run(args: &SpecArgs) -> Result<String, CliError> {
     let brake = args.brake.load()?;
     let spec = brake.beam("spec")?;
     // Print only a spec that `analyze` accepts (`squeal spec --mu -1` is refused here).
-    model_core::check::check(spec).map_err(|p| CliError::from(p).within(&brake.source))?;
+    model_core::__private::check::check(spec)
+        .map_err(|p| CliError::from(p).within(&brake.source))?;
     let (body, units) = if args.units {
         (
             to_toml_with_units(spec)?,
@@ -57,7 +58,7 @@ pub fn to_toml(spec: &Spec) -> Result<String, CliError> {
 pub fn to_toml_with_units(spec: &Spec) -> Result<String, CliError> {
     let failure = |e: String| CliError::failure(format!("writing TOML: {e}"));
     let mut value = toml::Value::try_from(spec).map_err(|e| failure(e.to_string()))?;
-    model_core::units::with_units(&mut value).map_err(|p| {
+    model_core::__private::units::with_units(&mut value).map_err(|p| {
         failure(
             p.iter()
                 .map(ToString::to_string)
@@ -140,7 +141,10 @@ mod tests {
             assert_eq!(toml::from_str::<Spec>(&text).unwrap(), spec);
             let text = to_toml_with_units(&spec).unwrap();
             assert!(text.contains("\"4.09e12 N/m\""), "{text}");
-            assert_eq!(model_core::variant::spec_from_str(&text).unwrap(), spec);
+            assert_eq!(
+                model_core::__private::variant::spec_from_str(&text).unwrap(),
+                spec
+            );
         }
     }
 }

@@ -10,7 +10,7 @@ use super::plot::{self, colour, err, padded, STABLE};
 use super::progress::{bar, control};
 use super::table::{Align, Table};
 use clap::Args;
-use model_core::modes::classify::frequency_hz;
+use model_core::modes::frequency_hz;
 use model_core::modes::wave_name;
 use model_core::studies::{sweep, Sweep, SweepOptions, Track};
 use model_core::Model;

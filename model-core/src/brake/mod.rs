@@ -2,11 +2,11 @@
 //! manifest of matrices, with overrides; read, checked and assembled into one [`crate::Model`].
 //!
 //! ```no_run
-//! use model_core::brake::{Brake, Source};
+//! use model_core::{Brake, Source};
 //! use model_core::Model;
 //! let brake = Brake::open(Source::SpecFile("my_brake.toml".into()))?;
 //! println!("{} dofs", brake.ndof());
-//! # Ok::<(), model_core::brake::LoadError>(())
+//! # Ok::<(), model_core::LoadError>(())
 //! ```
 //!
 //! Every file is read by [`reader`], which refuses anything but a regular file under a size

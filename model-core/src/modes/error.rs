@@ -6,7 +6,7 @@ use num_complex::Complex64;
 use std::fmt;
 
 /// Largest stiffness (N/m) relative to the softest body's `EI / L^3` that a model may hold
-/// (the reasoning is in [`super::contrast`]).
+/// (the reasoning is in the `contrast` stage of `modes`).
 pub const MAX_CONTRAST: f64 = 1e12;
 
 /// Largest residual (see [`super::eigen::residual`]) of a mode that is returned as a result.
@@ -129,7 +129,7 @@ pub enum SolveError {
         /// Magnitudes of the inputs.
         magnitudes: Magnitudes,
     },
-    /// A stiffness too far above the bodies' for double precision ([`super::contrast`]).
+    /// A stiffness too far above the bodies' for double precision (the `contrast` stage of `modes`).
     #[error(
         "{coefficient} = {value:.3e} {unit} ({joint}) is {contrast:.1e} times `{body}`'s EI/L^3 \
          ({body_stiffness:.1e} N/m),\nbeyond the {:.0e} double precision resolves: make that \

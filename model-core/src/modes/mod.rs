@@ -2,32 +2,36 @@
 //! disc waves.
 //!
 //! One entry point per question, each dispatching on [`Model::damping_parts`]: `None` runs the
-//! undamped `n`-size road ([`eigen::solve`], [`eigen::eigenvalues`]), `Some` the first-order
-//! `2n` road ([`damped`]). Both start from the [`StandardForm`] / [`MassMetric`] (the finite
-//! checks and the mass scaling, written once) and end in the bounded [`schur`] iteration, so
-//! every solve terminates; a solve that cannot be trusted is a [`SolveError`].
+//! undamped `n`-size road ([`solve`], [`eigenvalues`]), `Some` the first-order `2n` road (the
+//! private `damped` stage). Both start from one standard form (the finite checks and the mass
+//! scaling, written once) and end in the bounded real Schur iteration (`schur`, a port of
+//! LAPACK's `dlahqr`), so every solve terminates; a solve that cannot be trusted is a
+//! [`SolveError`]. Every eigenvalue carries its error bound and [`ModeClass`].
 //! - [`complex_modes`]: every mode with its shape, classified;
 //! - [`eigenvalues_of`]: values only (what sweeps and maps solve at each point);
 //! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
 //! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`].
 
-pub mod certify;
-pub mod classify;
-pub mod contrast;
-pub mod damped;
-pub mod eigen;
-pub mod error;
+pub(crate) mod certify;
+pub(crate) mod classify;
+pub(crate) mod contrast;
+pub(crate) mod damped;
+pub(crate) mod eigen;
+pub(crate) mod error;
 mod labels;
 #[cfg(feature = "serde")]
 mod record;
-pub mod schur;
-pub mod standard;
+pub(crate) mod schur;
+pub(crate) mod standard;
 
-pub use certify::{ModeClass, Problem};
-pub use classify::{by_frequency, disc_wave, is_unstable, nearest_assignment, s_from_nu, DiscWave};
-pub use damped::{damped_eigenvalues, solve_damped};
+pub use certify::ModeClass;
+pub use classify::{by_frequency, frequency_hz, is_unstable, DiscWave};
 pub use eigen::{eigenvalues, solve, EigenSolution, Magnitudes, SolveError, Want};
-pub use standard::{MassMetric, StandardForm};
+
+pub(crate) use certify::Problem;
+pub(crate) use classify::{disc_wave, nearest_assignment};
+pub(crate) use damped::{damped_eigenvalues, solve_damped};
+pub(crate) use standard::{MassMetric, StandardForm};
 
 use crate::model::{Layout, Model};
 use nalgebra::{DMatrix, DVector};
@@ -52,8 +56,7 @@ pub struct ComplexMode {
     pub unstable: bool,
     /// Unstable, stable, or unresolved by [`ComplexMode::error_bound`] ([`ModeClass::of`]).
     pub class: ModeClass,
-    /// First-order bound on the error of `s`, 1/s ([`certify`]: condition number times backward
-    /// error); infinite when the eigenvalue is defective.
+    /// First-order bound on the error of `s`, 1/s (condition number times backward error); infinite when the eigenvalue is defective.
     pub error_bound: f64,
     /// The disc wave, when the model has a disc.
     pub wave: Option<DiscWave>,

@@ -1,28 +1,33 @@
-//! Studies that explain squeal, on any [`Model`] (generated or runtime). Each
+//! Studies that explain squeal, on any [`Model`] (generated, runtime or matrices). Each
 //! returns plain data; printing and plotting are the caller's business.
 //!
-//! - [`sweep`](mod@sweep): a runtime coefficient swept with mode tracking (root locus, paper Fig. 6),
+//! - [`sweep()`]: a runtime coefficient swept with mode tracking (root locus, paper Fig. 6),
 //!   onset values and coalescence points;
-//! - [`convergence`](mod@convergence): frequencies and growth rates against test-function counts (Figs. 4, 5);
-//! - [`mechanism`]: solutions with `K_FF` or `K_LD` removed, Frobenius norms (eq. 15, section 3.3);
-//! - [`sensitivity`]: `ds/dp` of every mode to every runtime coefficient (left and right vectors);
-//! - [`shapes`]: deflection of every body over one cycle (Fig. 7) and the basis trust flag;
-//! - [`stability_map`](mod@stability_map): the largest growth rate on a grid of two coefficients;
-//! - [`onset`]: exact onsets along one coefficient and the stability boundary against a second;
-//! - [`paradox`](mod@paradox): the onsets as disc and pad damping go to zero (destabilisation paradox).
+//! - [`convergence()`]: frequencies and growth rates against test-function counts (Figs. 4, 5);
+//! - [`mechanism_split`]: solutions with `K_FF` or `K_LD` removed, Frobenius norms (eq. 15,
+//!   section 3.3);
+//! - [`sensitivities`]: `ds/dp` of every mode to every runtime coefficient (left and right
+//!   vectors);
+//! - [`deflection_shapes`]: deflection of every body over one cycle (Fig. 7) and the basis trust
+//!   flag;
+//! - [`stability_map()`]: the largest growth rate on a grid of two coefficients;
+//! - [`onsets`]: exact onsets along one coefficient, and [`stability_boundary`] against a second;
+//! - [`paradox()`]: the onsets as disc and pad damping go to zero (destabilisation paradox);
+//! - [`propensity()`]: the probability of squeal under declared scatter of the coefficients.
 //!
+//! Every study takes its coefficients as [`Slot`]s and a [`Control`] (progress, stop, threads).
 //! Every list of modes in the studies is sorted by [`crate::modes::by_frequency`].
 
-pub mod control;
-pub mod convergence;
-pub mod mechanism;
-pub mod onset;
-pub mod paradox;
-pub mod propensity;
-pub mod sensitivity;
-pub mod shapes;
-pub mod stability_map;
-pub mod sweep;
+pub(crate) mod control;
+pub(crate) mod convergence;
+pub(crate) mod mechanism;
+pub(crate) mod onset;
+pub(crate) mod paradox;
+pub(crate) mod propensity;
+pub(crate) mod sensitivity;
+pub(crate) mod shapes;
+pub(crate) mod stability_map;
+pub(crate) mod sweep;
 
 pub use control::Control;
 pub use convergence::{convergence, convergence_with, Convergence, ConvergencePoint};
@@ -31,7 +36,11 @@ pub use onset::{
     onsets, stability_boundary, BoundaryBranch, Onset, OnsetOptions, Onsets, StabilityBoundary,
 };
 pub use paradox::{paradox, DampingPath, Paradox, ParadoxOptions, ParadoxPath};
-pub use sensitivity::{sensitivities, Sensitivity};
+pub use propensity::{
+    parse_vary, propensity, Criterion, Distribution, Estimate, Method, Propensity,
+    PropensityOptions, SampleRecord, Scatter, ScatterError, SobolIndex,
+};
+pub use sensitivity::{sensitivities, Road, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};
 pub use stability_map::{stability_map, stability_map_with, MapOptions, StabilityMap};
 pub use sweep::{

@@ -4,7 +4,7 @@
 
 use super::tables::private;
 use crate::fields::Fields;
-use model_core::check::CheckedSpec;
+use model_core::__private::check::CheckedSpec;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
@@ -36,18 +36,18 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
     let layout = c.bodies().iter().map(|b| {
         let (bname, offset, len) = (&b.name, b.offset, b.basis.len());
         let tag = match b.basis {
-            model_core::basis::Basis::Cyclic(_) => quote!(Disc),
-            model_core::basis::Basis::FreeFree(_) => quote!(Pad),
-            model_core::basis::Basis::Rigid(_) => quote!(Rigid),
+            model_core::__private::basis::Basis::Cyclic(_) => quote!(Disc),
+            model_core::__private::basis::Basis::FreeFree(_) => quote!(Pad),
+            model_core::__private::basis::Basis::Rigid(_) => quote!(Rigid),
         };
-        quote!(::model_core::model::BodyDofs { name: ::std::string::String::from(#bname), tag: ::model_core::model::BodyTag::#tag, offset: #offset, len: #len })
+        quote!(::model_core::__private::model::BodyDofs { name: ::std::string::String::from(#bname), tag: ::model_core::__private::model::BodyTag::#tag, offset: #offset, len: #len })
     });
     let declared_spec = super::spec::tokens(c.spec());
     let damped = c.spec().declares_damping();
     let modal = c.spec().bodies.iter().enumerate().any(|(i, _)| {
         c.slot(
-            model_core::coefficient::Owner::Body(i),
-            model_core::coefficient::Field::DampingRatio,
+            model_core::__private::coefficient::Owner::Body(i),
+            model_core::__private::coefficient::Field::DampingRatio,
         )
         .is_some()
     });
@@ -134,14 +134,14 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             pub const MODAL_DAMPING: bool = #modal;
 
             /// Fresh re-assembly buffers of this model's size (written by the first `reassemble`).
-            pub fn reassembly(&self) -> ::model_core::assembly::Reassembly {
-                ::model_core::assembly::Reassembly::new(#n)
+            pub fn reassembly(&self) -> ::model_core::__private::assembly::Reassembly {
+                ::model_core::__private::assembly::Reassembly::new(#n)
             }
 
             /// `K0`, `K_FF`, `K_LD` into the buffers of `r`, rewriting only the parts whose
             /// groups use a field changed since `r` last saw this model, each over its own
             /// pattern; the same bits as `stiffness_parts()`.
-            pub fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
+            pub fn reassemble<'r>(&self, r: &'r mut ::model_core::__private::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
                 r.update(__BM_GROUPS, &self.coefficient_values())
             }
 
@@ -158,8 +158,8 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             fn dof_labels(&self) -> ::std::vec::Vec<::std::string::String> {
                 Self::DOF_LABELS.iter().map(|s| ::std::string::String::from(*s)).collect()
             }
-            fn layout(&self) -> ::model_core::model::Layout {
-                ::model_core::model::Layout { bodies: ::std::vec![#(#layout),*] }
+            fn layout(&self) -> ::model_core::__private::model::Layout {
+                ::model_core::__private::model::Layout { bodies: ::std::vec![#(#layout),*] }
             }
             fn mass(&self) -> #na::DMatrix<f64> {
                 __bm_dense(&#name::mass(self))
@@ -203,7 +203,7 @@ pub fn emit(c: &CheckedSpec, fields: &Fields, name: &Ident) -> TokenStream {
             fn has_modal_damping(&self) -> bool {
                 Self::MODAL_DAMPING
             }
-            fn reassemble<'r>(&self, r: &'r mut ::model_core::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
+            fn reassemble<'r>(&self, r: &'r mut ::model_core::__private::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
                 #name::reassemble(self, r)
             }
             fn slot(&self, name: &str) -> ::core::result::Result<::model_core::Slot, ::model_core::CoefficientError> {

@@ -19,8 +19,8 @@ mod tables;
 
 use crate::fields::Fields;
 use crate::lower::Lowered;
+use model_core::__private::check::CheckedSpec;
 use model_core::__private::Baked;
-use model_core::check::CheckedSpec;
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 
@@ -39,7 +39,11 @@ pub fn lit(v: f64) -> TokenStream {
 pub fn emit(lowered: &Lowered, c: &CheckedSpec, fields: &Fields, baked: &Baked) -> TokenStream {
     let name = syn::Ident::new(
         &c.spec().name,
-        crate::ast::first_span(lowered.spans.locate(model_core::check::Site::Bodies)),
+        crate::ast::first_span(
+            lowered
+                .spans
+                .locate(model_core::__private::check::Site::Bodies),
+        ),
     );
     let structure = structure::emit(lowered, c, fields, &name);
     let tables = tables::emit(c, baked);

@@ -3,7 +3,7 @@
 use super::lit;
 use crate::fields::Fields;
 use crate::lower::Lowered;
-use model_core::check::CheckedSpec;
+use model_core::__private::check::CheckedSpec;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 

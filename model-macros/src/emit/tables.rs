@@ -3,9 +3,9 @@
 //! model-core's own types: the groups, and the term tables of the modal damping ratios only.
 
 use super::lit;
+use model_core::__private::assembly::GroupedTables;
+use model_core::__private::check::CheckedSpec;
 use model_core::__private::{Baked, Block, Field, Owner, Part, Rule};
-use model_core::assembly::GroupedTables;
-use model_core::check::CheckedSpec;
 use model_core::CoefficientId;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};

@@ -4,7 +4,7 @@ use super::reader::Fields;
 use super::spans::Statement;
 use super::Cx;
 use crate::ast::{BodyDecl, Val};
-use model_core::check::{BodyField, Site};
+use model_core::__private::check::{BodyField, Site};
 use model_core::spec::{Body, BodyKind, Disc, Pad, Pitch, Rigid, Side};
 use quote::ToTokens;
 

@@ -1,5 +1,5 @@
 //! Stage 2, lower: the syntax tree into a [`model_core::Spec`], remembering for every site (the
-//! typed keys [`model_core::check::Problem`] carries) the tokens it came from.
+//! typed keys [`model_core::__private::check::Problem`] carries) the tokens it came from.
 //!
 //! Grammar-level mistakes (unknown, duplicate or missing fields, a value of the wrong kind) are
 //! reported here; everything about the physics is left to model-core's validation.
@@ -13,7 +13,7 @@ pub use spans::{Spans, Statement};
 
 use crate::ast::{Item, ModelDecl, ParamDecl};
 use crate::errors::Errors;
-use model_core::check::Site;
+use model_core::__private::check::Site;
 use model_core::spec::{Param, Spec};
 use model_core::CoefficientId;
 use quote::ToTokens;

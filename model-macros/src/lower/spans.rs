@@ -1,8 +1,8 @@
 //! Where each part of a declaration came from: the tokens of every [`Site`] the lowering saw, so
 //! that a problem keyed by a site becomes an error on the user's own tokens.
 
+use model_core::__private::check::{BodyField, LiningField, Site, SpringField};
 use model_core::__private::{Field, Owner};
-use model_core::check::{BodyField, LiningField, Site, SpringField};
 use model_core::CoefficientId;
 use proc_macro2::TokenStream;
 use std::collections::HashMap;

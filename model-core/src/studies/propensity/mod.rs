@@ -204,7 +204,7 @@ fn admitted_scatter<M: Model + ?Sized>(
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
-/// use model_core::studies::propensity::{parse_vary, propensity, Method, PropensityOptions};
+/// use model_core::studies::{parse_vary, propensity, Method, PropensityOptions};
 /// use model_core::studies::Control;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let scatter = [parse_vary("mu=uniform(0.3,0.4)").unwrap()];

@@ -1,7 +1,7 @@
 //! Eigenvalues of a sample, and the vectors of the squealing modes only (for their disc wave).
 //!
 //! Undamped: the standard form `A = L^-1 K L^-T` and its real Schur form `A = Z T Z^T` (the
-//! bounded iteration of [`crate::modes::schur`]); accumulating `Z` costs about what the
+//! bounded iteration of `modes::schur`); accumulating `Z` costs about what the
 //! values-only iteration costs, so the eigenvalues and, only for the squealing modes, their
 //! vectors come from one factorisation: inverse iteration on the quasi-triangular `T` (an upper
 //! Hessenberg matrix, so its LU with partial pivoting costs `O(n^2)`: row swaps only between
