@@ -425,9 +425,9 @@ pub fn mu_summary(spec: &Spec) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use model_core::brakes;
     use model_core::parse_spec;
     use model_core::MatrixModel;
-    use model_core::brakes;
 
     fn example() -> String {
         crate::cli::spec::to_toml(&brakes::calibrated()).unwrap()

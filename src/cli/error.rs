@@ -6,10 +6,10 @@
 //! file). clap uses 2 for its own errors too. Every conversion from a library error is here, so
 //! each command maps the same error to the same code.
 
-use model_core::Problems;
 use model_core::modes::SolveError;
 use model_core::studies::StudyError;
 use model_core::CoefficientError;
+use model_core::Problems;
 
 /// Exit code of bad usage or bad input.
 pub const USAGE: u8 = 2;
