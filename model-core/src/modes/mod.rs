@@ -9,7 +9,9 @@
 //! - [`complex_modes`]: every mode with its shape, classified;
 //! - [`eigenvalues_of`]: values only (what sweeps and maps solve at each point);
 //! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
-//! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`].
+//! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`];
+//! - [`vectors::Vectors::solve`]: `s` with every residual checked, and the vector of any mode
+//!   on request (what propensity solves per sample).
 
 pub mod certify;
 pub mod classify;
@@ -22,6 +24,7 @@ mod labels;
 mod record;
 pub mod schur;
 pub mod standard;
+pub mod vectors;
 
 pub use certify::{ModeClass, Problem};
 pub use classify::{by_frequency, disc_wave, is_unstable, nearest_assignment, s_from_nu, DiscWave};

@@ -7,7 +7,7 @@
 //! as untrusted ([`Tally::untrusted`]) and adds nothing else; a run with more than
 //! [`tally::MAX_UNTRUSTED_PERCENT`] % of them has no result ([`Tally::check_trust`]). For the
 //! modes that squeal it finds each one's disc wave from its vector by inverse iteration
-//! ([`vectors`]: one Hessenberg reduction per squealing sample, `O(n^2)` per mode). Samples are
+//! ([`crate::modes::vectors`]: one Hessenberg reduction per squealing sample, `O(n^2)` per mode). Samples are
 //! processed in index order in chunks, spread over the rayon pool, and folded into a [`Tally`]
 //! of integer counts: memory does not grow with the number of samples, and the result is the
 //! same, bit for bit, for any thread count, and for shards merged with [`Tally::merge`]
@@ -27,19 +27,18 @@ pub mod design;
 pub mod refusal;
 pub mod scatter;
 pub mod tally;
-pub mod vectors;
 
 pub use design::Method;
 pub use scatter::{
     parse_vary, Distribution, Sampler, Scatter, ScatterEntry, ScatterError, ScatterFile,
 };
 pub use tally::{Estimate, SobolIndex, Tally};
-pub use vectors::Vectors;
 
 use super::{Control, StudyError};
 use crate::coefficient::Admitted;
 use crate::model::{Layout, Model};
 use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
+use crate::modes::vectors::Vectors;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
