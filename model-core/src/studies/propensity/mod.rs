@@ -2,12 +2,12 @@
 //! family and third-octave band, and which scatter matters.
 //!
 //! Each sample sets the varied coefficients, solves for the eigenvalues and checks every mode's
-//! residual against the trust limit every other command applies ([`Vectors::solve`], damped
-//! when the model declares damping). A sample whose solve fails or cannot be trusted is counted
-//! as untrusted ([`Tally::untrusted`]) and adds nothing else; a run with more than
-//! [`tally::MAX_UNTRUSTED_PERCENT`] % of them has no result ([`Tally::check_trust`]). For the
-//! modes that squeal it finds each one's disc wave from its vector by inverse iteration
-//! ([`crate::modes::vectors`]: one Hessenberg reduction per squealing sample, `O(n^2)` per mode). Samples are
+//! residual against the trust limit every other command applies
+//! ([`crate::modes::vectors::Vectors::solve`], damped when the model declares damping). A sample
+//! whose solve fails or cannot be trusted is counted as untrusted ([`Tally::untrusted`]) and adds
+//! nothing else; a run with more than [`tally::MAX_UNTRUSTED_PERCENT`] % of them has no result
+//! ([`Tally::check_trust`]). The modes that squeal are classified by the disc wave of the right
+//! vectors that residual check computed (no second solve). Samples are
 //! processed in index order in chunks, spread over the rayon pool, and folded into a [`Tally`]
 //! of integer counts: memory does not grow with the number of samples, and the result is the
 //! same, bit for bit, for any thread count, and for shards merged with [`Tally::merge`]
@@ -25,6 +25,7 @@
 mod consistency;
 pub mod design;
 pub mod refusal;
+mod sample;
 pub mod scatter;
 pub mod tally;
 
@@ -36,11 +37,11 @@ pub use tally::{Estimate, SobolIndex, Tally};
 
 use super::{Control, StudyError};
 use crate::coefficient::Admitted;
-use crate::model::{Layout, Model};
-use crate::modes::classify::{disc_wave, frequency_hz, is_unstable};
-use crate::modes::vectors::Vectors;
+use crate::model::Model;
+use crate::modes::classify::is_unstable;
 use num_complex::Complex64;
 use rayon::prelude::*;
+use sample::{Plan, Worker};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicU64, Ordering};
 use tally::Contribution;
@@ -232,49 +233,8 @@ fn run<M: Model + Clone>(
     on_sample: &mut (dyn FnMut(&SampleRecord) -> Result<(), String> + Send),
 ) -> Result<Propensity, StudyError> {
     let invalid = |m: String| StudyError::Invalid(m);
-    if scatter.is_empty() {
-        return Err(invalid(
-            "no scatter declared: give --vary NAME=DIST(...) or a [[scatter]] file".into(),
-        ));
-    }
+    check_options(scatter, options).map_err(invalid)?;
     let [start, end] = options.range;
-    if options.samples == 0 || start > end || end > options.samples {
-        return Err(invalid(format!(
-            "samples {}..{} of {}: not a slice of the run",
-            start, end, options.samples
-        )));
-    }
-    if options.sobol_samples > options.samples {
-        return Err(invalid(format!(
-            "sobol samples = {} exceeds samples = {}",
-            options.sobol_samples, options.samples
-        )));
-    }
-    if options.method == Method::LatinHypercube && options.samples > u32::MAX as u64 {
-        return Err(invalid(format!(
-            "a Latin hypercube of {} samples: at most {} (one stratum per sample)",
-            options.samples,
-            u32::MAX
-        )));
-    }
-    if options.method == Method::Sobol && scatter.len() > design::MAX_SOBOL_INPUTS {
-        return Err(invalid(format!(
-            "{} inputs: the Sobol design takes at most {}",
-            scatter.len(),
-            design::MAX_SOBOL_INPUTS
-        )));
-    }
-    match options.criterion {
-        Criterion::MinGrowth(g) if !g.is_finite() => {
-            return Err(invalid(format!("min growth = {g} is not a finite number")))
-        }
-        Criterion::MaxDampingRatio(z) if !(z.is_finite() && (-1.0..=1.0).contains(&z)) => {
-            return Err(invalid(format!(
-                "max damping ratio = {z} must be a number in [-1, 1]"
-            )))
-        }
-        _ => {}
-    }
     let ranges = admitted_scatter(model, scatter).map_err(|e| invalid(e.to_string()))?;
     let samplers: Vec<Sampler> = scatter
         .iter()
@@ -352,215 +312,50 @@ fn run<M: Model + Clone>(
     })
 }
 
-/// Everything a worker reads.
-struct Plan<'a> {
-    samplers: &'a [Sampler],
-    names: &'a [String],
-    /// Per input: its slot and the support checked against its rule.
-    ranges: &'a [Admitted],
-    layout: &'a Layout,
-    options: &'a PropensityOptions,
-}
-
-/// One thread's model.
-struct Worker<M> {
-    model: M,
-}
-
-impl<M: Model> Worker<M> {
-    fn set(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<(), StudyError> {
-        for ((name, range), &v) in plan.names.iter().zip(plan.ranges).zip(x) {
-            // Inside the support checked up front: no second rule check. A draw rounded just
-            // outside it is checked as any other setting.
-            match range.at(v) {
-                Some(c) => self.model.apply(c),
-                None => self
-                    .model
-                    .set(range.slot(), v)
-                    .map_err(|e| StudyError::Invalid(format!("setting {name} = {v}: {e}")))?,
-            }
+/// Refuses options no run can take: no scatter, a range that is not a slice of the run, more
+/// Sobol samples than samples, a design that cannot hold the samples or inputs, or a criterion
+/// that is not a number in its range.
+fn check_options(scatter: &[Scatter], options: &PropensityOptions) -> Result<(), String> {
+    if scatter.is_empty() {
+        return Err("no scatter declared: give --vary NAME=DIST(...) or a [[scatter]] file".into());
+    }
+    let [start, end] = options.range;
+    if options.samples == 0 || start > end || end > options.samples {
+        return Err(format!(
+            "samples {}..{} of {}: not a slice of the run",
+            start, end, options.samples
+        ));
+    }
+    if options.sobol_samples > options.samples {
+        return Err(format!(
+            "sobol samples = {} exceeds samples = {}",
+            options.sobol_samples, options.samples
+        ));
+    }
+    if options.method == Method::LatinHypercube && options.samples > u32::MAX as u64 {
+        return Err(format!(
+            "a Latin hypercube of {} samples: at most {} (one stratum per sample)",
+            options.samples,
+            u32::MAX
+        ));
+    }
+    if options.method == Method::Sobol && scatter.len() > design::MAX_SOBOL_INPUTS {
+        return Err(format!(
+            "{} inputs: the Sobol design takes at most {}",
+            scatter.len(),
+            design::MAX_SOBOL_INPUTS
+        ));
+    }
+    match options.criterion {
+        Criterion::MinGrowth(g) if !g.is_finite() => {
+            return Err(format!("min growth = {g} is not a finite number"))
         }
-        Ok(())
-    }
-
-    /// The squeal indicator at `x` (values only), or why the solve failed. The residuals are
-    /// checked on the base samples only: a pick-freeze point has the same distribution as a
-    /// base sample, so the base samples' untrusted share estimates these points' too, and a
-    /// values-only solve costs half of one with vectors.
-    fn squeals(&mut self, plan: &Plan<'_>, x: &[f64]) -> Result<Result<bool, String>, StudyError> {
-        self.set(plan, x)?;
-        let c = plan.options.criterion;
-        Ok(match crate::modes::eigenvalues_of(&self.model) {
-            Ok(s) => Ok(s.iter().any(|&s| c.squeals(s))),
-            Err(e) => Err(e.to_string()),
-        })
-    }
-
-    fn sample(
-        &mut self,
-        plan: &Plan<'_>,
-        index: u64,
-    ) -> Result<(SampleRecord, Contribution), StudyError> {
-        let o = plan.options;
-        let d = plan.samplers.len();
-        let mut rng = design::stream(o.seed, index);
-        let draw = |rng: &mut rand_chacha::ChaCha8Rng, first: usize| -> (Vec<f64>, Vec<f64>) {
-            match o.method {
-                Method::MonteCarlo => {
-                    let x: Vec<f64> = plan.samplers.iter().map(|s| s.draw(rng)).collect();
-                    let u = plan
-                        .samplers
-                        .iter()
-                        .zip(&x)
-                        .map(|(s, &v)| s.unit(v))
-                        .collect();
-                    (x, u)
-                }
-                method => {
-                    let u = design::unit_point(method, o.seed, o.samples, index, first, d, rng);
-                    let x = plan
-                        .samplers
-                        .iter()
-                        .zip(&u)
-                        .map(|(s, &u)| s.at(u))
-                        .collect();
-                    (x, u)
-                }
-            }
-        };
-        let (xa, units) = draw(&mut rng, 0);
-        self.set(plan, &xa)?;
-        let (point, vectors) = match Vectors::solve(&self.model) {
-            Ok(solved) => solved,
-            Err(e) => return Ok(untrusted(index, xa, e.to_string())),
-        };
-        let c = o.criterion;
-        let top = point
-            .iter()
-            .copied()
-            .max_by(|p, q| p.re.total_cmp(&q.re))
-            .unwrap_or_default();
-        let mut families = Vec::new();
-        let mut nds = Vec::new();
-        let mut bands = Vec::new();
-        let mut top_wave = None;
-        let mut unstable_modes = 0;
-        for &s in point.iter().filter(|&&s| c.squeals(s)) {
-            unstable_modes += 1;
-            let band = tally::band_of(frequency_hz(s));
-            if !bands.contains(&band) {
-                bands.push(band);
-            }
-            let wave = if plan.layout.disc().is_some() {
-                wave_of(&vectors, plan.layout, s)
-            } else {
-                None
-            };
-            let family = match wave {
-                Some((k, w)) => {
-                    if !nds.contains(&(k as u32)) {
-                        nds.push(k as u32);
-                    }
-                    format!("{k} {w}")
-                }
-                None => "-".to_string(),
-            };
-            if !families.contains(&family) {
-                families.push(family);
-            }
-            if s == top {
-                top_wave = wave;
-            }
+        Criterion::MaxDampingRatio(z) if !(z.is_finite() && (-1.0..=1.0).contains(&z)) => {
+            return Err(format!(
+                "max damping ratio = {z} must be a number in [-1, 1]"
+            ))
         }
-        let squeals = unstable_modes > 0;
-        let sobol = if index < o.sobol_samples {
-            let (xb, _) = draw(&mut rng, d);
-            // A pick-freeze solve that cannot be trusted makes the whole sample untrusted.
-            let fb = match self.squeals(plan, &xb)? {
-                Ok(f) => f,
-                Err(why) => return Ok(untrusted(index, xa, why)),
-            };
-            let mut fab = Vec::with_capacity(d);
-            for j in 0..d {
-                let mut x = xa.clone();
-                x[j] = xb[j];
-                match self.squeals(plan, &x)? {
-                    Ok(f) => fab.push(f),
-                    Err(why) => return Ok(untrusted(index, xa, why)),
-                }
-            }
-            Some((fb, fab))
-        } else {
-            None
-        };
-        let record = SampleRecord {
-            index,
-            inputs: xa,
-            squeals,
-            unstable_modes,
-            max_growth: top.re,
-            frequency_hz: frequency_hz(top),
-            nodal_diameters: top_wave.map(|w| w.0),
-            wave: top_wave.map(|w| w.1),
-            untrusted: None,
-        };
-        let contribution = Contribution {
-            index,
-            units,
-            max_growth: top.re,
-            squeals,
-            families,
-            nodal_diameters: nds,
-            bands,
-            sobol,
-            untrusted: false,
-        };
-        Ok((record, contribution))
+        _ => {}
     }
-}
-
-/// What an untrusted sample gives: its record saying why, and a contribution that counts it
-/// as untrusted only.
-fn untrusted(index: u64, inputs: Vec<f64>, why: String) -> (SampleRecord, Contribution) {
-    let record = SampleRecord {
-        index,
-        inputs,
-        squeals: false,
-        unstable_modes: 0,
-        max_growth: f64::NAN,
-        frequency_hz: f64::NAN,
-        nodal_diameters: None,
-        wave: None,
-        untrusted: Some(why),
-    };
-    let contribution = Contribution {
-        index,
-        units: Vec::new(),
-        max_growth: f64::NAN,
-        squeals: false,
-        families: Vec::new(),
-        nodal_diameters: Vec::new(),
-        bands: Vec::new(),
-        sobol: None,
-        untrusted: true,
-    };
-    (record, contribution)
-}
-
-/// `forward` (D > 0.5), `backward` (D < -0.5) or `standing`.
-fn wave_label(direction: f64) -> &'static str {
-    if direction > 0.5 {
-        "forward"
-    } else if direction < -0.5 {
-        "backward"
-    } else {
-        "standing"
-    }
-}
-
-/// Nodal diameters and wave of the mode with eigenvalue `s`, from its right vector.
-pub fn wave_of(vectors: &Vectors, layout: &Layout, s: Complex64) -> Option<(usize, &'static str)> {
-    let q = vectors.vector(s)?;
-    let w = disc_wave(layout, &q)?;
-    Some((w.nodal_diameters, wave_label(w.direction)))
+    Ok(())
 }
