@@ -10,7 +10,9 @@
 //! - [`complex_modes`]: every mode with its shape, classified;
 //! - [`eigenvalues_of`]: values only (what sweeps and maps solve at each point);
 //! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
-//! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`].
+//! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`];
+//! - [`vectors::Vectors::solve`]: `s` with every residual checked, and the vector of any mode
+//!   on request (what propensity solves per sample).
 
 pub(crate) mod certify;
 pub(crate) mod classify;
@@ -23,6 +25,7 @@ mod labels;
 mod record;
 pub(crate) mod schur;
 pub(crate) mod standard;
+pub(crate) mod vectors;
 
 pub use certify::ModeClass;
 pub use classify::{by_frequency, frequency_hz, is_unstable, DiscWave};
@@ -31,7 +34,7 @@ pub use eigen::{eigenvalues, solve, EigenSolution, Magnitudes, SolveError, Want}
 pub(crate) use certify::Problem;
 pub(crate) use classify::{disc_wave, nearest_assignment};
 pub(crate) use damped::{damped_eigenvalues, solve_damped};
-pub(crate) use standard::{MassMetric, StandardForm};
+pub(crate) use standard::StandardForm;
 
 use crate::model::{Layout, Model};
 use nalgebra::{DMatrix, DVector};
