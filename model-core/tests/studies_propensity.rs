@@ -4,7 +4,7 @@
 
 use model_core::__private::matrix_model::{MatrixModel, MatrixPart};
 use model_core::__private::studies::propensity::{
-    parse_vary, propensity, Criterion, Method, Propensity, PropensityOptions, SampleRecord,
+    parse_vary, propensity, Criterion, Sampling, Propensity, PropensityOptions, SampleRecord,
     Scatter, Tally,
 };
 use model_core::modes::complex_modes;
@@ -82,7 +82,7 @@ fn eight_diameter_probability_is_the_share_above_its_onset() {
     assert!((0.3..0.9).contains(&exact), "onset {onset}");
     let model = brake();
     let scatter = [parse_vary("mu=uniform(0.1,0.5)").unwrap()];
-    let mut options = PropensityOptions::new(Method::MonteCarlo, 20_000, 1);
+    let mut options = PropensityOptions::new(Sampling::MonteCarlo, 20_000, 1);
     options.sobol_samples = 0;
     let (big, records) = run_with(&model, &scatter, &options);
     let e = big.tally.nodal_diameter_estimate(8);
@@ -106,7 +106,7 @@ fn eight_diameter_probability_is_the_share_above_its_onset() {
     let mut inside = 0;
     let mut widths = Vec::new();
     for seed in 1..=20u64 {
-        let mut o = PropensityOptions::new(Method::MonteCarlo, 2_000, seed);
+        let mut o = PropensityOptions::new(Sampling::MonteCarlo, 2_000, seed);
         o.sobol_samples = 0;
         let (run, _) = run_with(&model, &scatter, &o);
         let e = run.tally.nodal_diameter_estimate(8);
@@ -144,7 +144,7 @@ fn sobol_indices_find_the_one_input_that_decides() {
         ))
         .unwrap(),
     ];
-    let mut options = PropensityOptions::new(Method::Sobol, 1024, 5);
+    let mut options = PropensityOptions::new(Sampling::Sobol, 1024, 5);
     options.sobol_samples = 1024;
     let (run, _) = run_with(&model, &scatter, &options);
     let p = run.tally.probability().p;
@@ -175,7 +175,7 @@ fn small_case() -> (RuntimeModel, Vec<Scatter>) {
 #[test]
 fn one_thread_and_two_threads_give_the_same_result() {
     let (model, scatter) = small_case();
-    for method in [Method::MonteCarlo, Method::LatinHypercube, Method::Sobol] {
+    for method in [Sampling::MonteCarlo, Sampling::LatinHypercube, Sampling::Sobol] {
         let mut options = PropensityOptions::new(method, 200, 3);
         options.sobol_samples = 40;
         let pool = |n| {
@@ -196,7 +196,7 @@ fn one_thread_and_two_threads_give_the_same_result() {
 #[test]
 fn merged_shards_equal_one_run() {
     let (model, scatter) = small_case();
-    let mut options = PropensityOptions::new(Method::LatinHypercube, 240, 9);
+    let mut options = PropensityOptions::new(Sampling::LatinHypercube, 240, 9);
     options.sobol_samples = 50;
     options.criterion = Criterion::MinGrowth(50.0);
     let (whole, _) = run_with(&model, &scatter, &options);
@@ -229,7 +229,7 @@ fn merged_shards_equal_one_run() {
 fn latin_hypercube_strata_hold_one_sample_each() {
     let model = brake();
     let scatter = [parse_vary("mu=uniform(0.2,0.4)").unwrap()];
-    let mut options = PropensityOptions::new(Method::LatinHypercube, 50, 2);
+    let mut options = PropensityOptions::new(Sampling::LatinHypercube, 50, 2);
     options.sobol_samples = 0;
     let (_, records) = run_with(&model, &scatter, &options);
     let mut strata: Vec<usize> = records
@@ -248,7 +248,7 @@ fn bad_declarations_against_the_model_are_errors() {
         propensity(
             &model,
             &[parse_vary(s).unwrap()],
-            &PropensityOptions::new(Method::MonteCarlo, 4, 1),
+            &PropensityOptions::new(Sampling::MonteCarlo, 4, 1),
             &Control::new().with_stop(stop.clone()),
             &mut |_| Ok(()),
         )
@@ -298,7 +298,7 @@ fn bad_declarations_against_the_model_are_errors() {
     let ok = propensity(
         &model,
         &[parse_vary("mu=normal(0.35,0.05)[0,1]").unwrap()],
-        &PropensityOptions::new(Method::MonteCarlo, 4, 1),
+        &PropensityOptions::new(Sampling::MonteCarlo, 4, 1),
         &Control::new().with_stop(stop.clone()),
         &mut |_| Ok(()),
     );
@@ -309,7 +309,7 @@ fn bad_declarations_against_the_model_are_errors() {
 fn a_stop_request_ends_the_run_with_what_was_done() {
     let model = brake();
     let scatter = [parse_vary("mu=uniform(0.2,0.4)").unwrap()];
-    let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
+    let mut options = PropensityOptions::new(Sampling::MonteCarlo, 100_000, 1);
     options.sobol_samples = 0;
     let stop = Arc::new(AtomicBool::new(false));
     let mut seen = 0u64;
@@ -358,7 +358,7 @@ fn samples_that_cannot_be_trusted_are_counted_not_tallied() {
     // trusted"); propensity reported "squeals in 0 of 40". Every sample is untrusted now, the
     // run stops once the share is past its limit whatever the rest gives, and has no result.
     let scatter = [parse_vary("mu=uniform(0.1,0.9)").unwrap()];
-    let mut options = PropensityOptions::new(Method::MonteCarlo, 100_000, 1);
+    let mut options = PropensityOptions::new(Sampling::MonteCarlo, 100_000, 1);
     options.sobol_samples = 0;
     let run = |model: &MatrixModel, options: &PropensityOptions| {
         propensity(model, &scatter, options, &Control::new(), &mut |_| Ok(())).unwrap()

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::__private::studies::propensity::tally::{band_edges, band_label};
 use model_core::__private::studies::propensity::{
-    parse_vary, propensity, Criterion, Estimate, Method, PropensityOptions, SampleRecord, Scatter,
+    parse_vary, propensity, Criterion, Estimate, Sampling, PropensityOptions, SampleRecord, Scatter,
     ScatterFile, Tally,
 };
 use model_core::studies::{Control, StudyError};
@@ -41,12 +41,12 @@ pub enum MethodArg {
     Sobol,
 }
 
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Method {
+impl From<MethodArg> for Sampling {
+    fn from(m: MethodArg) -> Sampling {
         match m {
-            MethodArg::MonteCarlo => Method::MonteCarlo,
-            MethodArg::LatinHypercube => Method::LatinHypercube,
-            MethodArg::Sobol => Method::Sobol,
+            MethodArg::MonteCarlo => Sampling::MonteCarlo,
+            MethodArg::LatinHypercube => Sampling::LatinHypercube,
+            MethodArg::Sobol => Sampling::Sobol,
         }
     }
 }

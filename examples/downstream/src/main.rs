@@ -127,7 +127,7 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
     out.push(format!("convergence: {} points", conv.points.len()));
 
     let scatter = [parse_vary("mu=uniform(0.3,0.5)")?];
-    let options = PropensityOptions::new(studies::Method::MonteCarlo, size.samples, 7);
+    let options = PropensityOptions::new(studies::Sampling::MonteCarlo, size.samples, 7);
     let p = propensity(&brake, &scatter, &options, &Control::default(), &mut |_| {
         Ok(())
     })?;

@@ -37,7 +37,7 @@ pub use onset::{
 };
 pub use paradox::{paradox, DampingPath, Paradox, ParadoxOptions, ParadoxPath};
 pub use propensity::{
-    parse_vary, propensity, Criterion, Distribution, Estimate, Method, Propensity,
+    parse_vary, propensity, Criterion, Distribution, Estimate, Sampling, Propensity,
     PropensityOptions, SampleRecord, Scatter, ScatterError, SobolIndex,
 };
 pub use sensitivity::{sensitivities, Road, Sensitivity};

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// How the samples are placed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Method {
+pub enum Sampling {
     /// Independent draws (rand_distr samplers).
     MonteCarlo,
     /// Latin hypercube: each input's range cut into `n` equiprobable strata, one sample in each,
@@ -22,13 +22,13 @@ pub enum Method {
     Sobol,
 }
 
-impl Method {
+impl Sampling {
     /// The name users type.
     pub fn name(self) -> &'static str {
         match self {
-            Method::MonteCarlo => "monte-carlo",
-            Method::LatinHypercube => "latin-hypercube",
-            Method::Sobol => "sobol",
+            Sampling::MonteCarlo => "monte-carlo",
+            Sampling::LatinHypercube => "latin-hypercube",
+            Sampling::Sobol => "sobol",
         }
     }
 }
@@ -100,7 +100,7 @@ pub fn permute(i: u32, len: u32, p: u32) -> u32 {
 /// Unit numbers in (0, 1) of sample `index` of `n`, dimensions `first..first + count`
 /// (a stratified design: Latin hypercube or Sobol). `rng` is the sample's stream (jitter).
 pub fn unit_point<R: Rng>(
-    method: Method,
+    method: Sampling,
     seed: u64,
     n: u64,
     index: u64,
@@ -112,12 +112,12 @@ pub fn unit_point<R: Rng>(
     let open = |u: f64| u.clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON / 2.0);
     (first..first + count)
         .map(|d| match method {
-            Method::LatinHypercube => {
+            Sampling::LatinHypercube => {
                 let len = n.min(u32::MAX as u64) as u32;
                 let stratum = permute(index as u32, len, key(seed, d as u64 + 1));
                 open((stratum as f64 + jitter(rng)) / len as f64)
             }
-            Method::Sobol => {
+            Sampling::Sobol => {
                 let block = index / SOBOL_BLOCK;
                 let i = (index % SOBOL_BLOCK) as u32;
                 let scramble = key(seed, (block << 16) ^ 0x5_0b01);
@@ -126,7 +126,7 @@ pub fn unit_point<R: Rng>(
                 // keeps the stratification and gives full double precision (and no exact 0).
                 open(u + jitter(rng) * (1.0 / (1u64 << 24) as f64))
             }
-            Method::MonteCarlo => open(jitter(rng)),
+            Sampling::MonteCarlo => open(jitter(rng)),
         })
         .collect()
 }
@@ -153,7 +153,7 @@ mod tests {
         let mut seen = vec![0u32; n as usize];
         for i in 0..n {
             let mut rng = stream(7, i);
-            let u = unit_point(Method::LatinHypercube, 7, n, i, 0, 2, &mut rng);
+            let u = unit_point(Sampling::LatinHypercube, 7, n, i, 0, 2, &mut rng);
             seen[(u[1] * n as f64) as usize] += 1;
         }
         assert!(seen.iter().all(|&c| c == 1));

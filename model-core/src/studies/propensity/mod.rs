@@ -29,7 +29,7 @@ mod sample;
 pub mod scatter;
 pub mod tally;
 
-pub use design::Method;
+pub use design::Sampling;
 pub use scatter::{
     parse_vary, Distribution, Sampler, Scatter, ScatterEntry, ScatterError, ScatterFile,
 };
@@ -76,7 +76,7 @@ impl Criterion {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PropensityOptions {
     /// Sampling design.
-    pub method: Method,
+    pub method: Sampling,
     /// Samples in the whole run.
     pub samples: u64,
     /// Seed of every stream.
@@ -91,7 +91,7 @@ pub struct PropensityOptions {
 
 impl PropensityOptions {
     /// Options for `samples` samples, the whole run, with up to 4096 Sobol base samples.
-    pub fn new(method: Method, samples: u64, seed: u64) -> PropensityOptions {
+    pub fn new(method: Sampling, samples: u64, seed: u64) -> PropensityOptions {
         PropensityOptions {
             method,
             samples,
@@ -204,11 +204,11 @@ fn admitted_scatter<M: Model + ?Sized>(
 ///
 /// ```
 /// use model_core::{brakes, RuntimeModel};
-/// use model_core::studies::{parse_vary, propensity, Method, PropensityOptions};
+/// use model_core::studies::{parse_vary, propensity, Sampling, PropensityOptions};
 /// use model_core::studies::Control;
 /// let brake = RuntimeModel::new(&brakes::calibrated()).unwrap();
 /// let scatter = [parse_vary("mu=uniform(0.3,0.4)").unwrap()];
-/// let mut options = PropensityOptions::new(Method::Sobol, 16, 1);
+/// let mut options = PropensityOptions::new(Sampling::Sobol, 16, 1);
 /// options.sobol_samples = 0;
 /// let run = propensity(&brake, &scatter, &options, &Control::new(), &mut |_| Ok(())).unwrap();
 /// assert_eq!(run.tally.samples, 16);
@@ -332,14 +332,14 @@ fn check_options(scatter: &[Scatter], options: &PropensityOptions) -> Result<(),
             options.sobol_samples, options.samples
         ));
     }
-    if options.method == Method::LatinHypercube && options.samples > u32::MAX as u64 {
+    if options.method == Sampling::LatinHypercube && options.samples > u32::MAX as u64 {
         return Err(format!(
             "a Latin hypercube of {} samples: at most {} (one stratum per sample)",
             options.samples,
             u32::MAX
         ));
     }
-    if options.method == Method::Sobol && scatter.len() > design::MAX_SOBOL_INPUTS {
+    if options.method == Sampling::Sobol && scatter.len() > design::MAX_SOBOL_INPUTS {
         return Err(format!(
             "{} inputs: the Sobol design takes at most {}",
             scatter.len(),

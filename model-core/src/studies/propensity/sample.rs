@@ -3,7 +3,7 @@
 //! wave from the vectors that check computed; for a Sobol base sample also the pick-freeze
 //! solves (values only).
 
-use super::design::{self, Method};
+use super::design::{self, Sampling};
 use super::tally::{self, Contribution};
 use super::{PropensityOptions, SampleRecord, Sampler};
 use crate::coefficient::Admitted;
@@ -48,7 +48,7 @@ struct Squealing {
 fn draw(plan: &Plan<'_>, rng: &mut ChaCha8Rng, index: u64, first: usize) -> (Vec<f64>, Vec<f64>) {
     let o = plan.options;
     match o.method {
-        Method::MonteCarlo => {
+        Sampling::MonteCarlo => {
             let x: Vec<f64> = plan.samplers.iter().map(|s| s.draw(rng)).collect();
             let u = plan
                 .samplers
