@@ -276,12 +276,14 @@ impl CoefficientId {
             field_id(Owner::Lining(i.parse().ok()?), f)?
         } else if let Some(rest) = name.strip_prefix("springs[") {
             let (i, rest) = rest.split_once("].")?;
-            let (f, j) = rest.strip_suffix(']')?.split_once('[')?;
-            let owner = Owner::Spring {
-                spring: i.parse().ok()?,
-                position: j.parse().ok()?,
-            };
-            field_id(owner, f)?
+            spring_field(i.parse().ok()?, rest)?
+        } else if let Some(rest) = name.strip_prefix("springs.") {
+            let (n, rest) = rest.split_once('.')?;
+            let i = spec
+                .springs
+                .iter()
+                .position(|s| s.name.as_deref() == Some(n))?;
+            spring_field(i, rest)?
         } else if let Some(f) = name.strip_prefix("damping.") {
             field_id(Owner::Global, f)?
         } else {
@@ -294,6 +296,16 @@ impl CoefficientId {
     }
 }
 
+/// `stiffness[j]` or `damping[j]` of spring `i`.
+fn spring_field(i: usize, rest: &str) -> Option<CoefficientId> {
+    let (f, j) = rest.strip_suffix(']')?.split_once('[')?;
+    let owner = Owner::Spring {
+        spring: i,
+        position: j.parse().ok()?,
+    };
+    Field::from_str(f).map(|field| CoefficientId::Field { owner, field })
+}
+
 fn render_field(spec: &Spec, owner: Owner, field: Field) -> String {
     let f = field.as_str();
     match owner {
@@ -303,7 +315,12 @@ fn render_field(spec: &Spec, owner: Owner, field: Field) -> String {
             None => format!("bodies[{i}].{f}"),
         },
         Owner::Lining(i) => format!("linings[{i}].{f}"),
-        Owner::Spring { spring, position } => format!("springs[{spring}].{f}[{position}]"),
+        Owner::Spring { spring, position } => {
+            match spec.springs.get(spring).and_then(|s| s.name.as_deref()) {
+                Some(name) => format!("springs.{name}.{f}[{position}]"),
+                None => format!("springs[{spring}].{f}[{position}]"),
+            }
+        }
     }
 }
 

@@ -265,6 +265,10 @@ fn yes() -> bool {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spring {
+    /// The springs' name (`abutment`), used in coefficient names (`springs.abutment.stiffness[0]`)
+    /// instead of their index.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// First body.
     pub a: String,
     /// Second body, or `ground`.

@@ -4,7 +4,7 @@
 
 use model_core::__private::matrix_model::{MatrixModel, MatrixPart};
 use model_core::__private::studies::propensity::{
-    parse_vary, propensity, Criterion, Sampling, Propensity, PropensityOptions, SampleRecord,
+    parse_vary, propensity, Criterion, Propensity, PropensityOptions, SampleRecord, Sampling,
     Scatter, Tally,
 };
 use model_core::modes::complex_modes;
@@ -175,7 +175,11 @@ fn small_case() -> (RuntimeModel, Vec<Scatter>) {
 #[test]
 fn one_thread_and_two_threads_give_the_same_result() {
     let (model, scatter) = small_case();
-    for method in [Sampling::MonteCarlo, Sampling::LatinHypercube, Sampling::Sobol] {
+    for method in [
+        Sampling::MonteCarlo,
+        Sampling::LatinHypercube,
+        Sampling::Sobol,
+    ] {
         let mut options = PropensityOptions::new(method, 200, 3);
         options.sobol_samples = 40;
         let pool = |n| {

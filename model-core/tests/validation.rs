@@ -426,3 +426,28 @@ fn damping_fields_are_validated() {
     let back: Spec = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
     assert_eq!(back, s);
 }
+
+/// A spring's name replaces its index in coefficient names (both forms resolve to one slot); a
+/// name that is not a word or names two springs is a problem on `name`.
+#[test]
+fn named_springs_name_their_coefficients() {
+    use model_core::CoefficientId;
+    let mut spec = brakes::calibrated();
+    spec.springs[0].name = Some("finger_lead".into());
+    let named = CoefficientId::parse(&spec, "springs.finger_lead.stiffness[3]").expect("named");
+    let indexed = CoefficientId::parse(&spec, "springs[0].stiffness[3]").expect("indexed");
+    assert_eq!(named, indexed);
+    assert_eq!(named.render(&spec), "springs.finger_lead.stiffness[3]");
+    assert_eq!(
+        CoefficientId::parse(&spec, "springs.nobody.stiffness[0]"),
+        None
+    );
+    spec.springs[1].name = Some("finger_lead".into());
+    assert_problem(
+        &spec,
+        "springs[1].name",
+        &["`finger_lead` already names springs[0]"],
+    );
+    spec.springs[1].name = Some("a.b".into());
+    assert_problem(&spec, "springs[1].name", &["`a.b` is not a name"]);
+}

@@ -129,6 +129,8 @@ pub struct LiningDecl {
 pub struct SpringDecl {
     /// The `spring`/`springs` keyword.
     pub keyword: Ident,
+    /// The springs' name, when given (`spring abutment: outer -- ground ...`).
+    pub name: Option<Ident>,
     /// First body.
     pub a: Ident,
     /// Positions on `a`, when given on that side.
@@ -252,9 +254,15 @@ fn parse_params(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
     Ok(params)
 }
 
-/// `A [at X] -- B [at Y] stiffness K [damping C];` after the `spring` keyword `kw`.
+/// `[NAME:] A [at X] -- B [at Y] stiffness K [damping C];` after the `spring` keyword `kw`.
 fn parse_spring(kw: Ident, input: ParseStream) -> syn::Result<SpringDecl> {
-    let a: Ident = input.parse()?;
+    let mut a: Ident = input.parse()?;
+    let name = if input.peek(Token![:]) && !input.peek(Token![::]) {
+        input.parse::<Token![:]>()?;
+        Some(std::mem::replace(&mut a, input.parse()?))
+    } else {
+        None
+    };
     let at_a = parse_at(input)?;
     if !(input.peek(Token![-]) && input.peek2(Token![-])) {
         return Err(input.error("expected `--` between the two bodies of a spring"));
@@ -289,6 +297,7 @@ fn parse_spring(kw: Ident, input: ParseStream) -> syn::Result<SpringDecl> {
     input.parse::<Token![;]>()?;
     Ok(SpringDecl {
         keyword: kw,
+        name,
         a,
         at_a,
         b,

@@ -227,3 +227,27 @@ fn a_variant_parameter_override_is_located() {
         "{errors:?}"
     );
 }
+
+/// A named spring: its coefficients carry the name, a repeated name is an error on the name's
+/// token, and a bad value lands on its own entry.
+#[test]
+fn named_springs_name_their_coefficients_and_their_problems() {
+    let src = RIG.to_string()
+        + "rigid finger { mass: 12.0 }\n"
+        + "spring abutment: outer -- finger at [-0.05, 0.05] stiffness [4.0e9, -1.0];\n"
+        + "spring abutment: outer -- ground at 0.05 stiffness 4.0e8;";
+    let (lowered, problems) = lowered_problems(&src);
+    assert_eq!(lowered.spec.springs[0].name.as_deref(), Some("abutment"));
+    let located: Vec<(String, String)> = problems
+        .iter()
+        .map(|p| (p.path.clone(), lowered.spans.locate(p.site).to_string()))
+        .collect();
+    assert!(
+        located.contains(&("springs.abutment.stiffness[1]".into(), "- 1.0".into())),
+        "{located:?}"
+    );
+    assert!(
+        located.contains(&("springs[1].name".into(), "abutment".into())),
+        "{located:?}"
+    );
+}

@@ -101,10 +101,11 @@ fn group(spec: Option<&Spec>, id: CoefficientId) -> ((u8, usize), String) {
             } else {
                 format!("{n} ")
             };
-            (
-                (3, spring),
-                format!("Spring {spring}: `{a}` to `{b}`, {count}{at}"),
-            )
+            let label = match s.and_then(|s| s.name.as_deref()) {
+                Some(name) => format!("Spring `{name}`"),
+                None => format!("Spring {spring}"),
+            };
+            ((3, spring), format!("{label}: `{a}` to `{b}`, {count}{at}"))
         }
         Owner::Global => ((4, 0), "Global Rayleigh damping".into()),
     }

@@ -12,8 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::__private::studies::propensity::tally::{band_edges, band_label};
 use model_core::__private::studies::propensity::{
-    parse_vary, propensity, Criterion, Estimate, Sampling, PropensityOptions, SampleRecord, Scatter,
-    ScatterFile, Tally,
+    parse_vary, propensity, Criterion, Estimate, PropensityOptions, SampleRecord, Sampling,
+    Scatter, ScatterFile, Tally,
 };
 use model_core::studies::{Control, StudyError};
 use plotters::coord::Shift;

@@ -97,6 +97,7 @@ pub(super) fn lining() -> Lining {
 /// A `[[springs]]` entry.
 pub(super) fn spring() -> Spring {
     Spring {
+        name: None,
         a: "a".into(),
         b: "b".into(),
         at: vec![0.0],

@@ -350,10 +350,36 @@ fn check_linings(cx: &Cx, out: &mut Out) {
     }
 }
 
+/// A spring name is a word (it goes into coefficient names as `springs.NAME.stiffness[0]`) and
+/// names one spring.
+fn check_spring_name(spec: &Spec, i: usize, name: &str, path: &str, out: &mut Out) {
+    let word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if name.is_empty() || !name.chars().all(word) {
+        out.push(
+            path.to_string(),
+            format!(
+                "`{}` is not a name: use letters, digits, `_` and `-`",
+                name.escape_debug()
+            ),
+        );
+    } else if let Some(j) = spec.springs[..i]
+        .iter()
+        .position(|s| s.name.as_deref() == Some(name))
+    {
+        out.push(
+            path.to_string(),
+            format!("`{name}` already names springs[{j}]"),
+        );
+    }
+}
+
 fn check_springs(cx: &Cx, out: &mut Out) {
     let spec = cx.spec;
     for (i, s) in spec.springs.iter().enumerate() {
         let p = |f: &str| format!("springs[{i}].{f}");
+        if let Some(name) = &s.name {
+            check_spring_name(spec, i, name, &p("name"), out);
+        }
         if s.a == GROUND && s.b == GROUND {
             out.push(p("a"), "a spring from ground to ground does nothing");
         }

@@ -70,6 +70,8 @@ pub enum LiningField {
 /// A spring field that is not one coefficient.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum SpringField {
+    /// `name`.
+    Name,
     /// `a`.
     A,
     /// `b`.
@@ -112,6 +114,7 @@ impl BodyField {
 impl SpringField {
     fn render(self) -> String {
         match self {
+            SpringField::Name => "name".into(),
             SpringField::A => "a".into(),
             SpringField::B => "b".into(),
             SpringField::At => "at".into(),
@@ -128,6 +131,7 @@ impl SpringField {
             s.strip_prefix(prefix)?.strip_suffix(']')?.parse().ok()
         };
         Some(match s {
+            "name" => SpringField::Name,
             "a" => SpringField::A,
             "b" => SpringField::B,
             "at" => SpringField::At,
@@ -347,6 +351,7 @@ mod tests {
             sites.push(Site::Spring(i));
             sites.extend(
                 [
+                    SpringField::Name,
                     SpringField::A,
                     SpringField::B,
                     SpringField::At,

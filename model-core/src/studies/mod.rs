@@ -37,8 +37,8 @@ pub use onset::{
 };
 pub use paradox::{paradox, DampingPath, Paradox, ParadoxOptions, ParadoxPath};
 pub use propensity::{
-    parse_vary, propensity, Criterion, Distribution, Estimate, Sampling, Propensity,
-    PropensityOptions, SampleRecord, Scatter, ScatterError, SobolIndex,
+    parse_vary, propensity, Criterion, Distribution, Estimate, Propensity, PropensityOptions,
+    SampleRecord, Sampling, Scatter, ScatterError, SobolIndex,
 };
 pub use sensitivity::{sensitivities, Road, Sensitivity};
 pub use shapes::{deflection_shapes, trust, BodyShape, DeflectionShape, Trust};

@@ -166,7 +166,12 @@ fn spring(s: &TokenStream, sp: &Spring) -> TokenStream {
             quote!(::core::option::Option::Some(::std::vec![#(#c),*]))
         }
     };
+    let name = match &sp.name {
+        None => quote!(::core::option::Option::None),
+        Some(n) => quote!(::core::option::Option::Some(::std::string::String::from(#n))),
+    };
     quote!(#s::Spring {
+        name: #name,
         a: ::std::string::String::from(#a), b: ::std::string::String::from(#b),
         at: #at, at_b: #at_b, stiffness: ::std::vec![#(#k),*], damping: #damping,
     })

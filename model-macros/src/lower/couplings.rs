@@ -120,6 +120,10 @@ impl Cx<'_> {
         s.a.to_tokens(&mut whole);
         s.b.to_tokens(&mut whole);
         let at = |f| Site::SpringField(i, f);
+        if let Some(name) = &s.name {
+            self.spans
+                .insert(at(SpringField::Name), name.to_token_stream());
+        }
         self.spans.insert(at(SpringField::A), s.a.to_token_stream());
         self.spans.insert(at(SpringField::B), s.b.to_token_stream());
         self.spans.insert(Site::Spring(i), whole);
@@ -174,6 +178,7 @@ impl Cx<'_> {
             )
         });
         Spring {
+            name: s.name.as_ref().map(|n| n.to_string()),
             a: s.a.to_string(),
             b: s.b.to_string(),
             at: at_a,
