@@ -89,6 +89,16 @@ pub enum Command {
 /// Parses the arguments, runs the command and writes its output.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Commands without a bar of their own show a spinner when they run past two seconds.
+    let quiet = match &cli.command {
+        Command::Analyze(_) => Some("squeal analyze: solving"),
+        Command::Shapes(_) => Some("squeal shapes: solving"),
+        Command::Mechanisms(_) => Some("squeal mechanisms: solving"),
+        Command::Convergence(_) => Some("squeal convergence: solving each basis"),
+        Command::Sensitivity(_) => Some("squeal sensitivity: solving"),
+        _ => None,
+    };
+    let working = quiet.map(progress::Working::new);
     let result = match &cli.command {
         Command::Analyze(args) => analyze::run(args),
         Command::Spec(args) => spec::run(args),
@@ -102,6 +112,7 @@ pub fn main() -> ExitCode {
         Command::Propensity(args) => propensity::run(args),
         Command::Coefficients(args) => coefficients::run(args),
     };
+    drop(working);
     match result {
         Ok(text) => write_stdout(&text),
         Err(e) => {

@@ -28,3 +28,39 @@ pub fn control(bar: &ProgressBar) -> Control {
         }
     })
 }
+
+/// How long a command runs silently before its spinner appears (issue 18: every command over
+/// about 2 s shows progress).
+const QUIET: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// A spinner on stderr for a command that has no bar of its own; it appears only after
+/// [`QUIET`], only on a terminal, and is cleared when dropped.
+pub struct Working(ProgressBar);
+
+impl Working {
+    /// Starts the spinner's clock with `message` (`squeal analyze: solving`).
+    pub fn new(message: &str) -> Working {
+        let bar = ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
+            bar.set_style(style);
+        }
+        bar.set_message(message.to_string());
+        let shown = bar.clone();
+        // A detached timer: if the command is done first, the bar is finished and stays hidden;
+        // the thread ends after one sleep either way.
+        std::thread::spawn(move || {
+            std::thread::sleep(QUIET);
+            if !shown.is_finished() {
+                shown.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown.enable_steady_tick(std::time::Duration::from_millis(120));
+            }
+        });
+        Working(bar)
+    }
+}
+
+impl Drop for Working {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
