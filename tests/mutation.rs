@@ -86,9 +86,27 @@ fn squeal(args: &[&str]) -> Result<(i32, String, String), String> {
     }
 }
 
-#[path = "support/nullable.rs"]
-mod nullable;
-use nullable::NULLABLE;
+#[path = "support/mod.rs"]
+mod support;
+use support::nullable::NULLABLE;
+
+/// The path of the first `-0.0` in `v` (issue 18: a stable mode's zero is printed unsigned).
+fn first_negative_zero(v: &serde_json::Value, path: &str) -> Option<String> {
+    match v {
+        serde_json::Value::Number(n) => n
+            .as_f64()
+            .filter(|x| *x == 0.0 && x.is_sign_negative())
+            .map(|_| path.to_string()),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| first_negative_zero(x, &format!("{path}[{i}]"))),
+        serde_json::Value::Object(o) => o
+            .iter()
+            .find_map(|(k, x)| first_negative_zero(x, &format!("{path}.{k}"))),
+        _ => None,
+    }
+}
 
 /// The path of the first `null` in a JSON value at a key not documented as nullable, if any.
 fn first_null(v: &serde_json::Value, key: &str, path: &str) -> Option<String> {
@@ -117,12 +135,17 @@ fn checked(args: &[&str]) -> Result<i32, String> {
             if let Some(path) = first_null(&json, "", "") {
                 return Err(format!("`{cmd}` exited 0 with null at {path}"));
             }
+            if let Some(path) = first_negative_zero(&json, "") {
+                return Err(format!("`{cmd}` exited 0 with -0.0 at {path}"));
+            }
             Ok(0)
         }
         1 | 2 if err.trim().is_empty() => {
             Err(format!("`{cmd}` exited {code} and said nothing on stderr"))
         }
-        1 | 2 => Ok(code),
+        1 | 2 => support::short_error(&err)
+            .map(|()| code)
+            .map_err(|why| format!("`{cmd}`: {why}")),
         _ => Err(format!("`{cmd}` exited {code}:\n{err}")),
     }
 }

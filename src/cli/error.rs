@@ -102,6 +102,62 @@ pub fn eprint_line(text: &str) {
     let _ = writeln!(err, "{text}").and_then(|()| err.flush());
 }
 
+/// Most lines of an error on stderr (issue 18); longer lists end in a pointer to `squeal check`.
+pub const MAX_LINES: usize = 4;
+/// Most characters of one line of an error, not counting the folders of absolute paths.
+pub const MAX_WIDTH: usize = 160;
+
+/// How wide `word` reads: an absolute path counts as its file name (the rule is about what the
+/// program says, not about how deep the user's folders are).
+fn width(word: &str) -> usize {
+    match word.strip_prefix('/').and_then(|r| r.rsplit_once('/')) {
+        Some((_, name)) => name.chars().count() + 1,
+        None => word.chars().count(),
+    }
+}
+
+/// `message` as stderr shows it: lines wrapped at word boundaries to [`MAX_WIDTH`] (continuation
+/// lines indented), and at most [`MAX_LINES`] lines, the rest counted in a last line that says
+/// where the whole list is.
+pub fn shortened(message: &str) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    for line in message.lines().filter(|l| !l.trim().is_empty()) {
+        let indent = line.len() - line.trim_start().len();
+        let mut current = line[..indent].to_string();
+        let mut used = indent;
+        for word in line[indent..].split(' ') {
+            let w = width(word);
+            if used > indent && used + 1 + w > MAX_WIDTH {
+                lines.push(std::mem::take(&mut current));
+                current = " ".repeat(indent + 4);
+                used = indent + 4;
+            } else if used > indent {
+                current.push(' ');
+                used += 1;
+            }
+            // A single word wider than a line (a long value) is cut, not wrapped.
+            let room = MAX_WIDTH.saturating_sub(used);
+            if w > room {
+                current.extend(word.chars().take(room.saturating_sub(3)));
+                current.push_str("...");
+                used = MAX_WIDTH;
+            } else {
+                current.push_str(word);
+                used += w;
+            }
+        }
+        lines.push(current);
+    }
+    if lines.len() > MAX_LINES {
+        let more = lines.len() - (MAX_LINES - 1);
+        lines.truncate(MAX_LINES - 1);
+        lines.push(format!(
+            "  ... and {more} more line(s): `squeal check` with the same brake flags lists every problem"
+        ));
+    }
+    lines.join("\n")
+}
+
 /// ` (did you mean `x`?)` for the candidate closest to `name` within a third of its length in
 /// edits (at least two), or nothing: for names the CLI itself checks (spec keys, `--body`).
 pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {
@@ -117,6 +173,32 @@ pub fn did_you_mean(name: &str, candidates: &[&str]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Long lines wrap, long lists end in a count, and nothing is lost below the limits.
+    #[test]
+    fn errors_are_at_most_four_lines_of_160_characters() {
+        let short = "error: a.toml: bodies.disc.functions: must be even, got 21";
+        assert_eq!(shortened(short), short);
+        let long = format!("error: x: {}", "word ".repeat(60));
+        let wrapped = shortened(&long);
+        assert_eq!(wrapped.lines().count(), 2, "{wrapped}");
+        assert!(wrapped.lines().all(|l| l.chars().count() <= MAX_WIDTH));
+        assert_eq!(
+            wrapped.split_whitespace().count(),
+            long.split_whitespace().count()
+        );
+        let list = format!(
+            "error: the model has 9 problem(s):\n{}",
+            "  p: bad\n".repeat(9)
+        );
+        let capped = shortened(&list);
+        assert_eq!(capped.lines().count(), MAX_LINES, "{capped}");
+        assert!(capped.ends_with("lists every problem"), "{capped}");
+        let deep = format!("error: /{}/b.toml: bad", "folder/".repeat(40));
+        assert_eq!(shortened(&deep), deep);
+        let value = format!("error: got {}", "9".repeat(400));
+        assert!(shortened(&value).chars().count() <= MAX_WIDTH);
+    }
 
     #[test]
     fn one_policy_for_every_study_error() {

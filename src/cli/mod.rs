@@ -11,6 +11,7 @@
 
 pub mod analyze;
 pub mod brake;
+pub mod check;
 pub mod coefficients;
 pub mod convergence;
 pub mod error;
@@ -84,6 +85,8 @@ pub enum Command {
     Propensity(propensity::PropensityArgs),
     /// Every runtime coefficient (what --param, --vs and --vary take), grouped, with units and rules.
     Coefficients(coefficients::CoefficientsArgs),
+    /// Checks a brake and lists every problem it has (other commands show the first three).
+    Check(check::CheckArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -111,12 +114,18 @@ pub fn main() -> ExitCode {
         Command::Onset(args) => onset::run(args),
         Command::Propensity(args) => propensity::run(args),
         Command::Coefficients(args) => coefficients::run(args),
+        Command::Check(args) => check::run(args),
     };
     drop(working);
     match result {
         Ok(text) => write_stdout(&text),
-        Err(e) => {
+        // `squeal check` was asked for the whole list; every other error is kept short.
+        Err(e) if matches!(cli.command, Command::Check(_)) => {
             error::eprint_line(&format!("error: {}", e.message));
+            ExitCode::from(e.code)
+        }
+        Err(e) => {
+            error::eprint_line(&error::shortened(&format!("error: {}", e.message)));
             ExitCode::from(e.code)
         }
     }
