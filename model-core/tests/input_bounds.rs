@@ -293,3 +293,29 @@ fn sensitivity_of_a_tiny_mass_is_finite_and_right() {
         );
     }
 }
+
+/// A typed `-0.0` is zero without a sign, in the spec read from text and through `Model::set`,
+/// so that no output echoes `-0` (issue 18).
+#[test]
+fn a_negative_zero_is_read_as_zero() {
+    use model_core::{Brake, Model, Source};
+    let text = model_core::brakes::HEAVY_VEHICLE_TOML.replace("value = 0.35", "value = -0.0");
+    assert_ne!(
+        text,
+        model_core::brakes::HEAVY_VEHICLE_TOML,
+        "the example sets mu = 0.35"
+    );
+    let label = "negative zero".to_string();
+    let brake = Brake::open(Source::SpecText { text, label }).expect("a valid spec");
+    let spec = brake.declared().expect("a beam brake").clone();
+    let mu = spec.params.iter().find(|p| p.name == "mu").expect("mu");
+    assert!(
+        mu.value == 0.0 && mu.value.is_sign_positive(),
+        "{}",
+        mu.value
+    );
+    let mut model = RuntimeModel::new(&spec).expect("valid");
+    let slot = model.slot("mu").expect("mu");
+    model.set(slot, -0.0).expect("zero is allowed");
+    assert!(model.value(slot).is_some_and(f64::is_sign_positive));
+}

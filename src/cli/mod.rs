@@ -15,6 +15,7 @@ pub mod check;
 pub mod coefficients;
 pub mod convergence;
 pub mod error;
+pub mod files;
 pub mod format;
 pub mod grid;
 pub mod json;

@@ -70,8 +70,8 @@ pub fn render(
     let format = format_of(path)?;
     let shown = model_core::__private::brake::shown(path);
     let fail = |e: String| CliError::failure(format!("writing plot {shown}: {e}"));
-    // Through a file beside it, renamed into place, never over an input (output::write_file).
-    super::output::write_file(path, |tmp| match format {
+    // Through a file beside it, renamed into place, never over an input (files::write_file).
+    super::files::write_file(path, |tmp| match format {
         Format::Svg => {
             let root = SVGBackend::new(tmp, size).into_drawing_area();
             draw(&root).map_err(fail)?;

@@ -5,6 +5,7 @@
 use super::templates;
 use crate::spec::Spec;
 use crate::suggest::did_you_mean;
+use crate::units::unsigned_zeros;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
@@ -14,8 +15,9 @@ pub const MAX_PROBLEMS: usize = 100;
 /// Parses a spec: the TOML syntax first, then each body, lining, spring and parameter on its
 /// own, so that every one with a problem is reported, each under its path.
 pub fn parse_spec(text: &str) -> Result<Spec, Vec<String>> {
-    let table: toml::Table =
+    let mut table: toml::Table =
         toml::from_str(text).map_err(|e| vec![super::reader::toml_message(text, &e)])?;
+    table.iter_mut().for_each(|(_, v)| unsigned_zeros(v));
     let mut problems = Vec::new();
     let mut top = table.clone();
     for key in ["bodies", "linings", "springs", "params"] {

@@ -45,7 +45,11 @@ pub struct Checked {
 impl Checked {
     /// Only model-core vouches for a value (after its rule held).
     pub(crate) fn new(slot: Slot, value: f64) -> Checked {
-        Checked { slot, value }
+        // `-0.0` is zero: adding `+0.0` drops its sign, so no output echoes `-0`.
+        Checked {
+            slot,
+            value: value + 0.0,
+        }
     }
 
     /// The coefficient it is for.

@@ -41,7 +41,7 @@ mod symbols;
 
 pub use dimension::{Dimension, Quantity, Unit, UnitError, MAX_TEXT};
 pub use fields::{field_kind, fields, FieldKind, Section};
-pub use normalize::{normalize_units, with_units, ParamDimensions, UnitProblem};
+pub use normalize::{normalize_units, unsigned_zeros, with_units, ParamDimensions, UnitProblem};
 pub use parse::{is_quantity, parse, parse_as, parse_quantity, parse_unit};
 
 #[cfg(test)]

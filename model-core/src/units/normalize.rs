@@ -286,3 +286,14 @@ pub fn normalize_units(value: &mut toml::Value) -> Result<(), Vec<UnitProblem>> 
         Err(n.problems)
     }
 }
+
+/// Replaces every `-0.0` in `value` by `0.0`: a physical quantity has no signed zero, and an
+/// output must not echo `-0` (issue 18).
+pub fn unsigned_zeros(value: &mut toml::Value) {
+    match value {
+        toml::Value::Float(x) if *x == 0.0 => *x = 0.0,
+        toml::Value::Array(items) => items.iter_mut().for_each(unsigned_zeros),
+        toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| unsigned_zeros(v)),
+        _ => {}
+    }
+}
