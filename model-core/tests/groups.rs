@@ -290,6 +290,7 @@ fn coefficient_derivative_counts_a_repeated_slot_per_occurrence() {
         parts: &parts,
         slot_starts: &[0, 3],
         slots: &[0, 0, 1],
+        powers: &[],
         run_starts: &[0, 0],
         runs: &[],
         values: &[],

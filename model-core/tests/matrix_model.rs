@@ -187,7 +187,7 @@ fn example_loads_with_symmetric_storage_expanded() {
     // K0.mtx stores only (2, 1) = 0.3: the reader must give (1, 2) too.
     assert_eq!(
         model.base_stiffness(),
-        &DMatrix::from_row_slice(2, 2, &[K11, K12, K21, K22])
+        DMatrix::from_row_slice(2, 2, &[K11, K12, K21, K22])
     );
     // At mu = 0.3: K = [[k11, k12 - mu kn], [k21, k22]].
     let k = model.stiffness();
@@ -708,8 +708,8 @@ fn bad_inputs_are_errors_naming_the_file() {
         (
             "too_many_dofs",
             bad_k0("K.mtx"),
-            vec![("K.mtx", "%%MatrixMarket matrix coordinate real general\n100000 100000 1\n1 1 1.0\n")],
-            vec!["K.mtx", "100000 x 100000", "limit"],
+            vec![("K.mtx", "%%MatrixMarket matrix coordinate real general\n100000000 100000000 1\n1 1 1.0\n")],
+            vec!["K.mtx", "100000000 x 100000000", "limit of 10000000"],
         ),
         (
             "empty_array",

@@ -506,22 +506,22 @@ fn matrix_derivatives_are_the_models_exact_ones() {
 }
 
 #[test]
-fn a_brake_given_as_matrices_takes_the_exact_derivatives_road() {
-    // K = K0 + mu K_mu: dK/dmu = K_mu exactly, which the differences of the matrices (exact for
-    // an affine model) confirm to round-off.
+fn a_brake_given_as_matrices_takes_the_groups_road() {
+    // K = K0 + mu K_mu: one group per part, dK/dmu = K_mu exactly, which the dense exact
+    // derivatives and the differences of the matrices (exact for an affine model) confirm to
+    // round-off.
     use model_core::matrix_model::MatrixModel;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/minimal_2dof");
-    for manifest in ["model.toml", "model_damped_uneven.toml"] {
+    for manifest in ["model.toml", "model_damped_uneven.toml", "model_factors.toml"] {
         let model = MatrixModel::load(dir.join(manifest)).unwrap();
-        assert!(model.groups().is_none() && model.derivatives(0).is_some());
+        assert!(model.groups().is_some() && model.derivatives(0).is_some());
         let sol = solve_model(&model, Want::BOTH).unwrap();
         let auto = sensitivities_of(&model, &sol, Road::Auto).unwrap();
-        assert_eq!(
-            auto,
-            sensitivities_of(&model, &sol, Road::Derivatives).unwrap()
-        );
-        let diff = sensitivities_of(&model, &sol, Road::Differences).unwrap();
-        let (err, j, _) = column_relative(&auto, &diff);
-        assert!(err < 1e-9, "{manifest}: mode {j}: {err:e}");
+        assert_eq!(auto, sensitivities_of(&model, &sol, Road::Groups).unwrap());
+        for road in [Road::Derivatives, Road::Differences] {
+            let other = sensitivities_of(&model, &sol, road).unwrap();
+            let (err, j, _) = column_relative(&auto, &other);
+            assert!(err < 1e-9, "{manifest} {road:?}: mode {j}: {err:e}");
+        }
     }
 }

@@ -19,6 +19,8 @@ mod foundation_closed_forms;
 mod groups;
 #[path = "input_bounds.rs"]
 mod input_bounds;
+#[path = "matrix_factors.rs"]
+mod matrix_factors;
 #[path = "matrix_model.rs"]
 mod matrix_model;
 #[path = "modes_damped.rs"]

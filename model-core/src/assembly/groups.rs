@@ -25,6 +25,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Counter behind [`Groups::build`]: every [`GroupedTables::new`] gets its own number.
 static BUILDS: AtomicU64 = AtomicU64::new(1);
 
+/// A fresh [`Groups::build`] number, for groups built elsewhere (a matrix model's).
+pub fn new_build() -> u64 {
+    BUILDS.fetch_add(1, Ordering::Relaxed)
+}
+
 /// `len` contiguous entries of one column of a group's table, rows `row..row + len`, values at
 /// `offset` in the groups' value list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,6 +64,10 @@ pub struct Groups<'a> {
     pub slot_starts: &'a [usize],
     /// The coefficient slots of every group, sorted within a group, concatenated.
     pub slots: &'a [usize],
+    /// The exponent of each entry of `slots` (same length), or empty when every exponent is 1
+    /// (the beam models: a repeated slot is a square). A matrix model's factors take whole
+    /// powers, negative ones too (`omega^-1`), each slot once per group.
+    pub powers: &'a [i32],
     /// Group `g`'s runs are `runs[run_starts[g]..run_starts[g + 1]]` (one more than groups).
     pub run_starts: &'a [usize],
     /// The runs of every group, column-major within a group.
@@ -81,6 +90,8 @@ pub struct GroupedTables {
     pub slot_starts: Vec<usize>,
     /// See [`Groups::slots`].
     pub slots: Vec<usize>,
+    /// See [`Groups::powers`].
+    pub powers: Vec<i32>,
     /// See [`Groups::run_starts`].
     pub run_starts: Vec<usize>,
     /// See [`Groups::runs`].
@@ -215,6 +226,7 @@ impl GroupedTables {
             parts: &self.parts,
             slot_starts: &self.slot_starts,
             slots: &self.slots,
+            powers: &self.powers,
             run_starts: &self.run_starts,
             runs: &self.runs,
             values: &self.values,
@@ -224,8 +236,8 @@ impl GroupedTables {
 
 impl PartialEq for Groups<'_> {
     fn eq(&self, other: &Self) -> bool {
-        (self.n, self.parts, self.slot_starts, self.slots)
-            == (other.n, other.parts, other.slot_starts, other.slots)
+        (self.n, self.parts, self.slot_starts, self.slots, self.powers)
+            == (other.n, other.parts, other.slot_starts, other.slots, other.powers)
             && (self.run_starts, self.runs, self.values)
                 == (other.run_starts, other.runs, other.values)
     }
@@ -314,17 +326,35 @@ impl<'a> Groups<'a> {
         self.runs(g).iter().map(|r| r.len).sum()
     }
 
-    /// The coefficient product `c_g = prod(values[slots(g)])` (the constant factors are in the
-    /// table).
+    /// The exponents of group `g`'s slots (each 1 when [`Groups::powers`] is empty).
+    fn exponents(&self, g: usize) -> impl Iterator<Item = i32> + '_ {
+        let range = self.slot_starts[g]..self.slot_starts[g + 1];
+        let given = self.powers.get(range.clone());
+        range
+            .enumerate()
+            .map(move |(k, _)| given.map_or(1, |p| p[k]))
+    }
+
+    /// The coefficient product `c_g = prod(values[slots(g)]^powers)` (the constant factors
+    /// are in the table).
     #[inline]
     pub fn coefficient(&self, g: usize, values: &[f64]) -> f64 {
-        self.slots(g).iter().map(|&s| values[s]).product()
+        if self.powers.is_empty() {
+            return self.slots(g).iter().map(|&s| values[s]).product();
+        }
+        self.slots(g)
+            .iter()
+            .zip(self.exponents(g))
+            .map(|(&s, e)| values[s].powi(e))
+            .product()
     }
 
     /// The exact derivative of `c_g` with respect to `values[slot]` (zero when the group does
     /// not use it; a repeated slot counts once per occurrence).
     pub fn coefficient_derivative(&self, g: usize, values: &[f64], slot: usize) -> f64 {
         let slots = self.slots(g);
+        let exps = self.powers.get(self.slot_starts[g]..self.slot_starts[g + 1]);
+        let power = |l: usize| exps.map_or(1, |e| e[l]);
         let mut d = 0.0;
         for (k, &sk) in slots.iter().enumerate() {
             if sk == slot {
@@ -332,9 +362,15 @@ impl<'a> Groups<'a> {
                     .iter()
                     .enumerate()
                     .filter(|&(l, _)| l != k)
-                    .map(|(_, &s)| values[s])
+                    .map(|(l, &s)| match power(l) {
+                        1 => values[s],
+                        e => values[s].powi(e),
+                    })
                     .product();
-                d += others;
+                d += match power(k) {
+                    1 => others,
+                    e => f64::from(e) * values[sk].powi(e - 1) * others,
+                };
             }
         }
         d

@@ -1,10 +1,16 @@
-//! The line-by-line pass over a Matrix Market file before `nalgebra-sparse` reads it: every
-//! error the format allows is found here and reported on one line naming the file and the
-//! 1-based line (the reader's own messages are multi-line parser dumps, 0-based, or name Rust
-//! types), and an `integer` field is read as real values.
+//! The Matrix Market reader: one pass over the lines that checks every rule of the format,
+//! reports each error on one line naming the file and the 1-based line, and gives the entries
+//! as triplets with the storage expanded (`symmetric`: the lower triangle mirrored; `skew-symmetric`:
+//! `A_ji = -A_ij`). `real`, `double` and `integer` fields read as `f64`. Coordinate entries are
+//! kept as written, explicit zeros included (a zero at `(n, n)` is how exports fix the size);
+//! zeros of `array` files are dropped (they are dense listings, not structure).
+//!
+//! (A general reader such as `nalgebra-sparse`'s parses each file a second time, refuses the
+//! zero diagonal entry FE exports write into skew-symmetric files, and words its errors for a
+//! parser; this pass already reads every value.)
 
-use super::MatrixModelError;
-use crate::check::MAX_DOFS;
+use super::{MatrixModelError, MAX_READ_DOFS};
+use faer::sparse::Triplet;
 
 /// Storage of a Matrix Market file.
 #[derive(Clone, Copy, PartialEq)]
@@ -127,12 +133,19 @@ fn size(file: &str, line: usize, text: &str, h: &Header) -> Result<[usize; 3], M
         })?;
     }
     let [rows, cols, _] = dims;
-    if rows > MAX_DOFS || cols > MAX_DOFS {
+    if rows > MAX_READ_DOFS || cols > MAX_READ_DOFS {
         return Err(MatrixModelError::TooManyDofs {
             file: file.into(),
             rows,
             cols,
-            limit: MAX_DOFS,
+            limit: MAX_READ_DOFS,
+        });
+    }
+    if h.storage != Storage::General && rows != cols {
+        return Err(MatrixModelError::NotSquare {
+            file: file.into(),
+            rows,
+            cols,
         });
     }
     if rows == 0 || cols == 0 {
@@ -145,10 +158,11 @@ fn size(file: &str, line: usize, text: &str, h: &Header) -> Result<[usize; 3], M
     if h.array {
         // Symmetric and skew-symmetric arrays list the lower triangle (with / without the
         // diagonal), column by column.
+        // Sizes are at most MAX_READ_DOFS, so these products fit in u64.
         dims[2] = match h.storage {
-            Storage::General => rows * cols,
-            Storage::Symmetric => rows * (rows + 1) / 2,
-            Storage::Skew => rows * (rows - 1) / 2,
+            Storage::General => rows.saturating_mul(cols),
+            Storage::Symmetric => rows.saturating_mul(rows + 1) / 2,
+            Storage::Skew => rows.saturating_mul(rows - 1) / 2,
         };
     }
     Ok(dims)
@@ -214,14 +228,14 @@ fn index(file: &str, line: usize, w: &str, n: usize) -> Result<usize, MatrixMode
 }
 
 /// One coordinate line: `row column value`, inside the matrix and, for symmetric storage, in
-/// the lower triangle.
+/// the lower triangle; gives the 0-based `(row, col, value)`.
 fn entry(
     file: &str,
     line: usize,
     words: &[&str],
     dims: [usize; 3],
     h: &Header,
-) -> Result<(), MatrixModelError> {
+) -> Result<(usize, usize, f64), MatrixModelError> {
     if words.len() != 3 {
         return Err(at(
             file,
@@ -246,27 +260,50 @@ fn entry(
             ),
         });
     }
-    match h.storage {
-        Storage::Symmetric | Storage::Skew if j > i => {
-            return Err(at(file, line, format!("entry ({i}, {j}) is above the diagonal; symmetric storage lists the lower triangle")));
-        }
-        Storage::Skew if i == j => {
-            return Err(at(
-                file,
-                line,
-                format!(
-                    "entry ({i}, {j}) is on the diagonal, which skew-symmetric storage leaves out"
-                ),
-            ));
-        }
-        _ => {}
+    if matches!(h.storage, Storage::Symmetric | Storage::Skew) && j > i {
+        return Err(at(file, line, format!("entry ({i}, {j}) is above the diagonal; symmetric storage lists the lower triangle")));
     }
-    value(file, line, words[2], i, j).map(|_| ())
+    let x = value(file, line, words[2], i, j)?;
+    // A zero on the diagonal agrees with skew-symmetry (exports write one at (n, n) to fix the
+    // size); any other diagonal value cannot.
+    if h.storage == Storage::Skew && i == j && x != 0.0 {
+        return Err(at(
+            file,
+            line,
+            format!("entry ({i}, {j}) is {x}: the diagonal of a skew-symmetric matrix is zero"),
+        ));
+    }
+    Ok((i - 1, j - 1, x))
 }
 
-/// Checks `text` line by line and returns it ready for the reader (an `integer` header read as
-/// `real`: the reader would refuse integers as `f64`); every error names `file` and a line.
-pub(super) fn prepare(file: &str, text: &str) -> Result<String, MatrixModelError> {
+/// The entries of a Matrix Market file, storage expanded (module docs).
+#[derive(Clone, Debug)]
+pub(super) struct Entries {
+    /// Rows.
+    pub(super) rows: usize,
+    /// Columns.
+    pub(super) cols: usize,
+    /// `(row, col, value)`, 0-based, duplicates not yet summed.
+    pub(super) triplets: Vec<Triplet<usize, usize, f64>>,
+}
+
+impl Entries {
+    /// Adds `(i, j, x)` and, for symmetric storage, its mirror.
+    fn push(&mut self, storage: Storage, i: usize, j: usize, x: f64) {
+        self.triplets.push(Triplet::new(i, j, x));
+        if i != j {
+            match storage {
+                Storage::General => {}
+                Storage::Symmetric => self.triplets.push(Triplet::new(j, i, x)),
+                Storage::Skew => self.triplets.push(Triplet::new(j, i, -x)),
+            }
+        }
+    }
+}
+
+/// Reads `text` line by line into its entries; every error names `file` and a line. Memory is
+/// bounded by the text: at most two triplets per data line.
+pub(super) fn read(file: &str, text: &str) -> Result<Entries, MatrixModelError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
     let Some((header_line, header_text)) = lines.by_ref().find(|(_, l)| !l.is_empty()) else {
         return Err(at(file, 1, "the file is empty"));
@@ -278,6 +315,14 @@ pub(super) fn prepare(file: &str, text: &str) -> Result<String, MatrixModelError
     };
     let dims = size(file, size_line, size_text, &h)?;
     let (rows, expected) = (dims[0], dims[2]);
+    // Reserve no more than the text can hold (a line is at least two bytes), whatever the
+    // size line claims.
+    let mirrored = if h.storage == Storage::General { 1 } else { 2 };
+    let mut out = Entries {
+        rows,
+        cols: dims[1],
+        triplets: Vec::with_capacity(expected.min(text.len() / 2 + 1) * mirrored),
+    };
     // Column-major position of the next array entry, as the format orders them.
     let (mut r, mut c) = (usize::from(h.storage == Storage::Skew), 0usize);
     let mut count = 0usize;
@@ -292,7 +337,8 @@ pub(super) fn prepare(file: &str, text: &str) -> Result<String, MatrixModelError
         }
         let words: Vec<&str> = l.split_whitespace().collect();
         if !h.array {
-            entry(file, line, &words, dims, &h)?;
+            let (i, j, x) = entry(file, line, &words, dims, &h)?;
+            out.push(h.storage, i, j, x);
             continue;
         }
         if words.len() != 1 {
@@ -302,7 +348,10 @@ pub(super) fn prepare(file: &str, text: &str) -> Result<String, MatrixModelError
                 format!("an array entry is one value, got {} words", words.len()),
             ));
         }
-        value(file, line, words[0], r + 1, c + 1)?;
+        let x = value(file, line, words[0], r + 1, c + 1)?;
+        if x != 0.0 {
+            out.push(h.storage, r, c, x);
+        }
         r += 1;
         if r >= rows {
             c += 1;
@@ -320,79 +369,33 @@ pub(super) fn prepare(file: &str, text: &str) -> Result<String, MatrixModelError
             format!("the size line gives {expected} entries, the file has {count}"),
         ));
     }
-    // The reader takes `real` only; integers are exact as `f64` up to 2^53, and larger ones
-    // round as a `real` field would.
-    let real = header_text
-        .split_whitespace()
-        .map(|w| {
-            if w.eq_ignore_ascii_case("integer") {
-                "real"
-            } else {
-                w
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" ");
-    Ok(text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| {
-            if i + 1 == header_line {
-                real.as_str()
-            } else {
-                l
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n")
-}
-
-/// The reader's error on one line: its message's first line and, from a parser dump, the
-/// 1-based position (` --> line:column`) and what was expected.
-pub(super) fn reader_error(file: &str, message: &str) -> MatrixModelError {
-    let position = message.split_once("-->").and_then(|(_, rest)| {
-        let pos = rest.split_whitespace().next()?;
-        let (l, c) = pos.split_once(':')?;
-        Some((l.parse::<usize>().ok()?, c.parse::<usize>().ok()?))
-    });
-    let expected = message
-        .lines()
-        .map(str::trim)
-        .find_map(|l| l.strip_prefix("= "))
-        .map(str::to_string);
-    let first = message
-        .lines()
-        .map(str::trim)
-        .find(|l| !l.is_empty())
-        .unwrap_or("unreadable");
-    let text = match (position, expected) {
-        (Some((_, col)), Some(e)) => format!("column {col}: {}", clip(&e)),
-        (Some((_, col)), None) => format!("column {col}: cannot be read"),
-        _ => clip(first),
-    };
-    MatrixModelError::MatrixMarket {
-        file: file.into(),
-        line: position.map(|p| p.0),
-        message: text,
-    }
+    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
-    /// A reader error the pass lets through is still one line with the parser's position.
+    fn tuples(e: &super::Entries) -> Vec<(usize, usize, f64)> {
+        e.triplets.iter().map(|t| (t.row, t.col, t.val)).collect()
+    }
+
+    /// Skew-symmetric storage expands to `-A^T` above the diagonal; a zero diagonal entry is
+    /// kept, any other refused.
     #[test]
-    fn a_parser_dump_becomes_one_line() {
-        let dump = "Can't parse the data.\n Error:  --> 3:5\n  |\n3 | 1 1 1.0.0\n  |     ^---\n  |\n  = expected EOI";
-        let e = super::reader_error("A.mtx", dump).to_string();
+    fn skew_symmetric_storage_expands_to_minus_the_transpose() {
+        let text = "%%MatrixMarket matrix coordinate real skew-symmetric\n3 3 3\n2 1 1.5\n3 2 -2\n3 3 0\n";
+        let e = super::read("A.mtx", text).unwrap();
         assert_eq!(
-            e,
-            "A.mtx, line 3: not a valid Matrix Market file: column 5: expected EOI"
+            tuples(&e),
+            vec![(1, 0, 1.5), (0, 1, -1.5), (2, 1, -2.0), (1, 2, 2.0), (2, 2, 0.0)]
         );
-        let e = super::reader_error(
-            "A.mtx",
-            "Entry: row 0 col 1 should be put into lower triangle",
+        let bad = "%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n2 2 1\n";
+        let err = super::read("A.mtx", bad).unwrap_err().to_string();
+        assert_eq!(err, "A.mtx, line 3: not a valid Matrix Market file: entry (2, 2) is 1: the diagonal of a skew-symmetric matrix is zero");
+        let array = "%%MatrixMarket matrix array real skew-symmetric\n3 3\n1\n0\n4\n";
+        let e = super::read("A.mtx", array).unwrap();
+        assert_eq!(
+            tuples(&e),
+            vec![(1, 0, 1.0), (0, 1, -1.0), (2, 1, 4.0), (1, 2, -4.0)]
         );
-        assert!(!e.to_string().contains('\n'));
     }
 }

@@ -26,9 +26,14 @@ use crate::spec::{BodyKind, Spec, Value};
 
 pub use super::error::MAX_CONTRAST;
 
-/// Refuses a model whose spec holds a stiffness beyond [`MAX_CONTRAST`] (module docs); a model
+/// Refuses a model above the dense solver's size, or one whose spec holds a stiffness beyond [`MAX_CONTRAST`] (module docs); a model
 /// without a spec (given as matrices) passes.
 pub fn check<M: Model + ?Sized>(model: &M) -> Result<(), SolveError> {
+    // Before any matrix is made dense: a sparse model of 10^5 dofs would not fit.
+    let (n, limit) = (model.ndof(), crate::check::MAX_DOFS);
+    if n > limit {
+        return Err(SolveError::TooLarge { n, limit });
+    }
     match model.spec() {
         Some(spec) => check_spec(&spec),
         None => Ok(()),

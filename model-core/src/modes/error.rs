@@ -60,6 +60,14 @@ impl fmt::Display for Magnitudes {
 /// What went wrong in an eigen-solution.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
+    /// A model larger than the dense solver takes (a sparse FE model read as matrices).
+    #[error("n = {n} dofs is above the dense solver's {limit}; use --solver modal")]
+    TooLarge {
+        /// The model's dofs.
+        n: usize,
+        /// The dense solver's limit ([`crate::check::MAX_DOFS`]).
+        limit: usize,
+    },
     /// A matrix is not `n x n`.
     #[error("the {matrix} matrix is {rows} x {cols}, expected {n} x {n}")]
     Shape {

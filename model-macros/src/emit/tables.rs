@@ -122,6 +122,7 @@ fn emit_groups(g: &GroupedTables) -> TokenStream {
             parts: &__BM_G_PARTS,
             slot_starts: &__BM_G_SLOT_STARTS,
             slots: &__BM_G_SLOTS,
+            powers: &[],
             run_starts: &__BM_G_RUN_STARTS,
             runs: &__BM_G_RUNS,
             values: &__BM_G_VALUES,
