@@ -13,7 +13,7 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use model_core::matrix_model::{MatrixModel, MatrixPart};
+use model_core::__private::matrix_model::{MatrixModel, MatrixPart};
 use model_core::studies::{sweep, SweepOptions};
 use model_core::Model;
 use nalgebra::DMatrix;

@@ -3,8 +3,8 @@
 //! (bit for bit the full sum), the groups road of the sensitivities, the rules `Model::set`
 //! enforces, and DEVX6 (4,669 dofs, from the test data beside the repository when present).
 
-use model_core::matrix_model::{read_sparse, MatrixModel, MatrixModelError, Which};
-use model_core::studies::sensitivity::{sensitivities_of, Road};
+use model_core::__private::matrix_model::{read_sparse, MatrixModel, MatrixModelError, Which};
+use model_core::__private::studies::sensitivity::{sensitivities_of, Road};
 use model_core::{modes, Model};
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
@@ -124,14 +124,14 @@ fn kept_sums_equal_the_full_sum_bit_for_bit() {
         assert_eq!(bits(&c.c), bits(&cf.c), "step {k}: C");
         // The independent road: every file summed by hand with its factor.
         let dir = path.parent().unwrap();
-        let read = |f: &str| model_core::matrix_model::read_matrix_market(&dir.join(f)).unwrap();
+        let read = |f: &str| model_core::__private::matrix_model::read_matrix_market(&dir.join(f)).unwrap();
         let k_hand = read("K0.mtx") + read("P2.mtx") + read("P4.mtx") * a
             - (read("P5.mtx") + read("P6.mtx")) * (0.5 * a * b)
             + read("P8.mtx") * (b * b / 3.0);
         let c_hand = read("P3.mtx") + read("P7.mtx") * (2.0 / a) + read("P8.mtx") * (b * b / 3.0);
         assert!((model.stiffness() - &k_hand).amax() < 1e-12 * k_hand.amax(), "step {k}");
         assert!((c.c - &c_hand).amax() < 1e-12 * c_hand.amax(), "step {k}");
-        let mut r = model_core::assembly::Reassembly::new(model.ndof());
+        let mut r = model_core::__private::assembly::Reassembly::new(model.ndof());
         let parts = model.stiffness_parts();
         assert_eq!(model.reassemble(&mut r), &parts, "step {k}");
         assert!((parts.total() - &k_hand).amax() < 1e-12 * k_hand.amax(), "step {k}");
@@ -145,17 +145,23 @@ fn kept_sums_equal_the_full_sum_bit_for_bit() {
 fn sensitivities_take_the_groups_road() {
     let model = MatrixModel::load(six_dof("sensitivities")).expect("loads");
     let (groups, values) = model.groups().expect("a matrix model has groups");
-    assert_eq!(groups.len(), 9, "mass, 2 + 2 constant files in 2 parts, 6 coefficient parts");
+    // The mass, the two constant parts (K0 + P2 summed, P3), and five coefficient parts (Kb2
+    // counts twice: in K and in C).
+    assert_eq!(groups.len(), 8, "one group per part");
     assert_eq!(values, vec![0.7, 1.3]);
     let sol = modes::solve_model(&model, modes::Want::BOTH).unwrap();
     let auto = sensitivities_of(&model, &sol, Road::Auto).unwrap();
     assert_eq!(auto, sensitivities_of(&model, &sol, Road::Groups).unwrap());
-    for road in [Road::Derivatives, Road::Differences] {
-        let other = sensitivities_of(&model, &sol, road).unwrap();
-        let scale = auto.ds.iter().map(|x| x.norm()).fold(0.0, f64::max);
-        let err = (&auto.ds - &other.ds).iter().map(|x| x.norm()).fold(0.0, f64::max);
-        assert!(err < 1e-9 * scale, "{road:?}: {err:e} of {scale:e}");
-    }
+    // The dense exact derivatives agree in every coefficient; central differences are exact
+    // only in `b` (degree 2; `a` enters as `2 / a`), so they are checked there.
+    let norm = |m: &DMatrix<num_complex::Complex64>| m.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    let other = sensitivities_of(&model, &sol, Road::Derivatives).unwrap();
+    let err = norm(&(&auto.ds - &other.ds));
+    assert!(err < 1e-9 * norm(&auto.ds), "derivatives: {err:e}");
+    let diff = sensitivities_of(&model, &sol, Road::Differences).unwrap();
+    let (b, db) = (auto.ds.columns(1, 1).into_owned(), diff.ds.columns(1, 1).into_owned());
+    let err = norm(&(&b - &db));
+    assert!(err < 1e-9 * norm(&b), "differences in b: {err:e} of {:e}", norm(&b));
 }
 
 /// A factor's coefficient follows the rule its use implies: `mu` and `friction` >= 0, one
@@ -266,25 +272,50 @@ fn a_skew_symmetric_part_is_minus_its_transpose() {
     assert_eq!(g.val().len(), 5, "four mirrored entries and the explicit zero");
 }
 
-/// The DEVX6 test data, when it is beside the repository.
+/// The DEVX6 test data: `../shared/fe/devx6` beside the repository, or under the folder
+/// `SQUEAL_SHARED` names (a git worktree elsewhere).
 fn devx6() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/fe/devx6");
+    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared");
+    let root = std::env::var_os("SQUEAL_SHARED").map_or(beside, PathBuf::from);
+    let dir = root.join("fe/devx6");
     if dir.join("K1.mtx").is_file() {
         Some(dir)
     } else {
-        eprintln!("SKIPPED: DEVX6 test data not found at {}", dir.display());
+        eprintln!("SKIP: DEVX6 test data not found at {}", dir.display());
         None
     }
 }
 
+/// `examples/devx6.toml` with its data folder replaced by `dir` (the same manifest wherever
+/// the data is).
+fn devx6_manifest(dir: &Path) -> PathBuf {
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/devx6.toml");
+    let text = std::fs::read_to_string(example).expect("examples/devx6.toml");
+    assert!(text.contains("\"../../shared/fe/devx6/"));
+    let text = text.replace("../../shared/fe/devx6", &dir.display().to_string());
+    write(&scratch("devx6"), "devx6.toml", &text)
+}
+
+/// `y = A x` for a sparse `A`.
+fn matvec(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; a.nrows()];
+    for (j, &xj) in x.iter().enumerate() {
+        let r = a.col_range(j);
+        for (&i, &v) in a.row_idx()[r.clone()].iter().zip(&a.val()[r]) {
+            y[i] += v * xj;
+        }
+    }
+    y
+}
+
 /// DEVX6 reads sparse: 4,669 dofs, every file's entries as the data's table counts them (the
 /// expanded pattern, explicit zeros included), the factors at `omega = 4 pi` as the paper
-/// writes `C` and `K`, one entry of `K` checked by hand, and a dense solve refused by size.
+/// writes `C` and `K`, one entry of `K` and a product `K x`, `C x` checked against the files
+/// summed by hand.
 #[test]
 fn devx6_reads_with_its_factors() {
     let Some(dir) = devx6() else { return };
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/devx6.toml");
-    let model = MatrixModel::load(&manifest).expect("DEVX6 loads");
+    let model = MatrixModel::load(devx6_manifest(&dir)).expect("DEVX6 loads");
     assert_eq!(model.ndof(), 4669);
     let table = [
         ("M1", 93_207),
@@ -342,6 +373,35 @@ fn devx6_reads_with_its_factors() {
         .map(|p| p.value * get(p.matrix, i, j))
         .sum();
     assert!((assembled - by_hand).abs() <= 1e-14 * by_hand.abs(), "K({i}, {j})");
+    // K x and C x of the model's parts against the README's combination of the files.
+    let x: Vec<f64> = (0..model.ndof()).map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0).collect();
+    let product = |which: Which| {
+        let mut y = vec![0.0; x.len()];
+        for p in parts.iter().filter(|p| p.which == which) {
+            for (yi, v) in y.iter_mut().zip(matvec(p.matrix, &x)) {
+                *yi += p.value * v;
+            }
+        }
+        y
+    };
+    let combine = |terms: &[(usize, f64)]| {
+        let mut y = vec![0.0; x.len()];
+        for &(f, c) in terms {
+            for (yi, v) in y.iter_mut().zip(matvec(&files[f], &x)) {
+                *yi += c * v;
+            }
+        }
+        y
+    };
+    let two_pi_f = 2.0 * std::f64::consts::PI * 1600.0;
+    let k_hand = combine(&[(5, 1.0), (6, 1.0), (7, omega * omega - 1.0)]);
+    let c_hand = combine(&[(1, 1.0), (2, omega), (3, 1.0 / omega - 1.0), (4, 1.0 / two_pi_f)]);
+    for (which, hand) in [(Which::Stiffness, k_hand), (Which::Damping, c_hand)] {
+        let got = product(which);
+        let scale = hand.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = got.iter().zip(&hand).fold(0.0f64, |a, (g, h)| a.max((g - h).abs()));
+        assert!(scale > 0.0 && err <= 1e-13 * scale, "{which:?}: {err:e} of {scale:e}");
+    }
     assert_eq!(
         modes::eigenvalues_of(&model).unwrap_err().to_string(),
         "n = 4669 dofs is above the dense solver's 3000; use --solver modal"

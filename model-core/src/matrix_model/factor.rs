@@ -316,7 +316,9 @@ mod tests {
         assert_eq!(f.powers, vec![(0, -1), (1, 1)]);
         let f = parse("1 / 2 / pi / 1600", &names).unwrap();
         let expected = 1.0 / (2.0 * std::f64::consts::PI * 1600.0);
-        assert!((f.constant - expected).abs() <= 1e-16 * expected, "{}", f.constant);
+        // Three divisions, each rounded: a few ulps of the one-division value.
+        let tol = 4.0 * f64::EPSILON * expected;
+        assert!((f.constant - expected).abs() <= tol, "{}", f.constant);
         assert!(f.is_constant());
         // A power that cancels leaves no coefficient.
         assert!(parse("omega / omega * 3", &names).unwrap().is_constant());

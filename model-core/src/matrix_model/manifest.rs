@@ -223,8 +223,7 @@ fn part_factor(
             Ok(Factor::coefficient(*own - 1))
         }
         (Some(_), _, Some(_)) => Err(bad(
-            "give `coefficient` and `value`, or a `factor` of coefficients declared in \
-             [coefficients], not both",
+            "give `coefficient` and `value`, or a `factor`, not both",
         )),
         (Some(c), None, None) => Err(bad(&format!("coefficient `{c}` needs a `value`"))),
         (None, Some(_), _) => Err(bad("`value` needs a `coefficient`")),
