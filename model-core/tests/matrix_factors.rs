@@ -402,9 +402,84 @@ fn devx6_reads_with_its_factors() {
         let err = got.iter().zip(&hand).fold(0.0f64, |a, (g, h)| a.max((g - h).abs()));
         assert!(scale > 0.0 && err <= 1e-13 * scale, "{which:?}: {err:e} of {scale:e}");
     }
-    assert_eq!(
-        modes::eigenvalues_of(&model).unwrap_err().to_string(),
-        "n = 4669 dofs is above the dense solver's 3000; use --solver modal"
-    );
-    assert!(model.groups().is_none(), "no dense groups above the dense size");
+    // The groups (one per part, O(nnz)) write K as the direct sum does, to round-off.
+    let (groups, _) = model.groups().expect("groups at any size");
+    assert_eq!(groups.len(), 10, "the mass and nine parts");
+    let entries: usize = (0..groups.len()).map(|g| groups.entries(g).count()).sum();
+    assert_eq!(entries, model.nnz(), "the groups hold each part's entries once");
+    // 4,669 dofs fit the dense solve's memory limit (2n = 9,338 states: about 8.4 GB).
+    assert!(model_core::__private::modes::error::check_size(model.ndof()).is_ok());
+}
+
+/// The 3,000-dof cap of the beam models does not apply to matrices: a 4,000-dof model loads and
+/// gives its groups; one whose dense solve would exceed the memory limit loads too, and its
+/// solve is refused before any dense matrix is made, naming the size and the limit.
+#[test]
+fn a_large_sparse_model_loads_and_a_dense_solve_beyond_memory_is_refused() {
+    let dir = scratch("large");
+    let diagonal = |n: usize, x: f64| {
+        let lines: Vec<String> = (1..=n).map(|i| format!("{i} {i} {x}")).collect();
+        format!(
+            "%%MatrixMarket matrix coordinate real symmetric\n{n} {n} {n}\n{}\n",
+            lines.join("\n")
+        )
+    };
+    for n in [4_000, 40_000] {
+        write(&dir, "M.mtx", &diagonal(n, 2.0));
+        write(&dir, "K.mtx", &diagonal(n, 8.0));
+        let path = write(&dir, "model.toml", "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n");
+        let model = MatrixModel::load(&path).expect("a large sparse model loads");
+        assert_eq!((model.ndof(), model.nnz()), (n, 2 * n));
+        assert!(model.groups().is_some());
+        let fits = model_core::__private::modes::error::check_size(n);
+        if n == 4_000 {
+            assert!(fits.is_ok(), "{fits:?}");
+            continue;
+        }
+        let e = modes::eigenvalues_of(&model).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "40000 dofs: the dense eigen-solve needs about 614.4 GB, above its limit of 8.6 GB; \
+             reduce the model"
+        );
+    }
+}
+
+/// A file whose entries are skew but whose header says `symmetric` (both triangles listed), a
+/// skew-symmetric mass, and a part's file of the wrong size: each error names the file.
+#[test]
+fn storage_and_size_errors_name_the_file() {
+    let dir = scratch("storage");
+    let eye = "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1\n2 2 1\n";
+    write(&dir, "M.mtx", eye);
+    write(&dir, "K.mtx", eye);
+    write(&dir, "G.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n2 1 1.5\n1 2 -1.5\n");
+    write(&dir, "S.mtx", "%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n2 1 1.5\n");
+    write(&dir, "K3.mtx", "%%MatrixMarket matrix coordinate real general\n3 3 1\n1 1 1.0\n");
+    let part = |files: &str| {
+        format!(
+            "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n[coefficients]\nomega = 2.0\n\
+             [[parts]]\nname = \"DG\"\ndamping = {files}\nfactor = \"omega\"\n"
+        )
+    };
+    let cases = [
+        (
+            part("\"G.mtx\""),
+            "G.mtx, line 4: not a valid Matrix Market file: entry (1, 2) is above the diagonal",
+        ),
+        (
+            "mass = \"S.mtx\"\nstiffness = \"K.mtx\"\n".to_string(),
+            "S.mtx: the mass matrix is not symmetric: entry (2, 1) is 1.5 but (1, 2) is -1.5",
+        ),
+        (
+            part("[\"K.mtx\", \"K3.mtx\"]"),
+            "K3.mtx: the matrix is 3 x 3, but the mass matrix M.mtx is 2 x 2",
+        ),
+    ];
+    for (manifest, wanted) in cases {
+        let path = write(&dir, "model.toml", &manifest);
+        let e = MatrixModel::load(&path).expect_err(wanted).to_string();
+        assert!(e.contains(wanted), "`{wanted}` not in: {e}");
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
 }

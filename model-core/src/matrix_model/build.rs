@@ -194,6 +194,7 @@ pub(super) fn build(plan: Plan) -> Result<MatrixModel, MatrixModelError> {
         name: plan.name,
         n,
         coefficients,
+        grouped: super::sums::grouped(&parts, n),
         parts,
         dense: None,
     };

@@ -140,7 +140,10 @@ pub struct MatrixModel {
     /// `M`, symmetrised, then the damping and stiffness parts in sum order (constant parts
     /// first, each matrix's in manifest order).
     parts: Vec<Part>,
-    /// The dense matrices and groups of a model of at most [`MAX_DOFS`] dofs.
+    /// One coefficient group per part (`O(nnz)`).
+    grouped: crate::assembly::GroupedTables,
+    /// The dense mass and running sums of a model of at most [`MAX_DOFS`] dofs (`3 n^2`
+    /// numbers, 216 MB at most); a larger model sums `K` and `C` from its parts on demand.
     dense: Option<sums::Dense>,
 }
 

@@ -22,28 +22,14 @@ impl MatrixModel {
     }
 
     /// `part` of the stiffness written by the groups over zeros (the road of
-    /// [`Model::reassemble`], so both give the same bits), or summed directly without groups.
+    /// [`Model::reassemble`], so both give the same bits).
     fn stiffness_part(&self, part: GroupPart) -> DMatrix<f64> {
         let n = self.n;
-        match &self.dense {
-            Some(d) => {
-                let mut out = DMatrix::zeros(n, n);
-                d.groups()
-                    .groups()
-                    .write_part(part, &self.values(), out.as_mut_slice(), n);
-                out
-            }
-            None => {
-                let values = self.values();
-                let mut out = DMatrix::zeros(n, n);
-                for p in &self.parts {
-                    if p.which == Which::Stiffness && sums::group_part(p) == part {
-                        sums::add_scaled(&mut out, &p.matrix, p.factor.value(&values));
-                    }
-                }
-                out
-            }
-        }
+        let mut out = DMatrix::zeros(n, n);
+        self.grouped
+            .groups()
+            .write_part(part, &self.values(), out.as_mut_slice(), n);
+        out
     }
 }
 
@@ -171,8 +157,6 @@ impl Model for MatrixModel {
     /// One group per part (the mass, then the damping and stiffness parts in sum order), its
     /// constant in its table, its coefficients and powers as the group's product.
     fn groups(&self) -> Option<(Groups<'_>, Vec<f64>)> {
-        self.dense
-            .as_ref()
-            .map(|d| (d.groups().groups(), self.values()))
+        Some((self.grouped.groups(), self.values()))
     }
 }

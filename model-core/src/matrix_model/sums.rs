@@ -1,11 +1,13 @@
-//! The dense side of a matrix model of at most `MAX_DOFS` dofs: its mass, the running sums of
+//! The dense side of a matrix model of at most `MAX_DOFS` dofs: its mass and the running sums of
 //! `K` and `C` that a study moving one coefficient re-adds only from the first part that uses
-//! it (module docs of `matrix_model`, *Sums*), and its coefficient groups (one per part).
+//! it (module docs of `matrix_model`, *Sums*); and the coefficient groups of every matrix model
+//! (one per part, `O(nnz)`).
 
 use super::{Part, Which};
 use crate::assembly::{GroupedTables, Part as GroupPart, Run};
 use faer::sparse::SparseColMat;
 use nalgebra::DMatrix;
+use std::collections::HashSet;
 
 /// `out += factor * m`, entry by entry in column order (skipped when `factor` is zero).
 pub(super) fn add_scaled(out: &mut DMatrix<f64>, m: &SparseColMat<usize, f64>, factor: f64) {
@@ -99,7 +101,6 @@ pub(super) struct Dense {
     mass: DMatrix<f64>,
     stiffness: Sum,
     damping: Option<Sum>,
-    grouped: GroupedTables,
 }
 
 impl Dense {
@@ -118,7 +119,6 @@ impl Dense {
                 .map_or_else(|| DMatrix::zeros(n, n), |p| dense_of(&p.matrix)),
             stiffness,
             damping,
-            grouped: grouped(parts, n),
         }
     }
 
@@ -144,11 +144,6 @@ impl Dense {
             d.moved(parts, values, slot);
         }
     }
-
-    /// The coefficient groups.
-    pub(super) fn groups(&self) -> &GroupedTables {
-        &self.grouped
-    }
 }
 
 /// The group part of a model part: `M`, `C`, and `K` split into `K0` (constant) and `K_LD`.
@@ -162,8 +157,9 @@ pub(super) fn group_part(p: &Part) -> GroupPart {
 }
 
 /// One group per part: its coefficient slots and powers, and its matrix times its constant as
-/// column runs; an entry is assigned by the first group of its group part that touches it.
-fn grouped(parts: &[Part], n: usize) -> GroupedTables {
+/// column runs; an entry is assigned by the first group of its group part that touches it
+/// (the entries touched so far are kept as a set: memory `O(nnz)`, never `n^2`).
+pub(super) fn grouped(parts: &[Part], n: usize) -> GroupedTables {
     let mut out = GroupedTables {
         build: crate::assembly::groups::new_build(),
         n,
@@ -171,13 +167,13 @@ fn grouped(parts: &[Part], n: usize) -> GroupedTables {
         run_starts: vec![0],
         ..GroupedTables::default()
     };
-    let mut seen: Vec<(GroupPart, Vec<bool>)> = Vec::new();
+    let mut seen: Vec<(GroupPart, HashSet<usize>)> = Vec::new();
     for p in parts {
         let part = group_part(p);
         let k = match seen.iter().position(|(q, _)| *q == part) {
             Some(k) => k,
             None => {
-                seen.push((part, vec![false; n * n]));
+                seen.push((part, HashSet::new()));
                 seen.len() - 1
             }
         };
@@ -185,8 +181,8 @@ fn grouped(parts: &[Part], n: usize) -> GroupedTables {
         for j in 0..n {
             let (rows, values) = super::build::column(&p.matrix, j);
             for (&i, &x) in rows.iter().zip(values) {
-                let assign = !touched[j * n + i];
-                touched[j * n + i] = true;
+                // n <= MAX_READ_DOFS = 10^7, so j n + i < 10^14 fits in usize on 64 bits.
+                let assign = touched.insert(j * n + i);
                 let extends = out.runs[out.run_starts[out.run_starts.len() - 1]..]
                     .last()
                     .is_some_and(|r: &Run| r.col == j && r.row + r.len == i && r.assign == assign);

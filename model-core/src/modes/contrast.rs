@@ -26,14 +26,12 @@ use crate::spec::{BodyKind, Spec, Value};
 
 pub use super::error::MAX_CONTRAST;
 
-/// Refuses a model above the dense solver's size, or one whose spec holds a stiffness beyond [`MAX_CONTRAST`] (module docs); a model
-/// without a spec (given as matrices) passes.
+/// Refuses a model whose dense solve would not fit in memory ([`super::error::check_size`]), or
+/// one whose spec holds a stiffness beyond [`MAX_CONTRAST`] (module docs); a model without a
+/// spec (given as matrices) passes the second.
 pub fn check<M: Model + ?Sized>(model: &M) -> Result<(), SolveError> {
     // Before any matrix is made dense: a sparse model of 10^5 dofs would not fit.
-    let (n, limit) = (model.ndof(), crate::check::MAX_DOFS);
-    if n > limit {
-        return Err(SolveError::TooLarge { n, limit });
-    }
+    super::error::check_size(model.ndof())?;
     match model.spec() {
         Some(spec) => check_spec(&spec),
         None => Ok(()),

@@ -9,6 +9,37 @@ use std::fmt;
 /// (the reasoning is in the `contrast` stage of `modes`).
 pub const MAX_CONTRAST: f64 = 1e12;
 
+/// Most bytes the dense eigen-solve of one model may allocate; a larger model is refused before
+/// any dense matrix is made ([`check_size`]). 8 GiB: a third of a 24 GB machine.
+pub const MAX_DENSE_BYTES: u64 = 8 << 30;
+
+/// Dense `f64` matrices of the first-order size `2n x 2n` a solve holds at its peak, counted
+/// up: the first-order form, its Schur form and vectors, the complex left and right vectors
+/// (two each), the model's `M`, `K`, `C` and the certificate's products.
+const DENSE_MATRICES: u64 = 12;
+
+/// Bytes the dense solve of an `n`-dof model needs at its peak (as if damped: `2n` states).
+pub fn dense_bytes(n: usize) -> u64 {
+    let states = 2 * n as u64;
+    DENSE_MATRICES
+        .saturating_mul(states)
+        .saturating_mul(states)
+        .saturating_mul(8)
+}
+
+/// Refuses an `n`-dof model whose dense solve would need more than [`MAX_DENSE_BYTES`].
+pub fn check_size(n: usize) -> Result<(), SolveError> {
+    let bytes = dense_bytes(n);
+    if bytes > MAX_DENSE_BYTES {
+        return Err(SolveError::TooLarge {
+            n,
+            bytes,
+            limit: MAX_DENSE_BYTES,
+        });
+    }
+    Ok(())
+}
+
 /// Largest residual (see [`super::eigen::residual`]) of a mode that is returned as a result.
 pub const TRUSTED_RESIDUAL: f64 = 1e-8;
 
@@ -60,13 +91,20 @@ impl fmt::Display for Magnitudes {
 /// What went wrong in an eigen-solution.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
-    /// A model larger than the dense solver takes (a sparse FE model read as matrices).
-    #[error("n = {n} dofs is above the dense solver's {limit}; use --solver modal")]
+    /// A model whose dense solve would not fit the memory limit (a sparse FE model).
+    #[error(
+        "{n} dofs: the dense eigen-solve needs about {:.1} GB, above its limit of {:.1} GB; \
+         reduce the model",
+        *bytes as f64 / 1e9,
+        *limit as f64 / 1e9
+    )]
     TooLarge {
         /// The model's dofs.
         n: usize,
-        /// The dense solver's limit ([`crate::check::MAX_DOFS`]).
-        limit: usize,
+        /// The bytes its dense solve needs ([`dense_bytes`]).
+        bytes: u64,
+        /// The limit ([`MAX_DENSE_BYTES`]).
+        limit: u64,
     },
     /// A matrix is not `n x n`.
     #[error("the {matrix} matrix is {rows} x {cols}, expected {n} x {n}")]
