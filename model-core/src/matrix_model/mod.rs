@@ -21,11 +21,11 @@
 //! coefficient parts". The model has no disc in its layout, so studies that need one (shapes,
 //! convergence) say so.
 //!
-//! **Storage.** Every part is a sparse matrix (`faer`'s compressed columns): memory `O(nnz)`.
-//! Dense copies (the matrices of the dense eigen-solver, the coefficient groups) exist only for
-//! models of at most [`MAX_DOFS`] dofs; a larger model reads (up to [`MAX_READ_DOFS`]) and gives
-//! its sparse parts ([`MatrixModel::sparse_parts`]) to sparse solvers, and a dense solve of it
-//! is refused with an error that names the size.
+//! **Storage.** Every part is a sparse matrix (`faer`'s compressed columns): memory `O(nnz)`,
+//! and so are the coefficient groups. The dense mass and running sums exist only for models of
+//! at most [`MAX_DOFS`] dofs; a larger model reads (up to [`MAX_READ_DOFS`]), gives its sparse
+//! parts ([`MatrixModel::sparse_parts`]) to sparse solvers and sums `K`, `C` when asked. The
+//! dense eigen-solve checks its memory before it starts (`modes::error::check_size`).
 //!
 //! **Sums and what a study re-evaluates.** `K` (and `C`) is summed in one fixed order: the
 //! constant parts in manifest order, then the coefficient parts in manifest order, each entry
@@ -69,7 +69,7 @@ pub const MAX_MANIFEST_BYTES: u64 = 1024 * 1024;
 pub const MAX_PARTS: usize = 64;
 /// Most files summed into one part.
 pub const MAX_FILES_PER_PART: usize = 64;
-/// Most rows or columns of a matrix read (sparse). A dense solve takes at most [`MAX_DOFS`].
+/// Most rows or columns of a matrix read (sparse).
 pub const MAX_READ_DOFS: usize = 10_000_000;
 /// `|M_ij - M_ji|` above this fraction of the largest `|M|` entry makes `M` unsymmetric.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
