@@ -66,7 +66,11 @@ fn six_dof(test: &str) -> PathBuf {
     let n = 6;
     let mass = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 + i as f64 } else { 0.0 });
     write(&dir, "M.mtx", &mtx(&mass));
-    let k0 = DMatrix::from_fn(n, n, |i, j| if i == j { 50.0 } else { filled(n, 1)[(i, j)] });
+    let k0 = DMatrix::from_fn(
+        n,
+        n,
+        |i, j| if i == j { 50.0 } else { filled(n, 1)[(i, j)] },
+    );
     write(&dir, "K0.mtx", &mtx(&k0));
     for k in 2..9 {
         write(&dir, &format!("P{k}.mtx"), &mtx(&filled(n, k)));
@@ -108,7 +112,14 @@ factor = "b^2 / 3"
 fn kept_sums_equal_the_full_sum_bit_for_bit() {
     let path = six_dof("kept_sums");
     let mut model = MatrixModel::load(&path).expect("loads");
-    let steps = [("a", 0.9), ("a", 1.1), ("b", -0.4), ("a", 0.2), ("b", 2.5), ("b", 2.6)];
+    let steps = [
+        ("a", 0.9),
+        ("a", 1.1),
+        ("b", -0.4),
+        ("a", 0.2),
+        ("b", 2.5),
+        ("b", 2.6),
+    ];
     for (k, (name, value)) in steps.iter().enumerate() {
         set_named(&mut model, name, *value).expect("a valid value");
         let text = std::fs::read_to_string(&path).unwrap();
@@ -119,22 +130,37 @@ fn kept_sums_equal_the_full_sum_bit_for_bit() {
         let fresh = MatrixModel::load(write(path.parent().unwrap(), "fresh.toml", &fresh_text))
             .expect("loads");
         let bits = |m: &DMatrix<f64>| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&model.stiffness()), bits(&fresh.stiffness()), "step {k}: K");
-        let (c, cf) = (model.damping_parts().unwrap(), fresh.damping_parts().unwrap());
+        assert_eq!(
+            bits(&model.stiffness()),
+            bits(&fresh.stiffness()),
+            "step {k}: K"
+        );
+        let (c, cf) = (
+            model.damping_parts().unwrap(),
+            fresh.damping_parts().unwrap(),
+        );
         assert_eq!(bits(&c.c), bits(&cf.c), "step {k}: C");
         // The independent road: every file summed by hand with its factor.
         let dir = path.parent().unwrap();
-        let read = |f: &str| model_core::__private::matrix_model::read_matrix_market(&dir.join(f)).unwrap();
+        let read = |f: &str| {
+            model_core::__private::matrix_model::read_matrix_market(&dir.join(f)).unwrap()
+        };
         let k_hand = read("K0.mtx") + read("P2.mtx") + read("P4.mtx") * a
             - (read("P5.mtx") + read("P6.mtx")) * (0.5 * a * b)
             + read("P8.mtx") * (b * b / 3.0);
         let c_hand = read("P3.mtx") + read("P7.mtx") * (2.0 / a) + read("P8.mtx") * (b * b / 3.0);
-        assert!((model.stiffness() - &k_hand).amax() < 1e-12 * k_hand.amax(), "step {k}");
+        assert!(
+            (model.stiffness() - &k_hand).amax() < 1e-12 * k_hand.amax(),
+            "step {k}"
+        );
         assert!((c.c - &c_hand).amax() < 1e-12 * c_hand.amax(), "step {k}");
         let mut r = model_core::__private::assembly::Reassembly::new(model.ndof());
         let parts = model.stiffness_parts();
         assert_eq!(model.reassemble(&mut r), &parts, "step {k}");
-        assert!((parts.total() - &k_hand).amax() < 1e-12 * k_hand.amax(), "step {k}");
+        assert!(
+            (parts.total() - &k_hand).amax() < 1e-12 * k_hand.amax(),
+            "step {k}"
+        );
     }
 }
 
@@ -159,9 +185,16 @@ fn sensitivities_take_the_groups_road() {
     let err = norm(&(&auto.ds - &other.ds));
     assert!(err < 1e-9 * norm(&auto.ds), "derivatives: {err:e}");
     let diff = sensitivities_of(&model, &sol, Road::Differences).unwrap();
-    let (b, db) = (auto.ds.columns(1, 1).into_owned(), diff.ds.columns(1, 1).into_owned());
+    let (b, db) = (
+        auto.ds.columns(1, 1).into_owned(),
+        diff.ds.columns(1, 1).into_owned(),
+    );
     let err = norm(&(&b - &db));
-    assert!(err < 1e-9 * norm(&b), "differences in b: {err:e} of {:e}", norm(&b));
+    assert!(
+        err < 1e-9 * norm(&b),
+        "differences in b: {err:e} of {:e}",
+        norm(&b)
+    );
 }
 
 /// A factor's coefficient follows the rule its use implies: `mu` and `friction` >= 0, one
@@ -170,7 +203,9 @@ fn sensitivities_take_the_groups_road() {
 fn set_refuses_what_the_rule_forbids_on_matrix_models() {
     let mut model = MatrixModel::load(six_dof("rules")).expect("loads");
     let a = model.slot("a").unwrap();
-    let e = model.set(a, 0.0).expect_err("a is raised to -1: must be > 0");
+    let e = model
+        .set(a, 0.0)
+        .expect_err("a is raised to -1: must be > 0");
     assert!(e.to_string().contains("must be > 0"), "{e}");
     assert_eq!(model.value(a), Some(0.7));
     let b = model.slot("b").unwrap();
@@ -180,7 +215,10 @@ fn set_refuses_what_the_rule_forbids_on_matrix_models() {
     let mut factors = MatrixModel::load(example.join("model_factors.toml")).unwrap();
     let mu = factors.slot("mu").unwrap();
     let e = factors.set(mu, -0.1).expect_err("mu >= 0");
-    assert!(e.to_string().contains("friction coefficient must be >= 0"), "{e}");
+    assert!(
+        e.to_string().contains("friction coefficient must be >= 0"),
+        "{e}"
+    );
     assert_eq!(factors.value(mu), Some(0.3));
 }
 
@@ -257,9 +295,21 @@ fn factor_errors_name_the_file_part_and_token() {
 #[test]
 fn a_skew_symmetric_part_is_minus_its_transpose() {
     let dir = scratch("skew");
-    write(&dir, "M.mtx", "%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n1 1 1\n2 2 1\n3 3 1\n");
-    write(&dir, "K.mtx", "%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n1 1 4\n2 2 5\n3 3 6\n");
-    write(&dir, "G.mtx", "%%MatrixMarket matrix coordinate real skew-symmetric\n3 3 3\n2 1 1.5\n3 1 -2\n3 3 0\n");
+    write(
+        &dir,
+        "M.mtx",
+        "%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n1 1 1\n2 2 1\n3 3 1\n",
+    );
+    write(
+        &dir,
+        "K.mtx",
+        "%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n1 1 4\n2 2 5\n3 3 6\n",
+    );
+    write(
+        &dir,
+        "G.mtx",
+        "%%MatrixMarket matrix coordinate real skew-symmetric\n3 3 3\n2 1 1.5\n3 1 -2\n3 3 0\n",
+    );
     let path = write(
         &dir,
         "model.toml",
@@ -267,9 +317,16 @@ fn a_skew_symmetric_part_is_minus_its_transpose() {
     );
     let model = MatrixModel::load(&path).unwrap();
     let c = model.damping_parts().unwrap().c;
-    assert_eq!(c, DMatrix::from_row_slice(3, 3, &[0.0, -4.5, 6.0, 4.5, 0.0, 0.0, -6.0, 0.0, 0.0]));
+    assert_eq!(
+        c,
+        DMatrix::from_row_slice(3, 3, &[0.0, -4.5, 6.0, 4.5, 0.0, 0.0, -6.0, 0.0, 0.0])
+    );
     let g = read_sparse(&dir.join("G.mtx")).unwrap();
-    assert_eq!(g.val().len(), 5, "four mirrored entries and the explicit zero");
+    assert_eq!(
+        g.val().len(),
+        5,
+        "four mirrored entries and the explicit zero"
+    );
 }
 
 /// The DEVX6 test data: `../shared/fe/devx6` beside the repository, or under the folder
@@ -362,7 +419,10 @@ fn devx6_reads_with_its_factors() {
     let (i, j) = (0..k1.ncols())
         .flat_map(|j| {
             let r = kr.col_range(j);
-            kr.row_idx()[r].iter().map(move |&i| (i, j)).collect::<Vec<_>>()
+            kr.row_idx()[r]
+                .iter()
+                .map(move |&i| (i, j))
+                .collect::<Vec<_>>()
         })
         .find(|&(i, j)| i != j && get(k1, i, j) != 0.0 && get(kgeo, i, j) != 0.0)
         .expect("an entry all three share");
@@ -372,9 +432,14 @@ fn devx6_reads_with_its_factors() {
         .filter(|p| p.which == Which::Stiffness)
         .map(|p| p.value * get(p.matrix, i, j))
         .sum();
-    assert!((assembled - by_hand).abs() <= 1e-14 * by_hand.abs(), "K({i}, {j})");
+    assert!(
+        (assembled - by_hand).abs() <= 1e-14 * by_hand.abs(),
+        "K({i}, {j})"
+    );
     // K x and C x of the model's parts against the README's combination of the files.
-    let x: Vec<f64> = (0..model.ndof()).map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0).collect();
+    let x: Vec<f64> = (0..model.ndof())
+        .map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0)
+        .collect();
     let product = |which: Which| {
         let mut y = vec![0.0; x.len()];
         for p in parts.iter().filter(|p| p.which == which) {
@@ -395,18 +460,33 @@ fn devx6_reads_with_its_factors() {
     };
     let two_pi_f = 2.0 * std::f64::consts::PI * 1600.0;
     let k_hand = combine(&[(5, 1.0), (6, 1.0), (7, omega * omega - 1.0)]);
-    let c_hand = combine(&[(1, 1.0), (2, omega), (3, 1.0 / omega - 1.0), (4, 1.0 / two_pi_f)]);
+    let c_hand = combine(&[
+        (1, 1.0),
+        (2, omega),
+        (3, 1.0 / omega - 1.0),
+        (4, 1.0 / two_pi_f),
+    ]);
     for (which, hand) in [(Which::Stiffness, k_hand), (Which::Damping, c_hand)] {
         let got = product(which);
         let scale = hand.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let err = got.iter().zip(&hand).fold(0.0f64, |a, (g, h)| a.max((g - h).abs()));
-        assert!(scale > 0.0 && err <= 1e-13 * scale, "{which:?}: {err:e} of {scale:e}");
+        let err = got
+            .iter()
+            .zip(&hand)
+            .fold(0.0f64, |a, (g, h)| a.max((g - h).abs()));
+        assert!(
+            scale > 0.0 && err <= 1e-13 * scale,
+            "{which:?}: {err:e} of {scale:e}"
+        );
     }
     // The groups (one per part, O(nnz)) write K as the direct sum does, to round-off.
     let (groups, _) = model.groups().expect("groups at any size");
     assert_eq!(groups.len(), 10, "the mass and nine parts");
     let entries: usize = (0..groups.len()).map(|g| groups.entries(g).count()).sum();
-    assert_eq!(entries, model.nnz(), "the groups hold each part's entries once");
+    assert_eq!(
+        entries,
+        model.nnz(),
+        "the groups hold each part's entries once"
+    );
     // 4,669 dofs fit the dense solve's memory limit (2n = 9,338 states: about 8.4 GB).
     assert!(model_core::__private::modes::error::check_size(model.ndof()).is_ok());
 }
@@ -427,7 +507,11 @@ fn a_large_sparse_model_loads_and_a_dense_solve_beyond_memory_is_refused() {
     for n in [4_000, 40_000] {
         write(&dir, "M.mtx", &diagonal(n, 2.0));
         write(&dir, "K.mtx", &diagonal(n, 8.0));
-        let path = write(&dir, "model.toml", "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n");
+        let path = write(
+            &dir,
+            "model.toml",
+            "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n",
+        );
         let model = MatrixModel::load(&path).expect("a large sparse model loads");
         assert_eq!((model.ndof(), model.nnz()), (n, 2 * n));
         assert!(model.groups().is_some());
@@ -453,9 +537,21 @@ fn storage_and_size_errors_name_the_file() {
     let eye = "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1\n2 2 1\n";
     write(&dir, "M.mtx", eye);
     write(&dir, "K.mtx", eye);
-    write(&dir, "G.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n2 1 1.5\n1 2 -1.5\n");
-    write(&dir, "S.mtx", "%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n2 1 1.5\n");
-    write(&dir, "K3.mtx", "%%MatrixMarket matrix coordinate real general\n3 3 1\n1 1 1.0\n");
+    write(
+        &dir,
+        "G.mtx",
+        "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n2 1 1.5\n1 2 -1.5\n",
+    );
+    write(
+        &dir,
+        "S.mtx",
+        "%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n2 1 1.5\n",
+    );
+    write(
+        &dir,
+        "K3.mtx",
+        "%%MatrixMarket matrix coordinate real general\n3 3 1\n1 1 1.0\n",
+    );
     let part = |files: &str| {
         format!(
             "mass = \"M.mtx\"\nstiffness = \"K.mtx\"\n[coefficients]\nomega = 2.0\n\

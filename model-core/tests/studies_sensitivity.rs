@@ -512,7 +512,11 @@ fn a_brake_given_as_matrices_takes_the_groups_road() {
     // round-off.
     use model_core::__private::matrix_model::MatrixModel;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/minimal_2dof");
-    for manifest in ["model.toml", "model_damped_uneven.toml", "model_factors.toml"] {
+    for manifest in [
+        "model.toml",
+        "model_damped_uneven.toml",
+        "model_factors.toml",
+    ] {
         let model = MatrixModel::load(dir.join(manifest)).unwrap();
         assert!(model.groups().is_some() && model.derivatives(0).is_some());
         let sol = solve_model(&model, Want::BOTH).unwrap();

@@ -236,10 +236,20 @@ impl GroupedTables {
 
 impl PartialEq for Groups<'_> {
     fn eq(&self, other: &Self) -> bool {
-        (self.n, self.parts, self.slot_starts, self.slots, self.powers)
-            == (other.n, other.parts, other.slot_starts, other.slots, other.powers)
-            && (self.run_starts, self.runs, self.values)
-                == (other.run_starts, other.runs, other.values)
+        (
+            self.n,
+            self.parts,
+            self.slot_starts,
+            self.slots,
+            self.powers,
+        ) == (
+            other.n,
+            other.parts,
+            other.slot_starts,
+            other.slots,
+            other.powers,
+        ) && (self.run_starts, self.runs, self.values)
+            == (other.run_starts, other.runs, other.values)
     }
 }
 
@@ -353,7 +363,9 @@ impl<'a> Groups<'a> {
     /// not use it; a repeated slot counts once per occurrence).
     pub fn coefficient_derivative(&self, g: usize, values: &[f64], slot: usize) -> f64 {
         let slots = self.slots(g);
-        let exps = self.powers.get(self.slot_starts[g]..self.slot_starts[g + 1]);
+        let exps = self
+            .powers
+            .get(self.slot_starts[g]..self.slot_starts[g + 1]);
         let power = |l: usize| exps.map_or(1, |e| e[l]);
         let mut d = 0.0;
         for (k, &sk) in slots.iter().enumerate() {

@@ -295,11 +295,9 @@ pub(super) fn compressed(
     cols: usize,
     triplets: &[Triplet<usize, usize, f64>],
 ) -> Result<SparseColMat<usize, f64>, MatrixModelError> {
-    SparseColMat::try_new_from_triplets(rows, cols, triplets).map_err(|e| {
-        MatrixModelError::Read {
-            file: file.into(),
-            message: format!("cannot hold the matrix ({e:?})"),
-        }
+    SparseColMat::try_new_from_triplets(rows, cols, triplets).map_err(|e| MatrixModelError::Read {
+        file: file.into(),
+        message: format!("cannot hold the matrix ({e:?})"),
     })
 }
 
@@ -339,14 +337,14 @@ fn checked_mass(
     mass: &SparseColMat<usize, f64>,
 ) -> Result<SparseColMat<usize, f64>, MatrixModelError> {
     let n = mass.nrows();
-    let transpose = mass
-        .as_ref()
-        .transpose()
-        .to_col_major()
-        .map_err(|e| MatrixModelError::Read {
-            file: file.into(),
-            message: format!("cannot hold the matrix ({e:?})"),
-        })?;
+    let transpose =
+        mass.as_ref()
+            .transpose()
+            .to_col_major()
+            .map_err(|e| MatrixModelError::Read {
+                file: file.into(),
+                message: format!("cannot hold the matrix ({e:?})"),
+            })?;
     let scale = mass.val().iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let mut triplets = Vec::with_capacity(mass.val().len());
     for j in 0..n {
@@ -355,9 +353,23 @@ fn checked_mass(
         let (mut p, mut q) = (0, 0);
         while p < ra.len() || q < rb.len() {
             // The next row of the union, `a = M_ij`, `b = M_ji` (zero where absent).
-            let i = ra.get(p).copied().unwrap_or(usize::MAX).min(rb.get(q).copied().unwrap_or(usize::MAX));
-            let a = if ra.get(p) == Some(&i) { p += 1; va[p - 1] } else { 0.0 };
-            let b = if rb.get(q) == Some(&i) { q += 1; vb[q - 1] } else { 0.0 };
+            let i = ra
+                .get(p)
+                .copied()
+                .unwrap_or(usize::MAX)
+                .min(rb.get(q).copied().unwrap_or(usize::MAX));
+            let a = if ra.get(p) == Some(&i) {
+                p += 1;
+                va[p - 1]
+            } else {
+                0.0
+            };
+            let b = if rb.get(q) == Some(&i) {
+                q += 1;
+                vb[q - 1]
+            } else {
+                0.0
+            };
             if i > j && (a - b).abs() > SYMMETRY_TOLERANCE * scale {
                 return Err(MatrixModelError::MassNotSymmetric {
                     file: file.into(),

@@ -237,4 +237,3 @@ pub(super) fn beside<'a>(other: &'a str, file: &str) -> &'a str {
         _ => other,
     }
 }
-

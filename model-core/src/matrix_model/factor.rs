@@ -156,8 +156,7 @@ fn tokens(text: &str) -> Result<Vec<Token>, FactorError> {
                 while i < chars.len()
                     && (chars[i].is_ascii_alphanumeric()
                         || chars[i] == '.'
-                        || (matches!(chars[i], '+' | '-')
-                            && matches!(chars[i - 1], 'e' | 'E')))
+                        || (matches!(chars[i], '+' | '-') && matches!(chars[i - 1], 'e' | 'E')))
                 {
                     i += 1;
                 }
@@ -235,8 +234,17 @@ pub fn parse(
             Some(Token::Number(x)) => Item::Constant(*x),
             Some(Token::Name(n)) if n == "pi" => Item::Constant(std::f64::consts::PI),
             Some(Token::Name(n)) => Item::Coefficient(index(n).map_err(FactorError)?),
-            Some(t) => return Err(FactorError(format!("{} where a number or a name belongs", shown(t)))),
-            None => return Err(FactorError("the factor ends where a number or a name belongs".into())),
+            Some(t) => {
+                return Err(FactorError(format!(
+                    "{} where a number or a name belongs",
+                    shown(t)
+                )))
+            }
+            None => {
+                return Err(FactorError(
+                    "the factor ends where a number or a name belongs".into(),
+                ))
+            }
         };
         at += 1;
         let mut e = 1;
@@ -258,12 +266,19 @@ pub fn parse(
             None => break,
             Some(Token::Times) => invert = false,
             Some(Token::Divide) => invert = true,
-            Some(t) => return Err(FactorError(format!("{} where `*`, `/` or the end belongs", shown(t)))),
+            Some(t) => {
+                return Err(FactorError(format!(
+                    "{} where `*`, `/` or the end belongs",
+                    shown(t)
+                )))
+            }
         }
         at += 1;
     }
     if !constant.is_finite() {
-        return Err(FactorError(format!("the constant is {constant}, not finite")));
+        return Err(FactorError(format!(
+            "the constant is {constant}, not finite"
+        )));
     }
     powers.retain(|&(_, e)| e != 0);
     if let Some(&(_, e)) = powers.iter().find(|(_, e)| e.abs() > MAX_EXPONENT) {
@@ -309,9 +324,21 @@ mod tests {
     #[test]
     fn the_devx6_factors_read_as_written() {
         let f = parse("omega^2", &names).unwrap();
-        assert_eq!(f, Factor { constant: 1.0, powers: vec![(0, 2)] });
+        assert_eq!(
+            f,
+            Factor {
+                constant: 1.0,
+                powers: vec![(0, 2)]
+            }
+        );
         let f = parse("-friction", &names).unwrap();
-        assert_eq!(f, Factor { constant: -1.0, powers: vec![(1, 1)] });
+        assert_eq!(
+            f,
+            Factor {
+                constant: -1.0,
+                powers: vec![(1, 1)]
+            }
+        );
         let f = parse("friction * omega^-1", &names).unwrap();
         assert_eq!(f.powers, vec![(0, -1), (1, 1)]);
         let f = parse("1 / 2 / pi / 1600", &names).unwrap();
@@ -342,7 +369,11 @@ mod tests {
         assert_eq!(e("omgea^2"), "unknown coefficient `omgea`");
         assert!(e("omega^2.5").contains("`2.5`"), "{}", e("omega^2.5"));
         assert!(e("omega ^").contains("`^`"));
-        assert!(e("omega * * 2").contains("`*` where a number"), "{}", e("omega * * 2"));
+        assert!(
+            e("omega * * 2").contains("`*` where a number"),
+            "{}",
+            e("omega * * 2")
+        );
         assert!(e("omega 2").contains("`2` where `*`"), "{}", e("omega 2"));
         assert!(e("(omega)").contains("parentheses"));
         assert!(e("omega % 2").contains("`%`"));

@@ -21,7 +21,9 @@
 
 use super::build::{self, Plan, PlanPart, Source};
 use super::factor::{self, Factor};
-use super::{MatrixModel, MatrixModelError, Which, MAX_FILES_PER_PART, MAX_MANIFEST_BYTES, MAX_PARTS};
+use super::{
+    MatrixModel, MatrixModelError, Which, MAX_FILES_PER_PART, MAX_MANIFEST_BYTES, MAX_PARTS,
+};
 use crate::coefficient::Rule;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
@@ -117,9 +119,8 @@ pub(super) fn load(path: &Path) -> Result<MatrixModel, MatrixModelError> {
     })?;
     check_part_count(&file, m.parts.len())?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let sources = |f: Files| -> Vec<Source> {
-        f.0.into_iter().map(|p| Source::File(dir.join(p))).collect()
-    };
+    let sources =
+        |f: Files| -> Vec<Source> { f.0.into_iter().map(|p| Source::File(dir.join(p))).collect() };
     let name = m.name.clone().unwrap_or_else(|| {
         path.file_stem()
             .map(|s| s.to_string_lossy().into_owned())

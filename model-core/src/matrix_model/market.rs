@@ -382,11 +382,18 @@ mod tests {
     /// kept, any other refused.
     #[test]
     fn skew_symmetric_storage_expands_to_minus_the_transpose() {
-        let text = "%%MatrixMarket matrix coordinate real skew-symmetric\n3 3 3\n2 1 1.5\n3 2 -2\n3 3 0\n";
+        let text =
+            "%%MatrixMarket matrix coordinate real skew-symmetric\n3 3 3\n2 1 1.5\n3 2 -2\n3 3 0\n";
         let e = super::read("A.mtx", text).unwrap();
         assert_eq!(
             tuples(&e),
-            vec![(1, 0, 1.5), (0, 1, -1.5), (2, 1, -2.0), (1, 2, 2.0), (2, 2, 0.0)]
+            vec![
+                (1, 0, 1.5),
+                (0, 1, -1.5),
+                (2, 1, -2.0),
+                (1, 2, 2.0),
+                (2, 2, 0.0)
+            ]
         );
         let bad = "%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n2 2 1\n";
         let err = super::read("A.mtx", bad).unwrap_err().to_string();

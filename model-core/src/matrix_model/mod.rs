@@ -52,8 +52,8 @@ mod sums;
 pub use error::MatrixModelError;
 pub use factor::Factor;
 
-use crate::coefficient::Rule;
 pub use crate::check::MAX_DOFS;
+use crate::coefficient::Rule;
 use faer::sparse::SparseColMat;
 use nalgebra::DMatrix;
 use std::fmt;

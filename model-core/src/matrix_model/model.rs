@@ -3,7 +3,9 @@
 
 use super::{sums, MatrixModel, Which};
 use crate::assembly::{Groups, Part as GroupPart};
-use crate::coefficient::{find_slot, Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot};
+use crate::coefficient::{
+    find_slot, Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot,
+};
 use crate::model::{DampingParts, Derivatives, Layout, Model, StiffnessParts};
 use crate::spec::Spec;
 use nalgebra::DMatrix;
