@@ -8,7 +8,13 @@
 //! - `matrix66/sweep_101`: `studies::sweep` of `b` over 101 values on one thread, eigenvalues and
 //!   tracking included: what a user waits for.
 //!
-//! Only API that both roads have, so the same file measures before and after.
+//! - `devx6/load`: read DEVX6 (4,669 dofs, nine parts, 15 MB of Matrix Market) with its
+//!   factors and build its groups, from `../shared/fe/devx6` beside the repository or the
+//!   folder `SQUEAL_SHARED` names (skipped, said on stderr, when absent). Only after: the
+//!   manifest of old had no factors.
+//!
+//! The `matrix66` benches use only API that both roads have, so the same file measures before
+//! and after.
 
 mod common;
 
@@ -77,6 +83,35 @@ fn benches(c: &mut Criterion) {
     let options = SweepOptions::default();
     g.bench_function("sweep_101", |bch| {
         bch.iter(|| one.install(|| black_box(sweep(&model, b, &grid, &options).expect("sweeps"))))
+    });
+    g.finish();
+    devx6(c);
+}
+
+/// `examples/devx6.toml` with its data folder where the data is, or `None` (said) when absent.
+fn devx6_manifest() -> Option<std::path::PathBuf> {
+    let root = std::env::var_os("SQUEAL_SHARED")
+        .map_or_else(|| "../shared".into(), std::path::PathBuf::from);
+    let dir = root.join("fe/devx6");
+    if !dir.join("K1.mtx").is_file() {
+        eprintln!("SKIP: devx6/load: DEVX6 test data not found at {}", dir.display());
+        return None;
+    }
+    let text = std::fs::read_to_string("examples/devx6.toml").expect("examples/devx6.toml");
+    let text = text.replace("../../shared/fe/devx6", &dir.display().to_string());
+    let path = std::env::temp_dir().join("squeal_bench_devx6.toml");
+    std::fs::write(&path, text).expect("a scratch manifest");
+    Some(path)
+}
+
+fn devx6(c: &mut Criterion) {
+    let Some(manifest) = devx6_manifest() else {
+        return;
+    };
+    let mut g = c.benchmark_group("devx6");
+    g.sample_size(10);
+    g.bench_function("load", |bch| {
+        bch.iter(|| black_box(MatrixModel::load(&manifest).expect("DEVX6 loads")))
     });
     g.finish();
 }

@@ -161,6 +161,10 @@ fn kept_sums_equal_the_full_sum_bit_for_bit() {
             (parts.total() - &k_hand).amax() < 1e-12 * k_hand.amax(),
             "step {k}"
         );
+        // The groups' re-assembly and the kept sums: the same matrix to 1e-14 relative.
+        let kept = model.stiffness();
+        let gap = (parts.total() - &kept).amax();
+        assert!(gap <= 1e-14 * kept.amax(), "step {k}: {gap:e}");
     }
 }
 
@@ -244,6 +248,22 @@ fn the_factor_example_is_the_minimal_model_scaled() {
     let mu0 = (0.3 + 0.25 / 1.2) / 2.0;
     assert!(growth(mu0 - 1e-4) < 1e-6, "stable below the onset");
     assert!(growth(mu0 + 1e-4) > 1e-3, "flutter above the onset");
+}
+
+/// The onset study on the factor example finds the closed-form critical friction of the
+/// minimal model, `mu0 = k12 + (k11 - k22)^2 / (4 k21) = 0.508333` for `kn = 1`, here
+/// `mu0 / kn` at `kn = 2`, to the study's stated 1e-9.
+#[test]
+fn the_factor_example_gives_the_closed_form_critical_friction() {
+    use model_core::studies::{onsets, OnsetOptions};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/minimal_2dof");
+    let model = MatrixModel::load(dir.join("model_factors.toml")).unwrap();
+    let mu = model.slot("mu").unwrap();
+    let found = onsets(&model, mu, 0.0, 0.5, &OnsetOptions::default()).expect("onsets");
+    let mu0 = (0.3 + 0.25 / 1.2) / 2.0;
+    let first = found.first().expect("an onset in 0 .. 0.5");
+    assert!((first.value - mu0).abs() < 1e-9, "onset {} against {mu0}", first.value);
+    assert_eq!(found.onsets.len(), 1, "one flutter pair");
 }
 
 /// The manifest's errors name the file, the part and the token.

@@ -275,6 +275,12 @@ pub fn parse(
         }
         at += 1;
     }
+    finished(constant, powers)
+}
+
+/// The factor read: its constant finite, cancelled powers dropped, each power within
+/// [`MAX_EXPONENT`], sorted by coefficient.
+fn finished(constant: f64, mut powers: Vec<(usize, i32)>) -> Result<Factor, FactorError> {
     if !constant.is_finite() {
         return Err(FactorError(format!(
             "the constant is {constant}, not finite"
