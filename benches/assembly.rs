@@ -114,6 +114,7 @@ fn assembly(c: &mut Criterion) {
         parts: view.parts.to_vec(),
         slot_starts: view.slot_starts.to_vec(),
         slots: view.slots.to_vec(),
+        powers: view.powers.to_vec(),
         run_starts: view.run_starts.to_vec(),
         runs: view.runs.to_vec(),
         values: view.values.to_vec(),
