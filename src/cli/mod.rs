@@ -31,6 +31,7 @@ pub mod progress;
 pub mod propensity;
 pub mod ranking;
 pub mod report;
+pub mod scatter;
 pub mod sensitivity;
 pub mod shapes;
 pub mod spec;

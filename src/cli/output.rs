@@ -99,49 +99,60 @@ impl OutputArgs {
     }
 }
 
-/// Checks that `path` may be written as a plot: `.svg`/`.png`, an existing directory, not an
-/// existing file unless `force`, never one of `inputs` or of the files read so far
-/// ([`refuse_inputs`]).
+/// Checks that `path` may be written as a plot: `.svg`/`.png`, then [`check_output`].
 pub fn check_new_file(
     path: &Path,
     force: bool,
     inputs: &[&Path],
 ) -> Result<plot::Format, CliError> {
-    let shown = shown(path);
     let format = plot::format_of(path)?;
-    let target = target_of(path)?;
-    refuse_inputs(path, &target, inputs)?;
+    check_output(path, "--plot", force, inputs)?;
+    Ok(format)
+}
+
+/// Checks that `path`, given with `flag`, may be written: an existing directory, not an
+/// existing file unless `force`, never one of `inputs` or of the files read so far
+/// ([`refuse_inputs`]).
+pub fn check_output(
+    path: &Path,
+    flag: &str,
+    force: bool,
+    inputs: &[&Path],
+) -> Result<(), CliError> {
+    let shown = shown(path);
+    let target = target_of(path, flag)?;
+    refuse_inputs(path, flag, &target, inputs)?;
     match std::fs::symlink_metadata(&target) {
         Ok(meta) if meta.is_dir() => Err(CliError::usage(format!(
-            "--plot {shown}: that is a directory"
+            "{flag} {shown}: that is a directory"
         ))),
         Ok(_) if !force => Err(CliError::usage(format!(
-            "--plot {shown}: the file exists; pass --force to replace it"
+            "{flag} {shown}: the file exists; pass --force to replace it"
         ))),
-        _ => Ok(format),
+        _ => Ok(()),
     }
 }
 
 /// Where `path` is written: its canonical directory joined with its file name (the name itself
 /// may be a symlink: the write replaces the link, [`write_file`]).
-fn target_of(path: &Path) -> Result<PathBuf, CliError> {
+fn target_of(path: &Path, flag: &str) -> Result<PathBuf, CliError> {
     let plot = shown(path);
     let name = path
         .file_name()
-        .ok_or_else(|| CliError::usage(format!("--plot {plot}: not a file name")))?;
+        .ok_or_else(|| CliError::usage(format!("{flag} {plot}: not a file name")))?;
     let parent = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let dir = parent.canonicalize().map_err(|e| {
         CliError::usage(format!(
-            "--plot {plot}: the directory {} cannot be used: {e}",
+            "{flag} {plot}: the directory {} cannot be used: {e}",
             shown(&parent)
         ))
     })?;
     if !dir.is_dir() {
         return Err(CliError::usage(format!(
-            "--plot {plot}: {} is not a directory",
+            "{flag} {plot}: {} is not a directory",
             shown(&parent)
         )));
     }
@@ -152,7 +163,12 @@ fn target_of(path: &Path) -> Result<PathBuf, CliError> {
 /// read so far ([`model_core::__private::brake::files_read`]: variant bases, .mtx files, scatter files,
 /// shards), compared by canonical path and by (device, inode), so that neither a symlink nor a
 /// hard link to an input passes.
-pub fn refuse_inputs(path: &Path, target: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+pub fn refuse_inputs(
+    path: &Path,
+    flag: &str,
+    target: &Path,
+    inputs: &[&Path],
+) -> Result<(), CliError> {
     // The target as it is now (through a symlink, the file it points at) and the path itself.
     let existing = FileId::of(target).ok();
     let is_target = |input: &FileId| {
@@ -166,22 +182,23 @@ pub fn refuse_inputs(path: &Path, target: &Path, inputs: &[&Path]) -> Result<(),
         .map(|id| (shown(&id.canonical), id));
     match named.chain(read).find(|(_, id)| is_target(id)) {
         Some((input, _)) => Err(CliError::usage(format!(
-            "--plot {}: that is the command's input {input}; refusing to write over it",
+            "{flag} {}: that is the command's input {input}; refusing to write over it",
             shown(path)
         ))),
         None => Ok(()),
     }
 }
 
-/// Writes the file `path` by `write` into a temporary file beside it, renamed into place once
+/// Writes the file `path` (given with `flag`) by `write` into a temporary file beside it, renamed into place once
 /// complete (a failed or interrupted write leaves any old file whole), after checking again
 /// that it is none of the files the command read ([`refuse_inputs`]).
 pub fn write_file(
     path: &Path,
+    flag: &str,
     write: impl FnOnce(&Path) -> Result<(), CliError>,
 ) -> Result<(), CliError> {
-    let target = target_of(path)?;
-    refuse_inputs(path, &target, &[])?;
+    let target = target_of(path, flag)?;
+    refuse_inputs(path, flag, &target, &[])?;
     let name = target.file_name().unwrap_or_default().to_string_lossy();
     // The extension stays last: the PNG encoder chooses the format by it.
     let ext = target.extension().unwrap_or_default().to_string_lossy();

@@ -71,7 +71,7 @@ pub fn render(
     let shown = model_core::__private::brake::shown(path);
     let fail = |e: String| CliError::failure(format!("writing plot {shown}: {e}"));
     // Through a file beside it, renamed into place, never over an input (output::write_file).
-    super::output::write_file(path, |tmp| match format {
+    super::output::write_file(path, "--plot", |tmp| match format {
         Format::Svg => {
             let root = SVGBackend::new(tmp, size).into_drawing_area();
             draw(&root).map_err(fail)?;
@@ -83,6 +83,21 @@ pub fn render(
             root.present().map_err(|e| fail(err(e)))
         }
     })
+}
+
+/// Draws `draw` as an SVG document of `size` pixels into a string (a figure inlined in a page).
+pub fn svg_string(
+    size: (u32, u32),
+    draw: impl Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
+) -> Result<String, String> {
+    register_font();
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(out)
 }
 
 pub use super::ticks::{linear, linear_with, log, Linear};

@@ -6,14 +6,14 @@ use super::error::CliError;
 use super::format;
 use super::output::{OutputArgs, Supports};
 use super::plot::{self, err};
+use super::scatter::read_scatter;
 use super::table::{Align, Table};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
 use model_core::__private::studies::propensity::tally::{band_edges, band_label};
 use model_core::__private::studies::propensity::{
-    parse_vary, propensity, Criterion, Estimate, Method, PropensityOptions, SampleRecord, Scatter,
-    ScatterFile, Tally,
+    propensity, Criterion, Estimate, Method, PropensityOptions, SampleRecord, Scatter, Tally,
 };
 use model_core::studies::{Control, StudyError};
 use plotters::coord::Shift;
@@ -191,7 +191,7 @@ pub fn run(args: &PropensityArgs) -> Result<String, CliError> {
             "--shard writes the shard's mergeable summary as JSON; report with --merge FILES (which takes --json, --plot)",
         ));
     }
-    let scatter = read_scatter(args)?;
+    let scatter = read_scatter(&args.vary, args.scatter.as_deref())?;
     if !(1..=MAX_SAMPLES).contains(&args.samples) {
         return Err(CliError::usage(format!(
             "--samples {}: must be from 1 to {MAX_SAMPLES}",
@@ -341,43 +341,6 @@ fn criterion(args: &PropensityArgs) -> Result<Criterion, CliError> {
         (None, Some(z)) => Ok(Criterion::MaxDampingRatio(z)),
         (None, None) => Ok(Criterion::Default),
     }
-}
-
-/// The scatter of `--scatter FILE` then `--vary`, each entry validated (exit 2 naming it).
-fn read_scatter(args: &PropensityArgs) -> Result<Vec<Scatter>, CliError> {
-    let mut out = Vec::new();
-    if let Some(path) = &args.scatter {
-        let text = super::brake::read_limited(path, "scatter file", 10 << 20)?;
-        let file: ScatterFile = toml::from_str(&text).map_err(|e| {
-            CliError::usage(format!(
-                "{} is not a valid scatter file:\n{}",
-                model_core::__private::brake::shown(path),
-                model_core::__private::brake::reader::toml_message(&text, &e)
-            ))
-        })?;
-        if file.scatter.is_empty() {
-            return Err(CliError::usage(format!(
-                "{}: no [[scatter]] entries",
-                path.display()
-            )));
-        }
-        for (i, entry) in file.scatter.iter().enumerate() {
-            out.push(
-                entry
-                    .to_scatter(i)
-                    .map_err(|e| CliError::usage(format!("{}: {e}", path.display())))?,
-            );
-        }
-    }
-    for v in &args.vary {
-        out.push(parse_vary(v).map_err(|e| CliError::usage(e.to_string()))?);
-    }
-    if out.is_empty() {
-        return Err(CliError::usage(
-            "nothing varies: give --vary NAME=DIST(ARGS), e.g. --vary 'mu=uniform(0.1,0.5)', or --scatter FILE",
-        ));
-    }
-    Ok(out)
 }
 
 /// A bar on stderr (nothing when stderr is not a terminal).
