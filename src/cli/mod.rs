@@ -57,6 +57,7 @@ use std::process::ExitCode;
     squeal sensitivity --mode 6487      which coefficient to change to quieten that mode\n  \
     squeal coefficients                 the names --param takes, with units, values and rules\n  \
     squeal map --plot map.svg           largest growth over mu x k_p6 as a heat map\n  \
+    squeal report -o report.html        one HTML file: verdict, modes, locus, map, shapes, provenance\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
     /// What to do.
@@ -89,6 +90,8 @@ pub enum Command {
     Propensity(propensity::PropensityArgs),
     /// Every runtime coefficient (what --param, --vs and --vary take), grouped, with units and rules.
     Coefficients(coefficients::CoefficientsArgs),
+    /// One self-contained HTML report: verdict, modes, root locus, map, shapes, what to change, provenance.
+    Report(report::ReportArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -106,6 +109,7 @@ pub fn main() -> ExitCode {
         Command::Onset(args) => onset::run(args),
         Command::Propensity(args) => propensity::run(args),
         Command::Coefficients(args) => coefficients::run(args),
+        Command::Report(args) => report::run(args),
     };
     match result {
         Ok(text) => write_stdout(&text),
