@@ -41,4 +41,3 @@ pub fn read_scatter(vary: &[String], file: Option<&Path>) -> Result<Vec<Scatter>
     }
     Ok(out)
 }
-

@@ -54,7 +54,11 @@ fn damping_lines(spec: &Spec) -> Vec<String> {
     }
     for (i, l) in spec.linings.iter().enumerate() {
         if let Some(c) = &l.damping {
-            out.push(format!("lining {}: dashpot {} N s/m^2", i + 1, value_text(c)));
+            out.push(format!(
+                "lining {}: dashpot {} N s/m^2",
+                i + 1,
+                value_text(c)
+            ));
         }
     }
     for (i, s) in spec.springs.iter().enumerate() {

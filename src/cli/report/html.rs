@@ -48,7 +48,7 @@ figure { margin: .8rem 0 1.2rem; }
 figure svg { max-width: 100%; height: auto; display: block; }
 figcaption { color: var(--muted); font-size: .9rem; }
 .multiples { display: flex; flex-wrap: wrap; gap: .8rem; }
-.multiples figure { flex: 1 1 30rem; margin: 0; }
+.multiples > div { flex: 1 1 26rem; min-width: 0; }
 pre { background: #f4f4f4; padding: .6rem; overflow-x: auto; font-size: .85rem; }
 td.cell { text-align: center; min-width: 3.2rem; }
 dl.facts { display: grid; grid-template-columns: max-content 1fr; gap: .15rem 1rem; }
@@ -228,11 +228,15 @@ mod tests {
         );
         let mut t = Table::new(&[("<name", ""), ("value", "Hz")]);
         t.row("x\"y", vec![evil.into(), "1".into()]);
-        let page = page(evil, evil, &[Section {
-            id: "a",
-            title: "T",
-            body: t.html() + &facts(&[("k", evil.into())]),
-        }]);
+        let page = page(
+            evil,
+            evil,
+            &[Section {
+                id: "a",
+                title: "T",
+                body: t.html() + &facts(&[("k", evil.into())]),
+            }],
+        );
         assert!(!page.contains("<script>"), "{page}");
         assert!(page.contains("class=\"x&quot;y\""));
     }

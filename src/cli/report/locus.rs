@@ -24,7 +24,11 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
     }
     let slot = slot_of(&s.model, &axis.name, "--sweep")?;
     let locus = sweep(&s.model, slot, &axis.values, &SweepOptions::default()).map_err(|e| {
-        study_error(e, &[("--sweep", &axis.name)], &format!("sweep of {}", axis.name))
+        study_error(
+            e,
+            &[("--sweep", &axis.name)],
+            &format!("sweep of {}", axis.name),
+        )
     })?;
     if locus
         .tracks
@@ -87,9 +91,12 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
                 "",
                 vec![
                     (k + 1).to_string(),
-                    track.onset().map(|v| format::fixed(v, 4)).unwrap_or_else(|| {
-                        format!("<= {} (unstable from the start)", format::value(first))
-                    }),
+                    track
+                        .onset()
+                        .map(|v| format::fixed(v, 4))
+                        .unwrap_or_else(|| {
+                            format!("<= {} (unstable from the start)", format::value(first))
+                        }),
                     format::hz(
                         track
                             .onset_crossings()

@@ -32,7 +32,12 @@ pub struct ReportArgs {
     pub brake: BrakeArgs,
 
     /// The HTML file to write; refuses an existing file unless --force, and never one of the inputs.
-    #[arg(short = 'o', long = "output", value_name = "FILE", default_value = "report.html")]
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "FILE",
+        default_value = "report.html"
+    )]
     pub output: PathBuf,
 
     /// Let -o replace an existing file (never one of the command's inputs).
@@ -52,7 +57,11 @@ pub struct ReportArgs {
 
     /// Scatter of a coefficient for the propensity section, NAME=DIST(ARGS)[LO,HI] as in
     /// `squeal propensity --vary`. Repeatable.
-    #[arg(long = "vary", value_name = "NAME=DIST(ARGS)", allow_hyphen_values = true)]
+    #[arg(
+        long = "vary",
+        value_name = "NAME=DIST(ARGS)",
+        allow_hyphen_values = true
+    )]
     pub vary: Vec<String>,
 
     /// Read the scatter for the propensity section from a TOML file of `[[scatter]]` entries.
@@ -70,9 +79,9 @@ pub struct ReportArgs {
 
 /// Parses `X:FROM:TO:N,Y:FROM:TO:N` (two different coefficients).
 fn parse_map(s: &str) -> Result<(Axis, Axis), String> {
-    let (x, y) = s
-        .split_once(',')
-        .ok_or_else(|| format!("`{s}`: expected X:FROM:TO:N,Y:FROM:TO:N, e.g. mu:0:0.7:15,k_p6:1e9:5e9:9"))?;
+    let (x, y) = s.split_once(',').ok_or_else(|| {
+        format!("`{s}`: expected X:FROM:TO:N,Y:FROM:TO:N, e.g. mu:0:0.7:15,k_p6:1e9:5e9:9")
+    })?;
     let (x, y) = (parse_axis(x)?, parse_axis(y)?);
     if x.name == y.name {
         return Err(format!("`{s}`: both axes vary `{}`", x.name));
@@ -149,11 +158,7 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     let mut all: Vec<Section> = sections.into_iter().map(|(s, _)| s).collect();
     all.push(prov);
     let subtitle = verdict::headline(&solved);
-    let page = html::page(
-        &format!("Squeal report: {}", cx.title),
-        &subtitle,
-        &all,
-    );
+    let page = html::page(&format!("Squeal report: {}", cx.title), &subtitle, &all);
     output::write_file(&args.output, flag, |tmp| {
         std::fs::write(tmp, page.as_bytes()).map_err(|e| {
             CliError::failure(format!(

@@ -69,10 +69,7 @@ pub fn section(cx: &Context, scatter: &[Scatter]) -> Result<Section, CliError> {
             "samples",
             format!(
                 "{} trusted of {} (Monte Carlo, seed {}; {} untrusted left out)",
-                t.samples,
-                cx.args.samples,
-                cx.args.seed,
-                t.untrusted
+                t.samples, cx.args.samples, cx.args.seed, t.untrusted
             ),
         ),
         ("P(squeal), 95 % interval", percent(&p)),

@@ -20,13 +20,11 @@ pub fn ranking(s: &Solved) -> Result<Vec<ModeSensitivity>, CliError> {
         .filter(|&i| s.modes.modes[i].unstable)
         .collect();
     if chosen.is_empty() {
-        chosen.extend(
-            (0..s.modes.modes.len()).max_by(|&a, &b| {
-                s.modes.modes[a]
-                    .growth_rate
-                    .total_cmp(&s.modes.modes[b].growth_rate)
-            }),
-        );
+        chosen.extend((0..s.modes.modes.len()).max_by(|&a, &b| {
+            s.modes.modes[a]
+                .growth_rate
+                .total_cmp(&s.modes.modes[b].growth_rate)
+        }));
     }
     Ok(chosen
         .iter()

@@ -74,11 +74,7 @@ fn multiple(cx: &Context, m: &ComplexMode) -> Result<String, CliError> {
         format::hz(m.frequency_hz),
         format::mode_growth(m),
         m.wave
-            .map(|w| format!(
-                ", {} ND {}",
-                w.nodal_diameters,
-                wave_name(w.direction)
-            ))
+            .map(|w| format!(", {} ND {}", w.nodal_diameters, wave_name(w.direction)))
             .unwrap_or_default()
     );
     let svg = plot::svg_string((620, 330), |root| draw(root, &shape, &title))

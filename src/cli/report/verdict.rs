@@ -66,7 +66,10 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
     let s = cx.solved;
     let split = mechanism_split(&s.model)
         .map_err(|e| CliError::from(e).within(format!("{}: mechanism split", s.brake.source)))?;
-    for modes in [&split.without_follower_force, &split.without_lining_deformation] {
+    for modes in [
+        &split.without_follower_force,
+        &split.without_lining_deformation,
+    ] {
         trusted(modes, &s.model).map_err(|e| e.within(&s.brake.source))?;
     }
     let listed: Vec<&ComplexMode> = s
@@ -99,7 +102,9 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
     )));
     body.push_str("</div>\n");
     if listed.is_empty() {
-        body.push_str(&html::p("No mode is unstable or unresolved: nothing squeals."));
+        body.push_str(&html::p(
+            "No mode is unstable or unresolved: nothing squeals.",
+        ));
     } else {
         body.push_str("<h3>Unstable and unresolved modes</h3>\n");
         body.push_str(&table(&listed, &split).html());
