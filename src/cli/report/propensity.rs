@@ -55,9 +55,9 @@ pub fn section(cx: &Context, scatter: &[Scatter]) -> Result<Section, CliError> {
         .map_err(|e| CliError::failure(format!("{}: propensity: {e}", cx.title)))?;
     let t = &run.tally;
     let mut body = String::new();
-    let _ = write!(
+    let _ = writeln!(
         body,
-        "<ul>{}</ul>\n",
+        "<ul>{}</ul>",
         scatter
             .iter()
             .map(|sc| format!("<li>{}</li>", html::esc(&sc.to_string())))
