@@ -371,3 +371,36 @@ fn report_renders_in_a_headless_browser() {
     );
     eprintln!("report page: {content} px high at {width} px wide, pixel variance {var:.0}");
 }
+
+#[test]
+fn pdf_without_a_browser_says_how_to_install_one_before_computing() {
+    let dir = scratch("report-pdf-none");
+    let (html, pdf) = (dir.join("r.html"), dir.join("r.pdf"));
+    let o = Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args(["report", "-o", html.to_str().unwrap()])
+        .args(["--pdf", pdf.to_str().unwrap()])
+        .env("PATH", "")
+        .output()
+        .expect("run squeal");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("apt-get install chromium-headless-shell"));
+    assert!(!html.exists() && !pdf.exists(), "nothing written");
+}
+
+#[test]
+fn pdf_is_printed_by_headless_chromium() {
+    let Some(_) = browser() else {
+        eprintln!("SKIP: no chromium-headless-shell or chromium on PATH: --pdf not tried");
+        return;
+    };
+    let dir = scratch("report-pdf");
+    let pdf = dir.join("r.pdf");
+    report(&dir, "r.html", &["--pdf", pdf.to_str().unwrap()]);
+    let bytes = std::fs::read(&pdf).expect("the PDF");
+    assert!(bytes.starts_with(b"%PDF-"), "a PDF");
+    // A4 pages (595 x 842 pt) from the print CSS, several of them.
+    let pages = String::from_utf8_lossy(&bytes)
+        .matches("/MediaBox [0 0 594.9")
+        .count();
+    assert!(pages >= 3, "{pages} A4 pages");
+}

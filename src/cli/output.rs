@@ -133,6 +133,11 @@ pub fn check_output(
     }
 }
 
+/// Whether two output paths name the same file (by their canonical directory and name).
+pub fn same_target(a: &Path, b: &Path) -> bool {
+    matches!((target_of(a, ""), target_of(b, "")), (Ok(x), Ok(y)) if x == y)
+}
+
 /// Where `path` is written: its canonical directory joined with its file name (the name itself
 /// may be a symlink: the write replaces the link, [`write_file`]).
 fn target_of(path: &Path, flag: &str) -> Result<PathBuf, CliError> {

@@ -31,8 +31,9 @@ h1 { font-size: 1.7rem; margin: 0 0 .3rem; }
 h2 { font-size: 1.25rem; border-bottom: 2px solid var(--ink); padding-bottom: .15rem; margin-top: 2rem; }
 h3 { font-size: 1.05rem; margin: 1.2rem 0 .4rem; }
 p.sub { color: var(--muted); margin-top: 0; }
-table { border-collapse: collapse; margin: .5rem 0 1rem; font-variant-numeric: tabular-nums; }
-th, td { border-bottom: 1px solid var(--rule); padding: .22rem .55rem; text-align: right; vertical-align: top; }
+table { border-collapse: collapse; margin: .5rem 0 1rem; font-variant-numeric: tabular-nums; font-size: .92em; }
+.scroll { overflow-x: auto; }
+th, td { border-bottom: 1px solid var(--rule); padding: .2rem .4rem; text-align: right; vertical-align: top; }
 th { border-bottom: 2px solid var(--ink); font-weight: 600; }
 th small { display: block; font-weight: 400; color: var(--muted); }
 td.l, th.l { text-align: left; }
@@ -135,7 +136,7 @@ impl Table {
     /// The table as HTML, every cell escaped; the column headed `class` gets the class cell style.
     pub fn html(&self) -> String {
         let left: Vec<bool> = self.head.iter().map(|(h, _)| h.starts_with('<')).collect();
-        let mut out = String::from("<table>\n<thead><tr>");
+        let mut out = String::from("<div class=\"scroll\"><table>\n<thead><tr>");
         for (k, (h, u)) in self.head.iter().enumerate() {
             let _ = write!(
                 out,
@@ -169,7 +170,7 @@ impl Table {
             }
             out.push_str("</tr>\n");
         }
-        out.push_str("</tbody>\n</table>\n");
+        out.push_str("</tbody>\n</table></div>\n");
         out
     }
 }

@@ -10,7 +10,7 @@ use crate::cli::grid::{slot_of, study_error};
 use crate::cli::locus_plot::{default_band, draw_locus, peak, unstable_tracks};
 use crate::cli::plot;
 use model_core::modes::{frequency_hz, wave_name};
-use model_core::studies::{sweep, SweepOptions};
+use model_core::studies::{sweep, Sweep, SweepOptions};
 
 /// The root-locus section.
 pub fn section(cx: &Context) -> Result<Section, CliError> {
@@ -64,7 +64,27 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
             locus.coefficient, locus.coefficient
         ),
     ));
-    let unstable = unstable_tracks(&locus);
+    body.push_str(&onsets(&locus));
+    body.push_str(&coalescences(&locus));
+    if !locus.unresolved.is_empty() {
+        body.push_str(&html::p(&format!(
+            "Tracking stayed ambiguous after refinement at {} step(s) (exceptional points): \
+             the tracks there are unresolved.",
+            locus.unresolved.len()
+        )));
+    }
+    Ok(Section {
+        id: "locus",
+        title: "Root locus",
+        body,
+    })
+}
+
+/// The onsets table: each track that turns unstable, its onset and its largest growth.
+fn onsets(locus: &Sweep) -> String {
+    let mut body = String::new();
+    let first = locus.values[0];
+    let unstable = unstable_tracks(locus);
     if unstable.is_empty() {
         body.push_str(&html::p("No mode turns unstable in this range."));
     } else {
@@ -85,7 +105,7 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
             let onset_i = (0..locus.values.len())
                 .find(|&i| track.unstable_at(i))
                 .unwrap_or(0);
-            let p = peak(&locus, k);
+            let p = peak(locus, k);
             let wave = track.wave_at(p);
             t.row(
                 "",
@@ -117,6 +137,12 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
              `squeal onset` gives them to 1e-9.",
         ));
     }
+    body
+}
+
+/// The coalescences table (empty when none).
+fn coalescences(locus: &Sweep) -> String {
+    let mut body = String::new();
     if !locus.coalescences.is_empty() {
         body.push_str("<h3>Coalescences (two modes meet at one frequency)</h3>\n");
         let mut t = Table::new(&[
@@ -138,16 +164,5 @@ pub fn section(cx: &Context) -> Result<Section, CliError> {
         }
         body.push_str(&t.html());
     }
-    if !locus.unresolved.is_empty() {
-        body.push_str(&html::p(&format!(
-            "Tracking stayed ambiguous after refinement at {} step(s) (exceptional points): \
-             the tracks there are unresolved.",
-            locus.unresolved.len()
-        )));
-    }
-    Ok(Section {
-        id: "locus",
-        title: "Root locus",
-        body,
-    })
+    body
 }

@@ -8,6 +8,7 @@ mod html;
 mod locus;
 mod map;
 mod paradox;
+mod pdf;
 mod propensity;
 mod provenance;
 mod sensitivity;
@@ -21,6 +22,7 @@ use super::output;
 use super::ranking::ModeSensitivity;
 use clap::Args;
 use html::Section;
+use model_core::__private::studies::propensity::{check_scatter, Scatter};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -43,6 +45,10 @@ pub struct ReportArgs {
     /// Let -o replace an existing file (never one of the command's inputs).
     #[arg(long)]
     pub force: bool,
+
+    /// Also print the page to FILE as PDF (A4) through headless Chromium, when it is installed.
+    #[arg(long, value_name = "FILE")]
+    pub pdf: Option<PathBuf>,
 
     /// The root locus: NAME:FROM:TO:N, N values of a runtime coefficient.
     #[arg(long, value_name = "NAME:FROM:TO:N", default_value = "mu:0:0.7:71",
@@ -111,13 +117,30 @@ fn timed(f: impl FnOnce() -> Result<Section, CliError>) -> Result<Timed, CliErro
     Ok((s, start.elapsed().as_secs_f64()))
 }
 
-/// Runs `squeal report`: checks the output path, computes every section, writes the file.
-pub fn run(args: &ReportArgs) -> Result<String, CliError> {
-    let started = Instant::now();
-    let flag = "-o";
+/// What is checked before anything is computed: the output paths (and the browser for
+/// `--pdf`), and the scatter of the propensity section.
+struct Checked {
+    /// The browser that prints `--pdf`.
+    browser: Option<PathBuf>,
+    /// The scatter, when `--vary` or `--scatter` is given.
+    scatter: Option<Vec<Scatter>>,
+}
+
+/// Checks `-o`, `--pdf` and the scatter before anything is computed.
+fn check(args: &ReportArgs) -> Result<Checked, CliError> {
     let mut inputs = args.brake.inputs();
     inputs.extend(args.scatter.as_deref());
-    output::check_output(&args.output, flag, args.force, &inputs)?;
+    output::check_output(&args.output, "-o", args.force, &inputs)?;
+    let browser = match &args.pdf {
+        Some(pdf) => {
+            output::check_output(pdf, "--pdf", args.force, &inputs)?;
+            if output::same_target(pdf, &args.output) {
+                return Err(CliError::usage("--pdf and -o name the same file"));
+            }
+            Some(pdf::browser()?)
+        }
+        None => None,
+    };
     let scatter = if args.vary.is_empty() && args.scatter.is_none() {
         None
     } else {
@@ -126,8 +149,40 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
             args.scatter.as_deref(),
         )?)
     };
+    Ok(Checked { browser, scatter })
+}
+
+/// Every section in order, each with its time, s.
+fn sections(cx: &Context, scatter: Option<&[Scatter]>) -> Result<Vec<Timed>, CliError> {
+    let mut sections: Vec<Timed> = vec![
+        timed(|| verdict::section(cx))?,
+        timed(|| brake::section(cx))?,
+        timed(|| locus::section(cx))?,
+        timed(|| map::section(cx))?,
+        timed(|| shapes::section(cx))?,
+        timed(|| sensitivity::section(cx))?,
+    ];
+    if let Some(scatter) = scatter {
+        sections.push(timed(|| propensity::section(cx, scatter))?);
+    }
+    let start = Instant::now();
+    if let Some(s) = paradox::section(cx)? {
+        sections.push((s, start.elapsed().as_secs_f64()));
+    }
+    Ok(sections)
+}
+
+/// Runs `squeal report`: checks the output paths, computes every section, writes the file
+/// (and the PDF).
+pub fn run(args: &ReportArgs) -> Result<String, CliError> {
+    let started = Instant::now();
+    let checked = check(args)?;
     let solve_start = Instant::now();
     let solved = args.brake.solve()?;
+    if let Some(scatter) = &checked.scatter {
+        // Refused before any study runs, as `squeal propensity` refuses it.
+        check_scatter(&solved.model, scatter).map_err(|e| CliError::usage(e.to_string()))?;
+    }
     let ranking = sensitivity::ranking(&solved)?;
     let solve_time = solve_start.elapsed().as_secs_f64();
     let cx = Context {
@@ -136,21 +191,7 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
         solved: &solved,
         ranking,
     };
-    let mut sections: Vec<Timed> = vec![
-        timed(|| verdict::section(&cx))?,
-        timed(|| brake::section(&cx))?,
-        timed(|| locus::section(&cx))?,
-        timed(|| map::section(&cx))?,
-        timed(|| shapes::section(&cx))?,
-        timed(|| sensitivity::section(&cx))?,
-    ];
-    if let Some(scatter) = &scatter {
-        sections.push(timed(|| propensity::section(&cx, scatter))?);
-    }
-    let start = Instant::now();
-    if let Some(s) = paradox::section(&cx)? {
-        sections.push((s, start.elapsed().as_secs_f64()));
-    }
+    let sections = sections(&cx, checked.scatter.as_deref())?;
     let times: Vec<(&str, f64)> = std::iter::once(("solve and sensitivities", solve_time))
         .chain(sections.iter().map(|(s, t)| (s.title, *t)))
         .collect();
@@ -159,7 +200,7 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     all.push(prov);
     let subtitle = verdict::headline(&solved);
     let page = html::page(&format!("Squeal report: {}", cx.title), &subtitle, &all);
-    output::write_file(&args.output, flag, |tmp| {
+    output::write_file(&args.output, "-o", |tmp| {
         std::fs::write(tmp, page.as_bytes()).map_err(|e| {
             CliError::failure(format!(
                 "writing {}: {e}",
@@ -167,11 +208,16 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
             ))
         })
     })?;
-    Ok(format!(
+    let mut said = format!(
         "{}\nReport written to {} ({} kB, {:.2} s)\n",
         subtitle,
         args.output.display(),
         page.len().div_ceil(1024),
         started.elapsed().as_secs_f64()
-    ))
+    );
+    if let (Some(pdf), Some(browser)) = (&args.pdf, &checked.browser) {
+        pdf::print(browser, &args.output, pdf)?;
+        said.push_str(&format!("PDF written to {}\n", pdf.display()));
+    }
+    Ok(said)
 }

@@ -36,7 +36,9 @@ fn shade(p: f64) -> (u8, &'static str) {
 /// The propensity section.
 pub fn section(cx: &Context, scatter: &[Scatter]) -> Result<Section, CliError> {
     let s = cx.solved;
-    let options = PropensityOptions::new(Method::MonteCarlo, cx.args.samples, cx.args.seed);
+    let mut options = PropensityOptions::new(Method::MonteCarlo, cx.args.samples, cx.args.seed);
+    // The report shows no Sobol indices: their d + 1 extra solves per sample are skipped.
+    options.sobol_samples = 0;
     let (lo, hi) = (
         band_edges(*J2521_BANDS.start()).0,
         band_edges(*J2521_BANDS.end()).1,
@@ -134,8 +136,8 @@ fn matrix(t: &model_core::__private::studies::propensity::Tally) -> String {
         let _ = write!(
             out,
             "<td class=\"cell\">{}-{}</td>",
-            format::fixed(100.0 * e.lo, 1),
-            format::fixed(100.0 * e.hi, 1)
+            format::fixed(100.0 * e.lo, 2),
+            format::fixed(100.0 * e.hi, 2)
         );
     }
     out.push_str("</tr>\n</tbody>\n</table>\n");
