@@ -404,3 +404,21 @@ fn pdf_is_printed_by_headless_chromium() {
         .count();
     assert!(pages >= 3, "{pages} A4 pages");
 }
+
+#[test]
+fn damping_paradox_only_when_the_brake_declares_damping() {
+    let dir = scratch("report-paradox");
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("specs/brakes/heavy_vehicle_damped.toml");
+    let html = report(&dir, "d.html", &["--spec", spec.to_str().unwrap()]);
+    assert!(html.contains("<section id=\"paradox\">"));
+    assert!(
+        html.contains("modal damping ratio zeta_pad"),
+        "the damping declared"
+    );
+    // The undamped onset of the 6-diameter pair starts each path's table (docs/model.md).
+    assert!(html.contains("6 nd"));
+    assert!(parse_errors(&html).is_empty());
+    let html = report(&dir, "u.html", &[]);
+    assert!(!html.contains("<section id=\"paradox\">"));
+    assert!(html.contains("none (undamped)"));
+}

@@ -29,7 +29,7 @@ pub fn sha256_of(path: &Path) -> Result<String, CliError> {
 fn value_text(v: &Value) -> String {
     match v {
         Value::Num(x) => format::value(*x),
-        other => format!("{other:?}"),
+        Value::Param(name) => name.clone(),
     }
 }
 
@@ -37,7 +37,11 @@ fn value_text(v: &Value) -> String {
 fn damping_lines(spec: &Spec) -> Vec<String> {
     let mut out = Vec::new();
     if let Some(d) = &spec.damping {
-        out.push(format!("Rayleigh damping: {d:?}"));
+        out.push(format!(
+            "Rayleigh damping: alpha {} 1/s, beta {} s",
+            value_text(&d.alpha),
+            value_text(&d.beta)
+        ));
     }
     for b in &spec.bodies {
         let (zeta, eta) = match &b.kind {

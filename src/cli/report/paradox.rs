@@ -8,7 +8,13 @@ use crate::cli::grid::study_error;
 use crate::cli::onset_plot::draw_paradox;
 use crate::cli::onset_table::paradox_text;
 use crate::cli::plot;
-use model_core::studies::{paradox, ParadoxOptions};
+use model_core::studies::{paradox, OnsetOptions, ParadoxOptions};
+
+/// Damping ratios stepped on each path (0: the undamped onsets).
+const RATIOS: [f64; 5] = [0.0, 1e-5, 1e-4, 1e-3, 1e-2];
+
+/// Values of each onset search along the swept coefficient.
+const ONSET_STEPS: usize = 36;
 
 /// The paradox section; `None` when the brake declares no damping or is given as matrices.
 pub fn section(cx: &Context) -> Result<Option<Section>, CliError> {
@@ -20,11 +26,17 @@ pub fn section(cx: &Context) -> Result<Option<Section>, CliError> {
     }
     let axis = &cx.args.sweep;
     let (from, to) = (axis.values[0], axis.values[axis.values.len() - 1]);
+    // Five ratios over four decades and 36 values per onset search (refined to 1e-9 after):
+    // the study is three paths of onset searches per ratio, the report's largest cost.
     let options = ParadoxOptions {
         coefficient: axis.name.clone(),
         from,
         to,
-        ..ParadoxOptions::default()
+        ratios: RATIOS.to_vec(),
+        onset: OnsetOptions {
+            steps: ONSET_STEPS,
+            ..OnsetOptions::default()
+        },
     };
     let study = paradox(spec, &options)
         .map_err(|e| study_error(e, &[("--sweep", &axis.name)], "paradox study"))?;
