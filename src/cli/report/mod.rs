@@ -61,7 +61,7 @@ pub struct ReportArgs {
           allow_hyphen_values = true)]
     pub map: Option<(Axis, Axis)>,
 
-    /// Scatter of a coefficient for the propensity section, NAME=DIST(ARGS)[LO,HI] as in
+    /// Scatter of a coefficient for the propensity section, `NAME=DIST(ARGS)[LO,HI]` as in
     /// `squeal propensity --vary`. Repeatable.
     #[arg(
         long = "vary",
