@@ -262,7 +262,11 @@ fn the_factor_example_gives_the_closed_form_critical_friction() {
     let found = onsets(&model, mu, 0.0, 0.5, &OnsetOptions::default()).expect("onsets");
     let mu0 = (0.3 + 0.25 / 1.2) / 2.0;
     let first = found.first().expect("an onset in 0 .. 0.5");
-    assert!((first.value - mu0).abs() < 1e-9, "onset {} against {mu0}", first.value);
+    assert!(
+        (first.value - mu0).abs() < 1e-9,
+        "onset {} against {mu0}",
+        first.value
+    );
     assert_eq!(found.onsets.len(), 1, "one flutter pair");
 }
 

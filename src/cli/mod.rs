@@ -19,7 +19,9 @@ pub mod files;
 pub mod format;
 pub mod grid;
 pub mod json;
+pub mod locus_plot;
 pub mod map;
+pub mod map_plot;
 pub mod mechanisms;
 pub mod onset;
 pub mod onset_plot;
@@ -29,6 +31,9 @@ pub mod palette;
 pub mod plot;
 pub mod progress;
 pub mod propensity;
+pub mod ranking;
+pub mod report;
+pub mod scatter;
 pub mod sensitivity;
 pub mod shapes;
 pub mod spec;
@@ -54,6 +59,7 @@ use std::process::ExitCode;
     squeal sensitivity --mode 6487      which coefficient to change to quieten that mode\n  \
     squeal coefficients                 the names --param takes, with units, values and rules\n  \
     squeal map --plot map.svg           largest growth over mu x k_p6 as a heat map\n  \
+    squeal report -o report.html        one HTML file: verdict, modes, locus, map, shapes, provenance\n  \
     squeal spec > my_brake.toml         a spec file to edit, then: squeal analyze --spec my_brake.toml")]
 pub struct Cli {
     /// What to do.
@@ -88,6 +94,8 @@ pub enum Command {
     Coefficients(coefficients::CoefficientsArgs),
     /// Checks a brake and lists every problem it has (other commands show the first three).
     Check(check::CheckArgs),
+    /// One self-contained HTML report: verdict, modes, root locus, map, shapes, what to change, provenance.
+    Report(report::ReportArgs),
 }
 
 /// Parses the arguments, runs the command and writes its output.
@@ -116,6 +124,7 @@ pub fn main() -> ExitCode {
         Command::Propensity(args) => propensity::run(args),
         Command::Coefficients(args) => coefficients::run(args),
         Command::Check(args) => check::run(args),
+        Command::Report(args) => report::run(args),
     };
     drop(working);
     match result {

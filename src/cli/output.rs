@@ -100,26 +100,37 @@ impl OutputArgs {
     }
 }
 
-/// Checks that `path` may be written as a plot: `.svg`/`.png`, an existing directory, not an
-/// existing file unless `force`, never one of `inputs` or of the files read so far
-/// ([`refuse_inputs`]).
+/// Checks that `path` may be written as a plot: `.svg`/`.png`, then [`check_output`].
 pub fn check_new_file(
     path: &Path,
     force: bool,
     inputs: &[&Path],
 ) -> Result<plot::Format, CliError> {
-    let shown = shown(path);
     let format = plot::format_of(path)?;
-    let target = target_of(path)?;
-    refuse_inputs(path, &target, inputs)?;
+    check_output(path, "--plot", force, inputs)?;
+    Ok(format)
+}
+
+/// Checks that `path`, given with `flag`, may be written: an existing directory, not an
+/// existing file unless `force`, never one of `inputs` or of the files read so far
+/// ([`refuse_inputs`]).
+pub fn check_output(
+    path: &Path,
+    flag: &str,
+    force: bool,
+    inputs: &[&Path],
+) -> Result<(), CliError> {
+    let shown = shown(path);
+    let target = target_of(path, flag)?;
+    refuse_inputs(path, flag, &target, inputs)?;
     match std::fs::symlink_metadata(&target) {
         Ok(meta) if meta.is_dir() => Err(CliError::usage(format!(
-            "--plot {shown}: that is a directory"
+            "{flag} {shown}: that is a directory"
         ))),
         Ok(_) if !force => Err(CliError::usage(format!(
-            "--plot {shown}: the file exists; pass --force to replace it"
+            "{flag} {shown}: the file exists; pass --force to replace it"
         ))),
-        _ => Ok(format),
+        _ => Ok(()),
     }
 }
 
