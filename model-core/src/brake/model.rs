@@ -13,7 +13,7 @@ impl Brake {
     fn inner(&self) -> &dyn Model {
         match &self.inner {
             Inner::Spec(m) => m.as_ref(),
-            Inner::Matrices(m) => m,
+            Inner::Matrices(m) => m.as_ref(),
         }
     }
 }

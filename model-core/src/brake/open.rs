@@ -106,10 +106,10 @@ fn spec_from_text(path: &Path, text: &str) -> Result<Spec, LoadError> {
 /// Which model a brake is.
 #[derive(Clone, Debug)]
 pub(super) enum Inner {
-    /// Given as a spec, assembled at run time (boxed: much larger than a matrix model).
+    /// Given as a spec, assembled at run time (boxed, as the other: both are large).
     Spec(Box<RuntimeModel>),
     /// Given as matrices.
-    Matrices(MatrixModel),
+    Matrices(Box<MatrixModel>),
 }
 
 /// An opened brake: its model and where it came from. It is a [`crate::Model`] by delegation.
@@ -156,7 +156,7 @@ impl Brake {
             name: model.name().to_string(),
             spec: None,
             source: source.into(),
-            inner: Inner::Matrices(model),
+            inner: Inner::Matrices(Box::new(model)),
         }
     }
 
@@ -194,7 +194,7 @@ impl Brake {
     pub fn matrices(&self) -> Option<&MatrixModel> {
         match &self.inner {
             Inner::Spec(_) => None,
-            Inner::Matrices(m) => Some(m),
+            Inner::Matrices(m) => Some(m.as_ref()),
         }
     }
 }
