@@ -47,7 +47,12 @@ pub use brake::{
 pub use check::{Problem, Problems};
 pub use coefficient::{Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot};
 #[cfg(feature = "linalg")]
-pub use matrix_model::{MatrixModel, MatrixModelError};
+pub use matrix_model::{MatrixModel, MatrixModelError, MatrixPart};
+// What a front end needs to take a coefficient's value as a quantity (`"1.2e10 N/m^2"`) after
+// the brake is open: the coefficient's dimension and SI unit, and the quantity reader.
+#[cfg(feature = "linalg")]
+pub use brake::fields::{dimension_of, unit_of};
+pub use units::{parse as parse_quantity, Dimension, Quantity, UnitError};
 #[cfg(feature = "linalg")]
 pub use model::{BodyDofs, BodyTag, DampingParts, Derivatives, Layout, Model, StiffnessParts};
 pub use spec::Spec;
