@@ -52,10 +52,10 @@ pub use matrix_model::{MatrixModel, MatrixModelError, MatrixPart};
 // the brake is open: the coefficient's dimension and SI unit, and the quantity reader.
 #[cfg(feature = "linalg")]
 pub use brake::fields::{dimension_of, unit_of};
-pub use units::{parse as parse_quantity, Dimension, Quantity, UnitError};
 #[cfg(feature = "linalg")]
 pub use model::{BodyDofs, BodyTag, DampingParts, Derivatives, Layout, Model, StiffnessParts};
 pub use spec::Spec;
+pub use units::{parse as parse_quantity, Dimension, Quantity, UnitError};
 
 /// The engine behind `brake_model!`: what the macro uses at compile time (plan, exact tables,
 /// string helpers) and what the generated code calls at run time (the one summing loop, spec

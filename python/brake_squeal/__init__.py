@@ -287,7 +287,13 @@ class Brake:
         return f"<Brake {self.title}: {self.ndof} dofs>"
 
     def copy(self) -> "Brake":
-        """An independent copy (``set`` on one leaves the other as it is)."""
+        """An independent copy (``set`` on one leaves the other as it is).
+
+        >>> import brake_squeal as bs
+        >>> a = bs.open("calibrated"); b = a.copy().set(mu=0.5)
+        >>> (a.get("mu"), b.get("mu"))
+        (0.35, 0.5)
+        """
         return Brake(self._inner.copy())
 
     # -- coefficients -------------------------------------------------------------------------
@@ -576,7 +582,7 @@ def propensity(
     brake: Brake,
     vary: Mapping[str, Union[Distribution, str]],
     samples: int = 1000,
-    seed: int = 0,
+    seed: int = 1,
     method: str = "monte-carlo",
     shard: Optional[Tuple[int, int]] = None,
     sobol_samples: Optional[int] = None,

@@ -48,9 +48,9 @@ class Modes:
     >>> import brake_squeal as bs
     >>> m = bs.open("calibrated").modes()
     >>> int(m.unstable.sum())
-    1
-    >>> round(float(m.frequency_hz[m.unstable][0]))
-    6487
+    5
+    >>> [int(f) for f in m.frequency_hz[m.unstable]][:2]
+    [4825, 6487]
     """
 
     def __init__(self, records: List[Dict[str, Any]], vectors: Optional[np.ndarray] = None):

@@ -72,7 +72,10 @@ pub fn spec_error(message: impl Into<String>, problems: Vec<Problem>) -> PyErr {
 /// One problem at `path` as a `SpecError`.
 pub fn bad(path: &str, message: impl Into<String>) -> PyErr {
     let message = message.into();
-    spec_error(format!("{path}: {message}"), vec![Problem::at(path, message)])
+    spec_error(
+        format!("{path}: {message}"),
+        vec![Problem::at(path, message)],
+    )
 }
 
 /// The problems of a checked spec.

@@ -5,9 +5,7 @@
 
 use crate::brake::PyBrake;
 use crate::errors::{bad, json_error, scatter_error, solve_error, study_error};
-use crate::views::{
-    propensity_json, MapJson, OnsetsJson, RunHeader, SensitivityJson, SweepJson,
-};
+use crate::views::{propensity_json, MapJson, OnsetsJson, RunHeader, SensitivityJson, SweepJson};
 use model_core::modes::complex_modes;
 use model_core::studies::{
     onsets, parse_vary, propensity, sensitivities, stability_map_with, sweep, Control, Criterion,
@@ -21,8 +19,14 @@ use std::time::{Duration, Instant};
 /// How often the calling thread looks at the worker, reports progress and checks for Ctrl-C.
 const POLL: Duration = Duration::from_millis(20);
 
-/// Most grid values of one study axis (the CLI's limit for a sweep is the same order).
-const MAX_VALUES: usize = 1_000_000;
+/// Most values of a sweep or onset grid (the CLI's `--steps` limit).
+const MAX_VALUES: usize = 100_000;
+
+/// Most cells of a map.
+const MAX_CELLS: usize = 1_000_000;
+
+/// Most samples of a propensity run (the CLI's `--samples` limit).
+const MAX_SAMPLES: u64 = 1 << 32;
 
 /// Runs `job` on a worker thread with the GIL released; calls `progress(done, total)` from
 /// this thread as units finish; on Ctrl-C stops the job and raises `KeyboardInterrupt`.
@@ -84,7 +88,10 @@ fn run<T: Send>(
 /// `count` evenly spaced values from `from` to `to`, both included: the CLI's grid.
 fn grid(from: f64, to: f64, count: usize) -> PyResult<Vec<f64>> {
     if !(from.is_finite() && to.is_finite()) {
-        return Err(bad("from/to", format!("must be finite, got {from} and {to}")));
+        return Err(bad(
+            "from/to",
+            format!("must be finite, got {from} and {to}"),
+        ));
     }
     if from == to {
         return Err(bad("from/to", format!("both are {from}: nothing to vary")));
@@ -184,10 +191,10 @@ pub fn map_json(
     let xs = PyBrake::slot_of(&model, x)?;
     let ys = PyBrake::slot_of(&model, y)?;
     let total = x_values.len().saturating_mul(y_values.len());
-    if total == 0 || total > MAX_VALUES {
+    if total == 0 || total > MAX_CELLS {
         return Err(bad(
             "x_values/y_values",
-            format!("the grid has {total} cells; it needs 1..={MAX_VALUES}"),
+            format!("the grid has {total} cells; it needs 1..={MAX_CELLS}"),
         ));
     }
     let done = run(py, total, progress.as_ref(), |control| {
@@ -279,13 +286,19 @@ pub fn propensity_json_of(
     if scatter.is_empty() {
         return Err(bad("vary", "give at least one coefficient to vary"));
     }
-    if args.samples == 0 || args.samples > 1 << 40 {
-        return Err(bad("samples", format!("must be in 1..=2^40, got {}", args.samples)));
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        return Err(bad(
+            "samples",
+            format!("must be from 1 to {MAX_SAMPLES}, got {}", args.samples),
+        ));
     }
     let mut options = PropensityOptions::new(method(&args.method)?, args.samples, args.seed);
     if let Some(n) = args.sobol_samples {
         if n > args.samples {
-            return Err(bad("sobol_samples", format!("{n} exceeds samples = {}", args.samples)));
+            return Err(bad(
+                "sobol_samples",
+                format!("{n} exceeds samples = {}", args.samples),
+            ));
         }
         options.sobol_samples = n;
     }
@@ -306,6 +319,10 @@ pub fn propensity_json_of(
         propensity(&model, &scatter, &options, control, &mut |_| Ok(()))
     })?;
     let p = done.map_err(|e| study_error(e, "propensity"))?;
+    // As the CLI: more untrusted samples than the limit fail the run.
+    p.tally
+        .check_trust()
+        .map_err(|e| crate::errors::SolveError::new_err(format!("propensity: {e}")))?;
     let title = model.title();
     let header = RunHeader {
         model: &title,
