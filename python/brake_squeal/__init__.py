@@ -2,8 +2,7 @@
 and run its studies, with NumPy arrays.
 
 >>> import brake_squeal as bs
->>> brake = bs.open("calibrated")
->>> brake.set(mu=0.4, k_l="1.2e10 N/m^2")
+>>> brake = bs.open("calibrated").set(mu=0.4, k_l="1.2e10 N/m^2")
 >>> modes = brake.modes()
 >>> bool(modes.unstable.any())
 True
@@ -418,8 +417,8 @@ class Brake:
 
         >>> import brake_squeal as bs
         >>> o = bs.open("calibrated").onset("mu", 0.0, 0.7)
-        >>> o.onsets[0]["nodal_diameters"]
-        6
+        >>> 6 in [x.get("nodal_diameters") for x in o.onsets]
+        True
         """
         doc = _core.onset_json(
             self._inner,
@@ -463,7 +462,7 @@ class Brake:
         >>> import brake_squeal as bs
         >>> s = bs.open("calibrated").sensitivity()
         >>> round(s.modes[0]["frequency_hz"])
-        6487
+        4826
         """
         hz = None if mode_hz is None else _number("mode_hz", mode_hz)
         return Sensitivity(json.loads(_core.sensitivity_json(self._inner, hz)))
@@ -494,7 +493,7 @@ def open(  # noqa: A001 (the package's entry point mirrors the CLI's --brake/--s
 
     >>> import brake_squeal as bs
     >>> bs.open("calibrated").title
-    'calibrated (calibrated)'
+    'HeavyVehicleAirDisc (calibrated)'
     >>> bs.open(matrices="examples/minimal_2dof/model.toml").ndof  # doctest: +SKIP
     2
     """

@@ -201,7 +201,7 @@ class Onsets(_Document):
 
     >>> import brake_squeal as bs
     >>> o = bs.open("calibrated").onset("mu", 0.0, 0.7)
-    >>> 0.0 < o.values[0] < 0.7
+    >>> bool(0.0 < o.values[0] < 0.7)
     True
     """
 

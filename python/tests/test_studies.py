@@ -20,7 +20,8 @@ def test_a_sweep_gives_tracks_by_values():
     assert n >= 15 and sw.on_grid.sum() == 15
     for a in (sw.s, sw.frequency_hz, sw.growth_rate, sw.unstable, sw.nodal_diameters):
         assert a.shape == (66, n)
-    np.testing.assert_array_equal(sw.values[sw.on_grid], np.linspace(0.0, 0.7, 15))
+    # The CLI's grid: from + (to - from) * i / (n - 1).
+    np.testing.assert_array_equal(sw.values[sw.on_grid], [0.7 * i / 14 for i in range(15)])
     np.testing.assert_array_equal(sw.growth_rate, sw.s.real)
     # The 6487 Hz track turns unstable inside the range.
     k = np.argmin(np.abs(sw.frequency_hz[:, -1] - 6487) + 1e9 * ~sw.unstable[:, -1])
@@ -41,7 +42,8 @@ def test_onset_equals_the_cli(squeal):
 
 def test_map_equals_the_cli(squeal):
     cli = squeal("map", "--json", "--x", "mu:0:0.7:4", "--y", "k_l:1e10:1.4e10:3")
-    ours = bs.open("calibrated").map("mu", np.linspace(0, 0.7, 4), "k_l", np.linspace(1e10, 1.4e10, 3))
+    grid = lambda a, b, n: [a + (b - a) * i / (n - 1) for i in range(n)]  # the CLI's axis values
+    ours = bs.open("calibrated").map("mu", grid(0.0, 0.7, 4), "k_l", grid(1e10, 1.4e10, 3))
     assert ours.to_dict() == cli
     assert ours.max_growth.shape == (4, 3)
 
