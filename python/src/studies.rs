@@ -116,6 +116,8 @@ fn json(value: &impl serde::Serialize) -> PyResult<String> {
 /// --json`; `waves`: disc waves at every value, as the CLI's JSON has them).
 #[pyfunction]
 #[pyo3(signature = (brake, name, start, stop, steps, waves, progress))]
+// The arguments are the Python call's, one each.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep_json(
     py: Python<'_>,
     brake: &PyBrake,
