@@ -152,3 +152,15 @@ def test_a_thousand_random_calls_raise_only_the_documented_errors():
     assert brake.ndof == 66
     for c in brake.coefficients:
         assert math.isfinite(c.value), c
+
+
+def test_sparse_matrices_without_scipy_say_what_to_do(monkeypatch):
+    import sys
+
+    brake = bs.open(matrices=EXAMPLES / "minimal_2dof" / "model.toml")
+    monkeypatch.setitem(sys.modules, "scipy", None)
+    monkeypatch.setitem(sys.modules, "scipy.sparse", None)
+    with pytest.raises(ImportError, match="pip install scipy"):
+        brake.matrices()
+    dense = brake.matrices(sparse=False)
+    np.testing.assert_array_equal(dense["mass"], np.eye(2))
