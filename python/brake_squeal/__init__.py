@@ -16,13 +16,19 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _brake_squeal as _core
+from ._checks import Progress
+from ._checks import count as _count
+from ._checks import number as _number
+from ._checks import progress as _progress
+from ._checks import spec_error as _core_spec_error
+from ._checks import values as _values
+from ._propensity import Distribution, lognormal, normal, propensity, triangular, uniform
 from ._results import Modes, Onsets, Propensity, Sensitivity, StabilityMap, Sweep
 
 SpecError = _core.SpecError
@@ -49,7 +55,6 @@ __all__ = [
 ]
 
 Value = Union[float, int, str]
-Progress = Union[None, bool, Callable[[int, int], Any]]
 
 
 @dataclass(frozen=True)
@@ -101,66 +106,6 @@ class Coefficients(Sequence[Coefficient]):
 
     def __repr__(self) -> str:
         return f"<Coefficients: {', '.join(c.name for c in self._items if c.is_param)} and more>"
-
-
-def _progress(progress: Progress, what: str) -> Optional[Callable[[int, int], Any]]:
-    """The callable a study reports to: the user's, a tqdm bar (when tqdm is installed and
-    stderr is a terminal, or ``progress=True``), or none."""
-    if callable(progress):
-        return progress
-    if progress is False:
-        return None
-    if progress is None and not (hasattr(sys.stderr, "isatty") and sys.stderr.isatty()):
-        return None
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return None
-    bar = None
-
-    def update(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = tqdm(total=total, desc=what, leave=False)
-        bar.total = max(total, done)
-        bar.n = done
-        bar.refresh()
-        if done >= total:
-            bar.close()
-
-    return update
-
-
-def _values(name: str, values: Union[Sequence[float], np.ndarray]) -> List[float]:
-    """A 1-D list of floats for a study axis (a SpecError naming `name` otherwise)."""
-    try:
-        arr = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise _core_spec_error(name, f"expected a sequence of numbers, got {type(values).__name__}")
-    if arr.ndim != 1:
-        raise _core_spec_error(name, f"expected a 1-D sequence, got shape {arr.shape}")
-    return [float(v) for v in arr]
-
-
-def _core_spec_error(path: str, message: str) -> SpecError:
-    """A SpecError with one problem at `path`."""
-    e = SpecError(f"{path}: {message}")
-    e.problems = [{"path": path, "message": message}]
-    return e
-
-
-def _number(path: str, value: Any) -> float:
-    """A float argument (a SpecError naming `path` for a bool, a string or NaN)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise _core_spec_error(path, f"expected a number, got {type(value).__name__}")
-    return float(value)
-
-
-def _count(path: str, value: Any) -> int:
-    """A non-negative int argument."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise _core_spec_error(path, f"expected a non-negative integer, got {value!r}")
-    return int(value)
 
 
 class Brake:
@@ -509,122 +454,3 @@ def open(  # noqa: A001 (the package's entry point mirrors the CLI's --brake/--s
     return Brake(_core.Brake.builtin(name or "calibrated"))
 
 
-@dataclass(frozen=True)
-class Distribution:
-    """The scatter of one coefficient in a propensity study, as ``--vary`` writes it
-    (``uniform(0.1,0.5)``); ``truncate=(lo, hi)`` cuts it.
-
-    >>> import brake_squeal as bs
-    >>> bs.uniform(0.1, 0.5).text
-    'uniform(0.1,0.5)'
-    """
-
-    kind: str
-    args: Tuple[float, ...]
-    truncate: Optional[Tuple[float, float]] = None
-
-    @property
-    def text(self) -> str:
-        """The declaration as ``squeal propensity --vary NAME=...`` takes it."""
-        body = f"{self.kind}({','.join(repr(float(a)) for a in self.args)})"
-        if self.truncate is not None:
-            lo, hi = self.truncate
-            body += f"[{float(lo)!r},{float(hi)!r}]"
-        return body
-
-
-def uniform(lo: float, hi: float, truncate: Optional[Tuple[float, float]] = None) -> Distribution:
-    """Uniform on ``[lo, hi]``.
-
-    >>> import brake_squeal as bs
-    >>> bs.uniform(0.3, 0.4).kind
-    'uniform'
-    """
-    return Distribution("uniform", (lo, hi), truncate)
-
-
-def normal(mean: float, sd: float, truncate: Optional[Tuple[float, float]] = None) -> Distribution:
-    """Normal with ``mean`` and standard deviation ``sd``.
-
-    >>> import brake_squeal as bs
-    >>> bs.normal(1.215e10, 1e9, truncate=(1e10, 1.4e10)).text
-    'normal(12150000000.0,1000000000.0)[10000000000.0,14000000000.0]'
-    """
-    return Distribution("normal", (mean, sd), truncate)
-
-
-def lognormal(
-    median: float, sd_log: float, truncate: Optional[Tuple[float, float]] = None
-) -> Distribution:
-    """Log-normal: ``ln x`` is normal with mean ``ln median`` and standard deviation ``sd_log``.
-
-    >>> import brake_squeal as bs
-    >>> bs.lognormal(0.35, 0.1).kind
-    'lognormal'
-    """
-    return Distribution("lognormal", (median, sd_log), truncate)
-
-
-def triangular(
-    lo: float, mode: float, hi: float, truncate: Optional[Tuple[float, float]] = None
-) -> Distribution:
-    """Triangular on ``[lo, hi]`` with its peak at ``mode``.
-
-    >>> import brake_squeal as bs
-    >>> bs.triangular(0.2, 0.35, 0.5).args
-    (0.2, 0.35, 0.5)
-    """
-    return Distribution("triangular", (lo, mode, hi), truncate)
-
-
-def propensity(
-    brake: Brake,
-    vary: Mapping[str, Union[Distribution, str]],
-    samples: int = 1000,
-    seed: int = 1,
-    method: str = "monte-carlo",
-    shard: Optional[Tuple[int, int]] = None,
-    sobol_samples: Optional[int] = None,
-    min_growth: Optional[float] = None,
-    progress: Progress = None,
-) -> Propensity:
-    """The probability of squeal when the coefficients in ``vary`` scatter
-    (``squeal propensity --json``): ``samples`` draws by ``method`` (``monte-carlo``,
-    ``latin-hypercube`` or ``sobol``) from ``seed``; ``shard=(k, n)`` runs slice ``k`` of ``n``
-    of the same run (its ``tally`` merges exactly). Results do not depend on the thread count.
-
-    >>> import brake_squeal as bs
-    >>> p = bs.propensity(bs.open("calibrated"), vary={"mu": bs.uniform(0.1, 0.5)}, samples=32, seed=7)
-    >>> 0.0 <= p.probability <= 1.0
-    True
-    """
-    if not isinstance(brake, Brake):
-        raise _core_spec_error("brake", f"expected a Brake, got {type(brake).__name__}")
-    if not isinstance(vary, Mapping):
-        raise _core_spec_error("vary", f"expected a mapping NAME -> distribution, got {type(vary).__name__}")
-    decls = []
-    for name, dist in vary.items():
-        text = dist.text if isinstance(dist, Distribution) else dist
-        if not isinstance(text, str):
-            raise _core_spec_error(f"vary.{name}", f"expected a distribution, got {type(dist).__name__}")
-        decls.append(f"{name}={text}")
-    if shard is not None:
-        shard = (_count("shard", shard[0]), _count("shard", shard[1]))
-    args = {
-        "vary": decls,
-        "samples": _count("samples", samples),
-        "seed": _count("seed", seed),
-        "method": str(method),
-        "shard": shard,
-        "sobol_samples": None if sobol_samples is None else _count("sobol_samples", sobol_samples),
-        "min_growth": None if min_growth is None else _number("min_growth", min_growth),
-    }
-    doc = _core.propensity_json_of(brake._inner, _Args(args), _progress(progress, "propensity"))
-    return Propensity(json.loads(doc))
-
-
-class _Args:
-    """Keyword arguments as attributes (the extension reads them with getattr)."""
-
-    def __init__(self, d: Dict[str, Any]):
-        self.__dict__.update(d)
