@@ -48,13 +48,14 @@ pub use check::{Problem, Problems};
 pub use coefficient::{Checked, Coefficient, CoefficientError, CoefficientId, Rule, Slot};
 #[cfg(feature = "linalg")]
 pub use matrix_model::{MatrixModel, MatrixModelError, MatrixPart};
-// What a front end needs to take a coefficient's value as a quantity (`"1.2e10 N/m^2"`) after
-// the brake is open: the coefficient's dimension and SI unit, and the quantity reader.
+// A coefficient's dimension and SI unit, by name: what a front end needs to take a value as a
+// quantity (`"1.2e10 N/m^2"`) after the brake is open (the Python package's `set`).
 #[cfg(feature = "linalg")]
 pub use brake::fields::{dimension_of, unit_of};
 #[cfg(feature = "linalg")]
 pub use model::{BodyDofs, BodyTag, DampingParts, Derivatives, Layout, Model, StiffnessParts};
 pub use spec::Spec;
+// The quantity reader those units go with (`"250 mm"` to 0.25 m).
 pub use units::{parse as parse_quantity, Dimension, Quantity, UnitError};
 
 /// The engine behind `brake_model!`: what the macro uses at compile time (plan, exact tables,
