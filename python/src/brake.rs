@@ -1,7 +1,7 @@
 //! The opened brake as a Python object: opening, coefficients (with units), matrices and modes.
 //! The Python layer (`brake_squeal/__init__.py`) wraps it in the public `Brake` class.
 
-use crate::errors::{bad, coefficient_error, load_error, matrix_error, solve_error};
+use crate::errors::{bad, coefficient_error, guarded, load_error, matrix_error, solve_error};
 use model_core::modes::complex_modes;
 use model_core::{
     dimension_of, parse_quantity, unit_of, Brake, BuiltIn, MatrixModel, MatrixPart, Model, Slot,
@@ -47,12 +47,12 @@ impl PyBrake {
 
 /// Opens `source`, with the GIL released (a spec is checked and assembled).
 fn open(py: Python<'_>, source: Source) -> PyResult<PyBrake> {
-    py.detach(|| Brake::open(source))
+    py.detach(|| guarded("opening a brake", || Brake::open(source)))?
         .map(PyBrake::new)
         .map_err(load_error)
 }
 
-/// A dense matrix from a 2-D NumPy array of float64 (`what` names it in errors).
+/// A dense matrix from a 2-D NumPy array of float64 (the Python layer checked its shape).
 fn dense(a: &PyReadonlyArray2<'_, f64>) -> DMatrix<f64> {
     let v = a.as_array();
     DMatrix::from_fn(v.nrows(), v.ncols(), |i, j| v[(i, j)])
@@ -168,13 +168,11 @@ impl PyBrake {
                 damping: d.as_ref().map(dense),
             })
             .collect();
-        let model = MatrixModel::new(
-            name,
-            dense(&mass),
-            dense(&stiffness),
-            damping.as_ref().map(dense),
-            parts,
-        )
+        let (mass, stiffness, damping) =
+            (dense(&mass), dense(&stiffness), damping.map(|d| dense(&d)));
+        let model = guarded("reading the matrices", || {
+            MatrixModel::new(name, mass, stiffness, damping, parts)
+        })?
         .map_err(matrix_error)?;
         Ok(PyBrake::new(Brake::from_matrices(model, "arrays")))
     }
@@ -309,7 +307,7 @@ impl PyBrake {
     ) -> PyResult<(String, Option<Bound<'py, PyArray2<Complex64>>>)> {
         let brake = self.snapshot();
         let modes = py
-            .detach(|| complex_modes(&brake))
+            .detach(|| guarded("the solve", || complex_modes(&brake)))?
             .map_err(|e| solve_error(e, &brake.title()))?;
         let json = serde_json::to_string(&modes).map_err(crate::errors::json_error)?;
         let shapes = vectors.then(|| {

@@ -160,3 +160,16 @@ pub fn solve_error(e: model_core::modes::SolveError, title: &str) -> PyErr {
 pub fn json_error(e: serde_json::Error) -> PyErr {
     PyRuntimeError::new_err(format!("writing the result: {e}"))
 }
+
+/// Runs `job` and turns a panic inside it into a `RuntimeError` (a bug in the library must not
+/// reach Python as pyo3's `PanicException`, a `BaseException` that `except Exception` misses).
+pub fn guarded<T>(what: &str, job: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(job)).map_err(|panic| {
+        let reason = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        PyRuntimeError::new_err(format!("internal error in {what}: {reason}"))
+    })
+}

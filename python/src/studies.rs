@@ -4,7 +4,7 @@
 //! and the interrupt is raised). Each returns the CLI's JSON document (`views`).
 
 use crate::brake::PyBrake;
-use crate::errors::{bad, json_error, scatter_error, solve_error, study_error};
+use crate::errors::{bad, guarded, json_error, scatter_error, solve_error, study_error};
 use crate::views::{propensity_json, MapJson, OnsetsJson, RunHeader, SensitivityJson, SweepJson};
 use model_core::modes::complex_modes;
 use model_core::studies::{
@@ -223,7 +223,7 @@ pub fn sensitivity_json(py: Python<'_>, brake: &PyBrake, mode_hz: Option<f64>) -
     let model = brake.snapshot();
     let title = model.title();
     let modes = py
-        .detach(|| complex_modes(&model))
+        .detach(|| guarded("the solve", || complex_modes(&model)))?
         .map_err(|e| solve_error(e, &title))?;
     let done = run(py, 1, None, |_| sensitivities(&model))?;
     let sens = done.map_err(|e| study_error(e, "sensitivities"))?;
