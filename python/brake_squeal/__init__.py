@@ -279,7 +279,7 @@ class Brake:
     def matrices(self, sparse: Optional[bool] = None) -> Dict[str, Any]:
         """The model's matrices by name: ``mass``, ``stiffness`` (total), ``damping`` and
         ``stiffness_imag`` (None without damping), and the parts (``k0``, ``kff``, ``kld`` of a
-        beam model; ``k0``, ``c0``, ``parts`` of a matrix model). Dense NumPy arrays for beam
+        beam model; ``k0`` and ``c0`` of a matrix model). Dense NumPy arrays for beam
         models; ``scipy.sparse`` CSR matrices for matrix models (``sparse=False`` for dense;
         SciPy is needed otherwise).
 

@@ -260,7 +260,7 @@ impl PyBrake {
 
     /// The matrices as dense float64 arrays: `mass`, `stiffness` (total), `damping` and
     /// `stiffness_imag` (None when the model declares no damping), and the parts (`k0`, `kff`,
-    /// `kld` of a beam model; `k0`, `c0` and `parts` of a matrix model).
+    /// `kld` of a beam model; `k0` and `c0` of a matrix model).
     fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let brake = self.snapshot();
         let d = PyDict::new(py);
@@ -282,16 +282,6 @@ impl PyBrake {
             Some(m) => {
                 d.set_item("k0", m.base_stiffness().to_pyarray(py))?;
                 d.set_item("c0", m.base_damping().map(|c| c.to_pyarray(py)))?;
-                let parts = PyList::empty(py);
-                for p in m.parts() {
-                    let e = PyDict::new(py);
-                    e.set_item("coefficient", &p.coefficient)?;
-                    e.set_item("value", p.value)?;
-                    e.set_item("stiffness", p.stiffness.as_ref().map(|k| k.to_pyarray(py)))?;
-                    e.set_item("damping", p.damping.as_ref().map(|c| c.to_pyarray(py)))?;
-                    parts.append(e)?;
-                }
-                d.set_item("parts", parts)?;
             }
         }
         Ok(d)

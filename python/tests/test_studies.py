@@ -92,7 +92,7 @@ def test_matrices_from_scipy_sparse_in_memory_equal_the_matrix_market_files():
     m = files.matrices()
     import scipy.sparse as sp
 
-    assert sp.issparse(m["mass"]) and m["parts"][0]["coefficient"] == "mu"
+    assert sp.issparse(m["mass"]) and sp.issparse(m["k0"])
 
 
 def test_progress_is_reported_and_an_exception_in_it_stops_the_study():
