@@ -25,6 +25,8 @@ pub mod matrix_model;
 pub mod model;
 #[cfg(feature = "linalg")]
 pub mod modes;
+#[cfg(feature = "linalg")]
+mod reduction;
 pub mod spec;
 #[cfg(feature = "linalg")]
 pub mod studies;
@@ -60,4 +62,11 @@ pub mod __private {
     pub use crate::suggest::{did_you_mean, edit_distance};
     #[cfg(feature = "linalg")]
     pub use nalgebra;
+    /// The sparse roads for finite-element brakes (modal, POD, exact).
+    #[cfg(feature = "linalg")]
+    pub mod reduction {
+        pub use crate::reduction::{
+            certify, exact, lanczos, pod, project, sparse, Qep, ReductionError, Sparse,
+        };
+    }
 }
