@@ -107,7 +107,11 @@ pub fn certify(q: &Qep, norms: &Norms, l: c64, x: &[c64], y: Option<&[c64]>) -> 
         }
         let ypx: c64 = y.iter().zip(&px).map(|(a, b)| a.conj() * b).sum();
         let b = normwise.max(f64::EPSILON) * alpha * nx * norm2(y) / ypx.norm();
-        if b.is_nan() { f64::INFINITY } else { b }
+        if b.is_nan() {
+            f64::INFINITY
+        } else {
+            b
+        }
     });
     Certificate {
         backward_error,

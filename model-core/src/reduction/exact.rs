@@ -8,10 +8,11 @@
 //! `theta = 1 / (l - tau)` are largest for the `l` nearest the shift. Left vectors (for the
 //! error bound) are right vectors of the transposed problem, from the same LU transposed.
 //!
-//! Shifts sit on the line `Re tau` = middle of the growth window, climbing the band: each
-//! shift's converged eigenvalues fill a disc around it, the disc covers a stretch of the band's
-//! rectangle, and the next shift is placed from the stretch found. What no disc covers is
-//! reported as a gap.
+//! Shifts climb the band in rows. A row is one shift in the middle of the growth window, or
+//! several side by side when one shift's disc is narrower than the window. Each shift's converged
+//! eigenvalues fill a disc around it (all eigenvalues nearer than the farthest one found); the
+//! row's discs cover a strip of the band's rectangle, and the next row is placed from the strip
+//! found. What no strip covers (when the shift budget runs out) is reported as a gap.
 
 use super::certify::{certify, Certificate, Norms};
 use super::sparse::{check_qep, combine_complex, entries};
@@ -92,8 +93,6 @@ pub fn exact(q: &Qep, band: Band, opts: ExactOptions) -> Result<ExactResult, Red
     check_qep(q)?;
     check_band(&band, &opts)?;
     let (w_lo, w_hi) = (2.0 * PI * band.fmin_hz, 2.0 * PI * band.fmax_hz);
-    let centre = 0.5 * (band.growth_min + band.growth_max);
-    let half = 0.5 * (band.growth_max - band.growth_min);
     let pattern = Pattern::of(q)?;
     let norms = Norms::of(q);
     let mut out = ExactResult {
@@ -103,46 +102,82 @@ pub fn exact(q: &Qep, band: Band, opts: ExactOptions) -> Result<ExactResult, Red
         shifts: Vec::new(),
         rejected: Vec::new(),
     };
-    // `lo` is the lowest uncovered circular frequency; `step` the last stretch's half-height.
-    let (mut lo, mut step) = (w_lo, (w_hi - w_lo).max(1.0) / 8.0);
-    while lo < w_hi && out.shifts.len() < opts.max_shifts {
-        let tau = c64::new(centre, (lo + 0.8 * step).min(w_hi));
-        out.shifts.push(tau);
-        let found = shift_solve(q, &pattern, tau, &opts)?;
-        let r = found.radius;
-        let h = if r > half { (r * r - half * half).sqrt() } else { 0.0 };
-        for (s, x, y) in found.pairs {
-            if s.im < -1e-9 * s.norm() || s.re < band.growth_min || s.re > band.growth_max {
-                continue;
-            }
-            if s.im < w_lo || s.im > w_hi {
-                continue;
-            }
-            let c = certify(q, &norms, s, &x, y.as_deref());
-            if c.backward_error > opts.accept {
-                out.rejected.push((s, c.backward_error));
-                continue;
-            }
-            insert(&mut out.modes, ExactMode { s, vector: x, certificate: c });
+    // `lo` is the lowest uncovered circular frequency; `step` the last row's half-height;
+    // `columns` how many shifts side by side span the growth window (doubled when one disc is
+    // narrower than its column, so a wide window is still covered).
+    let (mut lo, mut step, mut columns) = (w_lo, (w_hi - w_lo).max(1.0) / 8.0, 1usize);
+    while lo < w_hi && out.shifts.len() + columns <= opts.max_shifts {
+        let im = (lo + 0.8 * step).min(w_hi);
+        let width = (band.growth_max - band.growth_min) / columns as f64;
+        let mut h = f64::INFINITY;
+        let mut narrowest = f64::INFINITY;
+        for c in 0..columns {
+            let tau = c64::new(band.growth_min + (c as f64 + 0.5) * width, im);
+            out.shifts.push(tau);
+            let found = shift_solve(q, &pattern, tau, &opts)?;
+            keep(&mut out, q, &norms, &band, (w_lo, w_hi), &opts, found.pairs);
+            let r = found.radius;
+            narrowest = narrowest.min(r);
+            h = h.min(if r > 0.5 * width {
+                (r * r - 0.25 * width * width).sqrt()
+            } else {
+                0.0
+            });
         }
-        if h > 0.0 && tau.im - h <= lo {
-            out.covered.push(((tau.im - h).max(w_lo), (tau.im + h).min(w_hi)));
-            lo = tau.im + h;
+        if h > 0.0 {
+            out.covered.push(((im - h).max(w_lo), (im + h).min(w_hi)));
+        }
+        if h > 0.0 && im - h <= lo {
+            lo = im + h;
             step = h;
-        } else {
-            // This disc left a stretch below it: keep what it found, place the next closer.
-            if h > 0.0 {
-                out.covered.push(((tau.im - h).max(w_lo), (tau.im + h).min(w_hi)));
-            }
+        } else if h > 0.0 || narrowest <= 0.0 {
+            // The row left a stretch below it: keep what it found, place the next one closer.
             step *= 0.5;
+        } else {
+            // Each disc is narrower than its column: split the window finer, same height.
+            columns = (columns * 2).max((width / narrowest).ceil() as usize);
         }
     }
     out.rejected.retain(|(s, _)| {
-        !out.modes.iter().any(|m| (m.s - s).norm() <= 1e-8 * s.norm().max(1.0))
+        !out.modes
+            .iter()
+            .any(|m| (m.s - s).norm() <= 1e-8 * s.norm().max(1.0))
     });
     out.modes.sort_by(|a, b| a.s.im.total_cmp(&b.s.im));
     finish_coverage(&mut out, w_lo, w_hi);
     Ok(out)
+}
+
+/// Certifies the pairs one shift found that lie in the band, keeping the accepted ones.
+fn keep(
+    out: &mut ExactResult,
+    q: &Qep,
+    norms: &Norms,
+    band: &Band,
+    (w_lo, w_hi): (f64, f64),
+    opts: &ExactOptions,
+    pairs: Vec<Pair>,
+) {
+    for (s, x, y) in pairs {
+        let inside =
+            s.re >= band.growth_min && s.re <= band.growth_max && s.im >= w_lo && s.im <= w_hi;
+        if !inside {
+            continue;
+        }
+        let c = certify(q, norms, s, &x, y.as_deref());
+        if c.backward_error > opts.accept {
+            out.rejected.push((s, c.backward_error));
+            continue;
+        }
+        insert(
+            &mut out.modes,
+            ExactMode {
+                s,
+                vector: x,
+                certificate: c,
+            },
+        );
+    }
 }
 
 fn check_band(band: &Band, opts: &ExactOptions) -> Result<(), ReductionError> {
@@ -228,9 +263,12 @@ fn dynamic_stiffness(q: &Qep, tau: c64) -> faer::sparse::SparseColMat<usize, c64
     combine_complex(q.n(), &terms)
 }
 
+/// An eigenvalue with its right vector and (if found) left vector.
+type Pair = (c64, Vec<c64>, Option<Vec<c64>>);
+
 /// What one shift found: eigenpairs `(l, x, y)` and the radius of the disc they fill.
 struct ShiftFound {
-    pairs: Vec<(c64, Vec<c64>, Option<Vec<c64>>)>,
+    pairs: Vec<Pair>,
     radius: f64,
 }
 
@@ -244,10 +282,18 @@ fn shift_solve(
     let lu = Lu::try_new_with_symbolic(pattern.symbolic.clone(), p.as_ref())
         .map_err(|e| singular(tau, &format!("{e:?}")))?;
     check_factor(&p, &lu, tau)?;
-    let op = ShiftInvert { q, lu: &lu, tau, transposed: false };
+    let op = ShiftInvert {
+        q,
+        lu: &lu,
+        tau,
+        transposed: false,
+    };
     let right = arnoldi(&op, opts.per_shift)?;
     let left = if opts.left {
-        let opt = ShiftInvert { transposed: true, ..op };
+        let opt = ShiftInvert {
+            transposed: true,
+            ..op
+        };
         Some(arnoldi(&opt, opts.per_shift)?)
     } else {
         None
@@ -271,7 +317,10 @@ fn shift_solve(
     }
     if right.len() < opts.per_shift.min(2 * n) {
         // Not all asked for converged: only the disc of the nearest is trusted.
-        radius = right.iter().map(|(t, _)| 1.0 / t.norm()).fold(f64::INFINITY, f64::min);
+        radius = right
+            .iter()
+            .map(|(t, _)| 1.0 / t.norm())
+            .fold(f64::INFINITY, f64::min);
         if !radius.is_finite() {
             radius = 0.0;
         }
@@ -309,7 +358,10 @@ fn check_factor(
     }
     let res = (0..n).map(|i| r[i].norm()).fold(0.0, f64::max);
     if !(res <= 1e-6 * scale.max(f64::MIN_POSITIVE)) {
-        return Err(singular(tau, "the factor is numerically singular (move the band or the shift)"));
+        return Err(singular(
+            tau,
+            "the factor is numerically singular (move the band or the shift)",
+        ));
     }
     Ok(())
 }
@@ -327,7 +379,9 @@ fn arnoldi(op: &ShiftInvert<'_>, want: usize) -> Result<Vec<(c64, Vec<c64>)>, Re
         max_restarts: 60,
         ..Default::default()
     };
-    let v0 = Col::from_fn(dim, |i| c64::new(1.0 + ((i * 7919) % 101) as f64 / 101.0, 0.0));
+    let v0 = Col::from_fn(dim, |i| {
+        c64::new(1.0 + ((i * 7919) % 101) as f64 / 101.0, 0.0)
+    });
     // Scale of theta, for the absolute tolerance: the largest |theta| from a few power steps.
     let scale = power_estimate(op, &v0);
     let mut vecs = Mat::<c64>::zeros(dim, want);
@@ -358,11 +412,20 @@ fn power_estimate(op: &ShiftInvert<'_>, v0: &Col<c64>) -> f64 {
         let nv = v.norm_l2();
         v /= faer::Scale(c64::new(nv, 0.0));
         let mut w = Col::<c64>::zeros(v.nrows());
-        op.apply(w.as_mat_mut(), v.as_mat(), Par::Seq, MemStack::new(&mut mem));
+        op.apply(
+            w.as_mat_mut(),
+            v.as_mat(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+        );
         est = w.norm_l2();
         v = w;
     }
-    if est.is_finite() && est > 0.0 { est } else { 1.0 }
+    if est.is_finite() && est > 0.0 {
+        est
+    } else {
+        1.0
+    }
 }
 
 /// `(A - tau B)^-1 B` of the linearisation (or of the transposed problem's).
@@ -430,7 +493,13 @@ impl LinOp<c64> for ShiftInvert<'_> {
         }
     }
 
-    fn conj_apply(&self, mut out: MatMut<'_, c64>, rhs: MatRef<'_, c64>, _par: Par, _s: &mut MemStack) {
+    fn conj_apply(
+        &self,
+        mut out: MatMut<'_, c64>,
+        rhs: MatRef<'_, c64>,
+        _par: Par,
+        _s: &mut MemStack,
+    ) {
         // conj(Op) v = conj(Op conj(v)): the matrices are real, tau is not.
         let mut o = vec![c64::new(0.0, 0.0); rhs.nrows()];
         for j in 0..rhs.ncols() {

@@ -66,9 +66,9 @@ pub fn real_modes(
             "asked for {cap} modes of a {n}-dof model at shift {sigma}"
         )));
     }
-    mass.as_ref().sp_cholesky(Side::Lower).map_err(|_| {
-        ReductionError::NotDefinite("the mass matrix (Cholesky failed)".into())
-    })?;
+    mass.as_ref()
+        .sp_cholesky(Side::Lower)
+        .map_err(|_| ReductionError::NotDefinite("the mass matrix (Cholesky failed)".into()))?;
     let shifted = super::sparse::combine(n, &[(1.0, k_ref), (-sigma, mass)]);
     let factor = shifted.as_ref().sp_cholesky(Side::Lower).map_err(|_| {
         ReductionError::NotDefinite(format!(
@@ -161,13 +161,25 @@ impl Krylov {
         let mut h = Col::<f64>::zeros(j + 1);
         let mv = self.mv.get(.., ..j + 1);
         let v = self.v.get(.., ..j + 1);
-        matmul(h.as_mat_mut(), Accum::Replace, mv.transpose(), u.as_mat(), 1.0, Par::Seq);
+        matmul(
+            h.as_mat_mut(),
+            Accum::Replace,
+            mv.transpose(),
+            u.as_mat(),
+            1.0,
+            Par::Seq,
+        );
         matmul(u.as_mat_mut(), Accum::Add, v, h.as_mat(), -1.0, Par::Seq);
         h[j]
     }
 
     /// Ritz pairs after `m` steps, when the wanted ones have converged.
-    fn ritz(&self, m: usize, want: ModeWant, sigma: f64) -> Result<Option<RealModes>, ReductionError> {
+    fn ritz(
+        &self,
+        m: usize,
+        want: ModeWant,
+        sigma: f64,
+    ) -> Result<Option<RealModes>, ReductionError> {
         let t = Mat::from_fn(m, m, |i, k| match i.abs_diff(k) {
             0 => self.alpha[i],
             1 => self.beta[i.min(k)],
@@ -186,7 +198,10 @@ impl Krylov {
             ModeWant::Count(d) => (lead >= d || m == self.v.nrows()).then_some(d.min(m)),
             ModeWant::Cutoff { hz, max_count } => {
                 let w2 = (2.0 * std::f64::consts::PI * hz).powi(2);
-                let below = order.iter().filter(|&&i| sigma + 1.0 / s[i] <= w2 && s[i] > 0.0).count();
+                let below = order
+                    .iter()
+                    .filter(|&&i| sigma + 1.0 / s[i] <= w2 && s[i] > 0.0)
+                    .count();
                 if below > max_count {
                     return Err(ReductionError::Input(format!(
                         "more than {max_count} modes below {hz} Hz: raise the mode count"
@@ -199,9 +214,20 @@ impl Krylov {
         let cols = &order[..d];
         let s_sel = Mat::from_fn(m, d, |i, k| u[(i, cols[k])]);
         let mut basis = Mat::zeros(self.v.nrows(), d);
-        matmul(basis.as_mut(), Accum::Replace, self.v.get(.., ..m), s_sel.as_ref(), 1.0, Par::Seq);
+        matmul(
+            basis.as_mut(),
+            Accum::Replace,
+            self.v.get(.., ..m),
+            s_sel.as_ref(),
+            1.0,
+            Par::Seq,
+        );
         let omega2 = cols.iter().map(|&i| sigma + 1.0 / s[i]).collect();
-        Ok(Some(RealModes { omega2, basis, steps: m }))
+        Ok(Some(RealModes {
+            omega2,
+            basis,
+            steps: m,
+        }))
     }
 }
 
@@ -211,7 +237,13 @@ fn dot(a: &Col<f64>, b: &Col<f64>) -> f64 {
 
 /// `M u` and `u^T M u`.
 fn m_norm2(mass: &Sparse, u: &Col<f64>) -> (Col<f64>, f64) {
-    let mu = product(mass, u.as_ref().try_as_col_major().expect("owned column").as_slice());
+    let mu = product(
+        mass,
+        u.as_ref()
+            .try_as_col_major()
+            .expect("owned column")
+            .as_slice(),
+    );
     let mu = Col::from_fn(mu.len(), |i| mu[i]);
     let b2 = dot(u, &mu);
     (mu, b2)

@@ -17,7 +17,9 @@ pub fn pod_basis(
     drop: f64,
 ) -> Result<(Mat<f64>, Vec<f64>), ReductionError> {
     let Some(n) = snapshots.first().map(Vec::len) else {
-        return Err(ReductionError::Input("POD: no snapshot eigenvectors".into()));
+        return Err(ReductionError::Input(
+            "POD: no snapshot eigenvectors".into(),
+        ));
     };
     if let Some(bad) = snapshots.iter().position(|x| x.len() != n) {
         return Err(ReductionError::Input(format!(
@@ -34,7 +36,9 @@ pub fn pod_basis(
         }
     });
     if (0..2 * k).any(|j| (0..n).any(|i| !x[(i, j)].is_finite())) {
-        return Err(ReductionError::Input("POD: a snapshot has a non-finite entry".into()));
+        return Err(ReductionError::Input(
+            "POD: a snapshot has a non-finite entry".into(),
+        ));
     }
     let svd = x
         .thin_svd()
@@ -46,7 +50,9 @@ pub fn pod_basis(
         .count()
         .min(max_dim);
     if d == 0 {
-        return Err(ReductionError::Input("POD: the snapshots are all zero".into()));
+        return Err(ReductionError::Input(
+            "POD: the snapshots are all zero".into(),
+        ));
     }
     let u = svd.U();
     let basis = Mat::from_fn(n, d, |i, j| u[(i, j)]);

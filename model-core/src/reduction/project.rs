@@ -63,7 +63,14 @@ impl SparseModel {
 pub fn project(q: &Mat<f64>, a: &Sparse) -> Mat<f64> {
     let (n, d) = (q.nrows(), q.ncols());
     let mut aq = Mat::zeros(n, d);
-    sparse_dense_matmul(aq.as_mut(), Accum::Replace, a.as_ref(), q.as_ref(), 1.0, Par::Seq);
+    sparse_dense_matmul(
+        aq.as_mut(),
+        Accum::Replace,
+        a.as_ref(),
+        q.as_ref(),
+        1.0,
+        Par::Seq,
+    );
     let mut rows: Vec<usize> = a.symbolic().row_idx().to_vec();
     rows.sort_unstable();
     rows.dedup();
@@ -71,9 +78,23 @@ pub fn project(q: &Mat<f64>, a: &Sparse) -> Mat<f64> {
     if rows.len() * 2 < n {
         let qr = Mat::from_fn(rows.len(), d, |i, j| q[(rows[i], j)]);
         let aqr = Mat::from_fn(rows.len(), d, |i, j| aq[(rows[i], j)]);
-        matmul(out.as_mut(), Accum::Replace, qr.transpose(), aqr.as_ref(), 1.0, Par::Seq);
+        matmul(
+            out.as_mut(),
+            Accum::Replace,
+            qr.transpose(),
+            aqr.as_ref(),
+            1.0,
+            Par::Seq,
+        );
     } else {
-        matmul(out.as_mut(), Accum::Replace, q.transpose(), aq.as_ref(), 1.0, Par::Seq);
+        matmul(
+            out.as_mut(),
+            Accum::Replace,
+            q.transpose(),
+            aq.as_ref(),
+            1.0,
+            Par::Seq,
+        );
     }
     out
 }

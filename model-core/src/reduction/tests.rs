@@ -94,7 +94,9 @@ fn dense_eigenvalues(q: &Qep) -> Vec<c64> {
 /// A band enclosing every eigenvalue of `s`, with a margin.
 fn enclosing_band(s: &[c64]) -> Band {
     let top = s.iter().map(|s| s.im).fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
-    let (gmin, gmax) = s.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.re), b.max(s.re)));
+    let (gmin, gmax) = s
+        .iter()
+        .fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.re), b.max(s.re)));
     Band {
         fmin_hz: 0.0,
         fmax_hz: 1.05 * top,
@@ -108,7 +110,13 @@ fn worst_relative(a: &[c64], b: &[c64]) -> f64 {
     let pair = nearest_assignment(b, a);
     b.iter()
         .zip(&pair)
-        .map(|(x, &j)| if j < a.len() { (a[j] - x).norm() / x.norm() } else { f64::INFINITY })
+        .map(|(x, &j)| {
+            if j < a.len() {
+                (a[j] - x).norm() / x.norm()
+            } else {
+                f64::INFINITY
+            }
+        })
         .fold(0.0, f64::max)
 }
 
@@ -121,7 +129,11 @@ fn lanczos_real_modes_equal_the_dense_undamped_solve() {
     assert_eq!(modes.omega2.len(), 25);
     for (i, w2) in modes.omega2.iter().enumerate() {
         let w = dense[i].im;
-        assert!((w2.sqrt() - w).abs() <= 1e-10 * w, "mode {i}: {} vs {w}", w2.sqrt());
+        assert!(
+            (w2.sqrt() - w).abs() <= 1e-10 * w,
+            "mode {i}: {} vs {w}",
+            w2.sqrt()
+        );
     }
     // Q^T M Q = I and Q^T K Q = diag(w^2).
     let q = &modes.basis;
@@ -130,9 +142,16 @@ fn lanczos_real_modes_equal_the_dense_undamped_solve() {
     for i in 0..25 {
         for j in 0..25 {
             let id = if i == j { 1.0 } else { 0.0 };
-            assert!((qm[(i, j)] - id).abs() < 1e-10, "QtMQ ({i},{j}) = {}", qm[(i, j)]);
+            assert!(
+                (qm[(i, j)] - id).abs() < 1e-10,
+                "QtMQ ({i},{j}) = {}",
+                qm[(i, j)]
+            );
             let kd = if i == j { modes.omega2[i] } else { 0.0 };
-            assert!((qk[(i, j)] - kd).abs() < 1e-9 * modes.omega2[24], "QtKQ ({i},{j})");
+            assert!(
+                (qk[(i, j)] - kd).abs() < 1e-9 * modes.omega2[24],
+                "QtKQ ({i},{j})"
+            );
         }
     }
 }
@@ -166,12 +185,23 @@ fn modal_with_all_modes_equals_the_dense_solve() {
     assert!(err <= 1e-9, "modal (all modes) vs dense: {err:e}");
     for m in &cm {
         assert!(m.certificate.backward_error <= 1e-10, "{:?}", m.certificate);
-        assert!(m.certificate.bound <= 1e-6 * m.s.norm(), "{:?}", m.certificate);
+        assert!(
+            m.certificate.bound <= 1e-6 * m.s.norm(),
+            "{:?}",
+            m.certificate
+        );
     }
     // Friction makes some modes squeal; they are certified so, as many as the dense solve has.
-    let unstable = cm.iter().filter(|m| m.certificate.class == Class::Unstable).count();
+    let unstable = cm
+        .iter()
+        .filter(|m| m.certificate.class == Class::Unstable)
+        .count();
     let dense_unstable = dense.iter().filter(|s| s.re > 1e-3).count();
-    assert!(dense_unstable > 0, "max growth {}", dense.iter().map(|s| s.re).fold(f64::MIN, f64::max));
+    assert!(
+        dense_unstable > 0,
+        "max growth {}",
+        dense.iter().map(|s| s.re).fold(f64::MIN, f64::max)
+    );
     assert_eq!(unstable, dense_unstable);
 }
 
@@ -181,9 +211,17 @@ fn exact_equals_the_dense_solve_and_covers_the_band() {
     let full = sm.qep();
     let dense = dense_eigenvalues(&full);
     let band = enclosing_band(&dense);
-    let opts = ExactOptions { per_shift: 16, ..Default::default() };
+    let opts = ExactOptions {
+        per_shift: 16,
+        ..Default::default()
+    };
     let r = exact(&full, band, opts).unwrap();
-    assert!(r.gaps.is_empty(), "gaps {:?} (shifts {:?})", r.gaps, r.shifts);
+    assert!(
+        r.gaps.is_empty(),
+        "gaps {:?} (shifts {:?})",
+        r.gaps,
+        r.shifts
+    );
     assert!(r.rejected.is_empty(), "rejected {:?}", r.rejected);
     let s: Vec<c64> = r.modes.iter().map(|m| m.s).collect();
     assert_eq!(s.len(), dense.len(), "found {s:?}");
@@ -191,7 +229,11 @@ fn exact_equals_the_dense_solve_and_covers_the_band() {
     assert!(err <= 1e-9, "exact vs dense: {err:e}");
     for m in &r.modes {
         assert!(m.certificate.backward_error <= 1e-10);
-        assert!(m.certificate.bound.is_finite(), "no left vector for {}", m.s);
+        assert!(
+            m.certificate.bound.is_finite(),
+            "no left vector for {}",
+            m.s
+        );
     }
 }
 
@@ -199,8 +241,17 @@ fn exact_equals_the_dense_solve_and_covers_the_band() {
 fn exact_reports_the_gap_it_cannot_reach() {
     let sm = small_model(60, 0.3);
     let full = sm.qep();
-    let band = Band { fmin_hz: 0.0, fmax_hz: 1e6, growth_min: -50.0, growth_max: 50.0 };
-    let opts = ExactOptions { per_shift: 4, max_shifts: 2, ..Default::default() };
+    let band = Band {
+        fmin_hz: 0.0,
+        fmax_hz: 1e6,
+        growth_min: -50.0,
+        growth_max: 50.0,
+    };
+    let opts = ExactOptions {
+        per_shift: 4,
+        max_shifts: 2,
+        ..Default::default()
+    };
     let r = exact(&full, band, opts).unwrap();
     assert!(!r.gaps.is_empty());
     assert!(r.gaps.last().unwrap().1 == 1e6, "{:?}", r.gaps);
@@ -213,11 +264,15 @@ fn pod_of_full_snapshots_equals_the_dense_solve_at_another_value() {
     for mu in [0.1, 0.5] {
         let full = small_model(n, mu).qep();
         let band = enclosing_band(&dense_eigenvalues(&full));
-        let r = exact(&full, band, ExactOptions { per_shift: 16, ..Default::default() }).unwrap();
-        let sd = dense_eigenvalues(&full);
-        eprintln!("DEBUG band {band:?} shifts {:?} covered {:?} gaps {:?} rejected {:?}", r.shifts, r.covered, r.gaps, r.rejected);
-        eprintln!("DEBUG dense {sd:?}");
-        eprintln!("DEBUG found {:?}", r.modes.iter().map(|m| m.s).collect::<Vec<_>>());
+        let r = exact(
+            &full,
+            band,
+            ExactOptions {
+                per_shift: 16,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         assert_eq!(r.modes.len(), n);
         snaps.extend(r.modes.into_iter().map(|m| m.vector));
     }
@@ -226,7 +281,11 @@ fn pod_of_full_snapshots_equals_the_dense_solve_at_another_value() {
     let sm = small_model(n, 0.3);
     let reduced = reduce("pod", &sm, &q).unwrap();
     let full = sm.qep();
-    let s: Vec<c64> = certified_modes(&reduced, &q, &full).unwrap().iter().map(|m| m.s).collect();
+    let s: Vec<c64> = certified_modes(&reduced, &q, &full)
+        .unwrap()
+        .iter()
+        .map(|m| m.s)
+        .collect();
     let err = worst_relative(&s, &dense_eigenvalues(&full));
     assert!(err <= 1e-9, "POD (full rank) vs dense: {err:e}");
 }
@@ -239,8 +298,14 @@ fn a_truncated_basis_is_certified_worse_than_a_full_one() {
     let modes = real_modes(&k_ref, &sm.mass, ModeWant::Count(20), DEFAULT_SHIFT).unwrap();
     let reduced = reduce("small", &sm, &modes.basis).unwrap();
     let cm = certified_modes(&reduced, &modes.basis, &sm.qep()).unwrap();
-    let worst = cm.iter().map(|m| m.certificate.backward_error).fold(0.0, f64::max);
-    assert!(worst > 1e-8, "a 20-mode basis of 70 dofs is not exact: {worst:e}");
+    let worst = cm
+        .iter()
+        .map(|m| m.certificate.backward_error)
+        .fold(0.0, f64::max);
+    assert!(
+        worst > 1e-8,
+        "a 20-mode basis of 70 dofs is not exact: {worst:e}"
+    );
 }
 
 #[test]
@@ -248,8 +313,16 @@ fn a_mass_that_is_not_positive_definite_is_an_error() {
     let sm = small_model(30, 0.3);
     let mut m = to_dense(&sm.mass);
     m[(5, 5)] = -1.0;
-    let e = real_modes(&sm.stiffness, &from_dense(&m), ModeWant::Count(4), DEFAULT_SHIFT);
-    assert!(matches!(e, Err(ReductionError::NotDefinite(ref s)) if s.contains("mass")), "{e:?}");
+    let e = real_modes(
+        &sm.stiffness,
+        &from_dense(&m),
+        ModeWant::Count(4),
+        DEFAULT_SHIFT,
+    );
+    assert!(
+        matches!(e, Err(ReductionError::NotDefinite(ref s)) if s.contains("mass")),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -258,7 +331,10 @@ fn an_indefinite_reference_stiffness_is_an_error() {
     let mut k = to_dense(&sm.stiffness);
     k[(3, 3)] = -1e9;
     let e = real_modes(&from_dense(&k), &sm.mass, ModeWant::Count(4), DEFAULT_SHIFT).unwrap_err();
-    assert!(matches!(e, ReductionError::NotDefinite(ref s) if s.contains("K_ref")), "{e}");
+    assert!(
+        matches!(e, ReductionError::NotDefinite(ref s) if s.contains("K_ref")),
+        "{e}"
+    );
 }
 
 #[test]
@@ -276,7 +352,12 @@ fn a_singular_dynamic_stiffness_is_an_error_not_a_panic() {
         damping: None,
         stiffness: cut(&sm.stiffness),
     };
-    let band = Band { fmin_hz: 0.0, fmax_hz: 100.0, growth_min: -1.0, growth_max: 1.0 };
+    let band = Band {
+        fmin_hz: 0.0,
+        fmax_hz: 100.0,
+        growth_min: -1.0,
+        growth_max: 1.0,
+    };
     let e = exact(&q, band, ExactOptions::default()).unwrap_err();
     assert!(matches!(e, ReductionError::SingularShift(_)), "{e}");
 }
@@ -284,8 +365,16 @@ fn a_singular_dynamic_stiffness_is_an_error_not_a_panic() {
 #[test]
 fn bad_band_and_sizes_are_errors() {
     let q = small_model(20, 0.0).qep();
-    let band = Band { fmin_hz: 10.0, fmax_hz: 5.0, growth_min: -1.0, growth_max: 1.0 };
-    assert!(matches!(exact(&q, band, ExactOptions::default()), Err(ReductionError::Input(_))));
+    let band = Band {
+        fmin_hz: 10.0,
+        fmax_hz: 5.0,
+        growth_min: -1.0,
+        growth_max: 1.0,
+    };
+    assert!(matches!(
+        exact(&q, band, ExactOptions::default()),
+        Err(ReductionError::Input(_))
+    ));
     let sm = small_model(20, 0.0);
     let e = real_modes(&sm.stiffness, &sm.mass, ModeWant::Count(21), DEFAULT_SHIFT);
     assert!(matches!(e, Err(ReductionError::Input(_))));

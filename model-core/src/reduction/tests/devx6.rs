@@ -29,23 +29,29 @@ pub(crate) struct Devx6 {
 }
 
 fn folder() -> PathBuf {
-    std::env::var_os("SQUEAL_DEVX6_DIR").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/fe/devx6")
-    })
+    std::env::var_os("SQUEAL_DEVX6_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/fe/devx6"))
 }
 
 fn read(name: &str) -> Sparse {
     let path = folder().join(name);
     let coo = nalgebra_sparse::io::load_coo_from_matrix_market_file::<f64, _>(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let t: Vec<_> = coo.triplet_iter().map(|(i, j, v)| Triplet::new(i, j, *v)).collect();
+    let t: Vec<_> = coo
+        .triplet_iter()
+        .map(|(i, j, v)| Triplet::new(i, j, *v))
+        .collect();
     SparseColMat::try_new_from_triplets(coo.nrows(), coo.ncols(), &t).unwrap()
 }
 
 /// The matrices, or `None` (with a note on stderr) when the folder is absent.
 pub(crate) fn load(test: &str) -> Option<Devx6> {
     if !folder().join("M1.mtx").exists() {
-        eprintln!("{test}: SKIPPED, no DEVX6 matrices at {}", folder().display());
+        eprintln!(
+            "SKIP: {test}: DEVX6 matrices not found at {}",
+            folder().display()
+        );
         return None;
     }
     Some(Devx6 {
@@ -75,25 +81,40 @@ impl Devx6 {
                     (1.0 / (2.0 * PI * 1600.0), &self.d4),
                 ],
             )),
-            stiffness: combine(n, &[(1.0, &self.k1), (1.0, &self.kr), (w * w - 1.0, &self.kgeo)]),
+            stiffness: combine(
+                n,
+                &[(1.0, &self.k1), (1.0, &self.kr), (w * w - 1.0, &self.kgeo)],
+            ),
         }
     }
 
     /// The symmetric stiffness without friction, `K1 + (W^2 - 1) KGeo` (the paper's `K_ref`).
     pub(crate) fn k_ref(&self, w: f64) -> Sparse {
-        combine(self.m.nrows(), &[(1.0, &self.k1), (w * w - 1.0, &self.kgeo)])
+        combine(
+            self.m.nrows(),
+            &[(1.0, &self.k1), (w * w - 1.0, &self.kgeo)],
+        )
     }
 
     /// The model at `W` as one affine [`SparseModel`] (every factor evaluated).
     pub(crate) fn model(&self, w: f64) -> SparseModel {
         let q = self.qep(w);
-        SparseModel { mass: q.mass, stiffness: q.stiffness, damping: q.damping, parts: vec![] }
+        SparseModel {
+            mass: q.mass,
+            stiffness: q.stiffness,
+            damping: q.damping,
+            parts: vec![],
+        }
     }
 }
 
 /// The paper's window: 0 to 3.2 kHz, `-50 < Re l < 1000`.
-pub(crate) const BAND: Band =
-    Band { fmin_hz: 0.0, fmax_hz: 3200.0, growth_min: -50.0, growth_max: 1000.0 };
+pub(crate) const BAND: Band = Band {
+    fmin_hz: 0.0,
+    fmax_hz: 3200.0,
+    growth_min: -50.0,
+    growth_max: 1000.0,
+};
 
 fn solve_exact(d: &Devx6, w: f64) -> ExactResult {
     let t = Instant::now();
@@ -109,16 +130,27 @@ fn solve_exact(d: &Devx6, w: f64) -> ExactResult {
 
 #[test]
 fn devx6_exact_is_certified_and_covers_the_band() {
-    let Some(d) = load("devx6_exact_is_certified_and_covers_the_band") else { return };
+    let Some(d) = load("devx6_exact_is_certified_and_covers_the_band") else {
+        return;
+    };
     let r = solve_exact(&d, 4.0 * PI);
     assert!(r.gaps.is_empty(), "gaps {:?}", r.gaps);
     assert!(r.modes.len() > 20, "{} eigenvalues", r.modes.len());
     for m in &r.modes {
-        assert!(m.certificate.backward_error <= 1e-10, "{} {:?}", m.s, m.certificate);
+        assert!(
+            m.certificate.backward_error <= 1e-10,
+            "{} {:?}",
+            m.s,
+            m.certificate
+        );
         assert!(m.s.im <= 2.0 * PI * 3200.0 && m.s.re >= -50.0);
     }
-    let unstable: Vec<c64> =
-        r.modes.iter().filter(|m| m.certificate.class == Class::Unstable).map(|m| m.s).collect();
+    let unstable: Vec<c64> = r
+        .modes
+        .iter()
+        .filter(|m| m.certificate.class == Class::Unstable)
+        .map(|m| m.s)
+        .collect();
     eprintln!("unstable at 4 pi: {unstable:?}");
     assert!(!unstable.is_empty(), "DEVX6 squeals at 4 pi");
 }
@@ -128,7 +160,9 @@ const MODAL_AGREEMENT: f64 = 1e-3;
 
 #[test]
 fn devx6_modal_300_agrees_with_exact_away_from_zero_growth() {
-    let Some(d) = load("devx6_modal_300_agrees_with_exact_away_from_zero_growth") else { return };
+    let Some(d) = load("devx6_modal_300_agrees_with_exact_away_from_zero_growth") else {
+        return;
+    };
     let w = 4.0 * PI;
     let r = solve_exact(&d, w);
     let t = Instant::now();
@@ -144,7 +178,10 @@ fn devx6_modal_300_agrees_with_exact_away_from_zero_growth() {
     );
     let mut worst = 0.0f64;
     for m in r.modes.iter().filter(|m| m.s.re.abs() > 1.0) {
-        let near = cm.iter().map(|c| (c.s - m.s).norm()).fold(f64::INFINITY, f64::min);
+        let near = cm
+            .iter()
+            .map(|c| (c.s - m.s).norm())
+            .fold(f64::INFINITY, f64::min);
         worst = worst.max(near / m.s.norm());
     }
     eprintln!("modal vs exact, |Re| > 1: worst relative {worst:.2e}");
@@ -153,24 +190,51 @@ fn devx6_modal_300_agrees_with_exact_away_from_zero_growth() {
 
 #[test]
 fn devx6_pod_3_snapshots_finds_every_unstable_eigenvalue() {
-    let Some(d) = load("devx6_pod_3_snapshots_finds_every_unstable_eigenvalue") else { return };
+    let Some(d) = load("devx6_pod_3_snapshots_finds_every_unstable_eigenvalue") else {
+        return;
+    };
     let t = Instant::now();
     let mut snaps = Vec::new();
     for w in [2.0 * PI, 5.0 * PI, 8.0 * PI] {
         let r = solve_exact(&d, w);
-        snaps.extend(r.modes.into_iter().filter(|m| m.s.re > -50.0).map(|m| m.vector));
+        snaps.extend(
+            r.modes
+                .into_iter()
+                .filter(|m| m.s.re > -50.0)
+                .map(|m| m.vector),
+        );
     }
     let (q, _) = pod_basis(&snaps, snaps.len(), DEFAULT_DROP).unwrap();
-    eprintln!("POD: {} snapshots, d = {}, reduction {:.2} s", snaps.len(), q.ncols(), t.elapsed().as_secs_f64());
+    eprintln!(
+        "POD: {} snapshots, d = {}, reduction {:.2} s",
+        snaps.len(),
+        q.ncols(),
+        t.elapsed().as_secs_f64()
+    );
     for w in [2.5 * PI, 3.5 * PI, 4.0 * PI, 6.0 * PI, 7.5 * PI] {
         let reduced = reduce("devx6-pod", &d.model(w), &q).unwrap();
         let t = Instant::now();
         let cm = certified_modes(&reduced, &q, &d.qep(w)).unwrap();
-        eprintln!("POD evaluation + certificates at {w:.3}: {:.3} s", t.elapsed().as_secs_f64());
+        eprintln!(
+            "POD evaluation + certificates at {w:.3}: {:.3} s",
+            t.elapsed().as_secs_f64()
+        );
         let r = exact(&d.qep(w), BAND, ExactOptions::default()).unwrap();
-        for m in r.modes.iter().filter(|m| m.certificate.class == Class::Unstable) {
-            let near = cm.iter().map(|c| (c.s - m.s).norm()).fold(f64::INFINITY, f64::min);
-            assert!(near <= 1e-6 * m.s.norm(), "W = {w}: {} found to {:e}", m.s, near / m.s.norm());
+        for m in r
+            .modes
+            .iter()
+            .filter(|m| m.certificate.class == Class::Unstable)
+        {
+            let near = cm
+                .iter()
+                .map(|c| (c.s - m.s).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near <= 1e-6 * m.s.norm(),
+                "W = {w}: {} found to {:e}",
+                m.s,
+                near / m.s.norm()
+            );
         }
     }
 }
