@@ -209,7 +209,7 @@ pub mod __private {
     #[cfg(feature = "linalg")]
     pub mod reduction {
         pub use crate::reduction::{
-            certify, exact, lanczos, pod, project, sparse, Qep, ReductionError, Sparse,
+            certify, exact, lanczos, market, pod, project, sparse, Qep, ReductionError, Sparse,
         };
     }
 }

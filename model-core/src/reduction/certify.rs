@@ -34,7 +34,11 @@ pub fn residual(q: &Qep, l: c64, x: &[c64]) -> Vec<c64> {
 /// The componentwise backward error `eta_c` of `(l, x)` (module docs); infinite for a zero or
 /// non-finite vector.
 pub fn componentwise(q: &Qep, l: c64, x: &[c64]) -> f64 {
-    let r = residual(q, l, x);
+    componentwise_of(q, l, x, &residual(q, l, x))
+}
+
+/// [`componentwise`] with the residual `r = P(l) x` already formed.
+fn componentwise_of(q: &Qep, l: c64, x: &[c64], r: &[c64]) -> f64 {
     let ax: Vec<f64> = x.iter().map(|v| v.norm()).collect();
     let mut scale = vec![0.0; q.n()];
     add_abs_product(&q.mass, l.norm_sqr(), &ax, &mut scale);
@@ -93,8 +97,8 @@ pub struct Certificate {
 
 /// The certificate of `(l, x)` with left vector `y` (`y^H P(l) = 0`, approximately).
 pub fn certify(q: &Qep, norms: &Norms, l: c64, x: &[c64], y: Option<&[c64]>) -> Certificate {
-    let backward_error = componentwise(q, l, x);
     let r = residual(q, l, x);
+    let backward_error = componentwise_of(q, l, x, &r);
     let (nx, nr) = (norm2(x), norm2(&r));
     let alpha = norms.alpha(l);
     let normwise = finite_ratio(nr, alpha * nx);

@@ -286,18 +286,20 @@ fn shift_solve(
         q,
         lu: &lu,
         tau,
+        gamma: tau.norm().max(1.0),
         transposed: false,
     };
-    let right = arnoldi(&op, opts.per_shift)?;
-    let left = if opts.left {
-        let opt = ShiftInvert {
-            transposed: true,
-            ..op
-        };
-        Some(arnoldi(&opt, opts.per_shift)?)
-    } else {
-        None
+    let opt = ShiftInvert {
+        transposed: true,
+        ..op
     };
+    // The right and the left (transposed) runs share the factor and nothing else: two cores
+    // run them side by side.
+    let (right, left) = rayon::join(
+        || arnoldi(&op, opts.per_shift),
+        || opts.left.then(|| arnoldi(&opt, opts.per_shift)).transpose(),
+    );
+    let (right, left) = (right?, left?);
     let n = q.n();
     let mut radius = 0.0f64;
     let mut pairs = Vec::new();
@@ -434,6 +436,10 @@ struct ShiftInvert<'a> {
     q: &'a Qep,
     lu: &'a Lu<usize, c64>,
     tau: c64,
+    /// The second block holds `l x / gamma`, `gamma = |tau|`: both blocks of an eigenvector
+    /// near the shift then have the same size (unscaled, `|l| ~ 10^4` leaves the `x` block in
+    /// the round-off of the Arnoldi vectors, and spurious Ritz values converge).
+    gamma: f64,
     transposed: bool,
 }
 
@@ -449,7 +455,11 @@ impl ShiftInvert<'_> {
     fn apply_one(&self, v: &[c64], out: &mut [c64]) {
         let n = self.q.n();
         let (v1, v2) = v.split_at(n);
-        let mid: Vec<c64> = v1.iter().zip(v2).map(|(a, b)| b + self.tau * a).collect();
+        let mid: Vec<c64> = v1
+            .iter()
+            .zip(v2)
+            .map(|(a, b)| self.gamma * b + self.tau * a)
+            .collect();
         let mut b = vec![c64::new(0.0, 0.0); n];
         let one = c64::new(1.0, 0.0);
         self.add(&self.q.mass, one, &mid, &mut b);
@@ -464,7 +474,7 @@ impl ShiftInvert<'_> {
         }
         for i in 0..n {
             out[i] = w[(i, 0)];
-            out[n + i] = v1[i] + self.tau * w[(i, 0)];
+            out[n + i] = (v1[i] + self.tau * w[(i, 0)]) / self.gamma;
         }
     }
 }

@@ -17,6 +17,7 @@
 pub mod certify;
 pub mod exact;
 pub mod lanczos;
+pub mod market;
 pub mod pod;
 pub mod project;
 pub mod sparse;

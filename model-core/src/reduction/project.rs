@@ -140,37 +140,60 @@ pub struct CertifiedMode {
     pub certificate: Certificate,
 }
 
-/// Every eigenvalue of the reduced `model` (dense solve, right and left vectors), each lifted
-/// through `q` and certified in `full` (the same coefficient values).
+/// The eigenvalues of the reduced `model` that `wanted` keeps (dense solve, right and left
+/// vectors), each lifted through `q` and certified in `full` (the same coefficient values).
+/// Each certificate costs a few passes over the full matrices, so the band's filter comes first.
 pub fn certified_modes(
     model: &MatrixModel,
     q: &Mat<f64>,
     full: &Qep,
+    wanted: impl Fn(c64) -> bool,
 ) -> Result<Vec<CertifiedMode>, SolveError> {
-    let sol = solve_model(model, Want::BOTH)?;
+    let mut sol = solve_model(model, Want::BOTH)?;
+    let keep: Vec<usize> = (0..sol.s.len()).filter(|&k| wanted(sol.s[k])).collect();
+    let pick = |v: &DMatrix<c64>| DMatrix::from_fn(v.nrows(), keep.len(), |i, j| v[(i, keep[j])]);
+    sol.right = sol.right.as_ref().map(&pick);
+    sol.left = sol.left.as_ref().map(&pick);
+    sol.s = keep.iter().map(|&k| sol.s[k]).collect();
     let norms = Norms::of(full);
-    let (right, left) = (sol.right.as_ref(), sol.left.as_ref());
+    let m = sol.s.len();
+    // Both are present (Want::BOTH); a missing one lifts to zero vectors, whose certificate is
+    // infinite, never a panic.
+    let x = lift_all(q, sol.right.as_ref(), m);
+    let y = lift_all(q, sol.left.as_ref(), m);
     Ok(sol
         .s
         .iter()
         .enumerate()
         .map(|(k, &s)| {
-            let x = lift(q, right.map(|r| r.column(k).iter().copied().collect()));
-            let y = lift(q, left.map(|r| r.column(k).iter().copied().collect()));
-            // Both are present (Want::BOTH); a missing one is a zero vector, whose
-            // certificate is infinite, never a panic.
-            let certificate = certify(full, &norms, s, &x, Some(&y));
+            let xk: Vec<c64> = x.col(k).iter().copied().collect();
+            let yk: Vec<c64> = y.col(k).iter().copied().collect();
+            let certificate = certify(full, &norms, s, &xk, Some(&yk));
             CertifiedMode { s, certificate }
         })
         .collect())
 }
 
-/// `Q x_r` for a complex `x_r` (zero when there is none or its length is not `d`).
-pub fn lift(q: &Mat<f64>, xr: Option<Vec<c64>>) -> Vec<c64> {
-    let xr = xr
-        .filter(|x| x.len() == q.ncols())
-        .unwrap_or_else(|| vec![c64::new(0.0, 0.0); q.ncols()]);
-    (0..q.nrows())
-        .map(|i| (0..q.ncols()).map(|j| xr[j] * q[(i, j)]).sum())
-        .collect()
+/// `Q X_r` for the `m` reduced vectors (columns of `xr`; zero when absent or of the wrong
+/// height): two real products `Q Re X_r`, `Q Im X_r`, not `m` loops over `n x d`.
+pub fn lift_all(q: &Mat<f64>, xr: Option<&DMatrix<c64>>, m: usize) -> Mat<c64> {
+    let (n, d) = (q.nrows(), q.ncols());
+    let Some(xr) = xr.filter(|x| x.nrows() == d && x.ncols() == m) else {
+        return Mat::zeros(n, m);
+    };
+    let part = |f: fn(&c64) -> f64| {
+        let p = Mat::from_fn(d, m, |i, j| f(&xr[(i, j)]));
+        let mut out = Mat::zeros(n, m);
+        matmul(
+            out.as_mut(),
+            Accum::Replace,
+            q.as_ref(),
+            p.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        out
+    };
+    let (re, im) = (part(|v| v.re), part(|v| v.im));
+    Mat::from_fn(n, m, |i, j| c64::new(re[(i, j)], im[(i, j)]))
 }

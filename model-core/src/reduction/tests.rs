@@ -12,6 +12,7 @@ use crate::modes::{damped_eigenvalues, eigenvalues, nearest_assignment};
 use faer::c64;
 use nalgebra::DMatrix;
 
+mod brake66;
 mod devx6;
 
 /// Deterministic uniform numbers in `[-0.5, 0.5)` (SplitMix64).
@@ -92,7 +93,7 @@ fn dense_eigenvalues(q: &Qep) -> Vec<c64> {
 }
 
 /// A band enclosing every eigenvalue of `s`, with a margin.
-fn enclosing_band(s: &[c64]) -> Band {
+pub(super) fn enclosing_band(s: &[c64]) -> Band {
     let top = s.iter().map(|s| s.im).fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
     let (gmin, gmax) = s
         .iter()
@@ -106,7 +107,7 @@ fn enclosing_band(s: &[c64]) -> Band {
 }
 
 /// Largest `|a_i - b_j| / |b_j|` over the nearest pairing of `b` into `a`.
-fn worst_relative(a: &[c64], b: &[c64]) -> f64 {
+pub(super) fn worst_relative(a: &[c64], b: &[c64]) -> f64 {
     let pair = nearest_assignment(b, a);
     b.iter()
         .zip(&pair)
@@ -177,7 +178,7 @@ fn modal_with_all_modes_equals_the_dense_solve() {
     let modes = real_modes(&k_ref, &sm.mass, ModeWant::Count(n), DEFAULT_SHIFT).unwrap();
     let reduced = reduce("small", &sm, &modes.basis).unwrap();
     let full = sm.qep();
-    let cm = certified_modes(&reduced, &modes.basis, &full).unwrap();
+    let cm = certified_modes(&reduced, &modes.basis, &full, |_| true).unwrap();
     let s: Vec<c64> = cm.iter().map(|m| m.s).collect();
     let dense = dense_eigenvalues(&full);
     assert_eq!(s.len(), n);
@@ -281,7 +282,7 @@ fn pod_of_full_snapshots_equals_the_dense_solve_at_another_value() {
     let sm = small_model(n, 0.3);
     let reduced = reduce("pod", &sm, &q).unwrap();
     let full = sm.qep();
-    let s: Vec<c64> = certified_modes(&reduced, &q, &full)
+    let s: Vec<c64> = certified_modes(&reduced, &q, &full, |_| true)
         .unwrap()
         .iter()
         .map(|m| m.s)
@@ -297,7 +298,7 @@ fn a_truncated_basis_is_certified_worse_than_a_full_one() {
     let k_ref = symmetric_part(&sm.stiffness);
     let modes = real_modes(&k_ref, &sm.mass, ModeWant::Count(20), DEFAULT_SHIFT).unwrap();
     let reduced = reduce("small", &sm, &modes.basis).unwrap();
-    let cm = certified_modes(&reduced, &modes.basis, &sm.qep()).unwrap();
+    let cm = certified_modes(&reduced, &modes.basis, &sm.qep(), |_| true).unwrap();
     let worst = cm
         .iter()
         .map(|m| m.certificate.backward_error)
@@ -394,4 +395,55 @@ fn classes_follow_the_certified_interval() {
     assert_eq!(Class::of(s(-0.5), 1.0), Class::Unresolved);
     assert_eq!(Class::of(s(-5.0), f64::NAN), Class::Unresolved);
     assert_eq!(Class::of(s(-5.0), f64::INFINITY), Class::Unresolved);
+}
+
+#[test]
+fn matrix_market_storage_is_expanded_and_bad_lines_are_named() {
+    let dir = std::env::temp_dir().join(format!("squeal-market-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let skew = write(
+        "skew.mtx",
+        "%%MatrixMarket matrix coordinate real skew-symmetric\n% c\n3 3 2\n2 1 1.5\n3 2 -2\n",
+    );
+    let a = to_dense(&super::market::read_matrix_market(&skew).unwrap());
+    assert_eq!(a[(1, 0)], 1.5);
+    assert_eq!(a[(0, 1)], -1.5);
+    assert_eq!(a[(1, 2)], 2.0);
+    assert_eq!(a[(0, 0)], 0.0);
+    let sym = write(
+        "sym.mtx",
+        "%%MatrixMarket matrix coordinate integer symmetric\n2 2 2\n1 1 4\n2 1 1\n",
+    );
+    let a = to_dense(&super::market::read_matrix_market(&sym).unwrap());
+    assert_eq!((a[(0, 1)], a[(1, 0)], a[(0, 0)]), (1.0, 1.0, 4.0));
+    let bad = write(
+        "bad.mtx",
+        "%%MatrixMarket matrix coordinate real general\n2 2 2\n1 1 4\n3 1 1\n",
+    );
+    let e = super::market::read_matrix_market(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.mtx:4:") && e.contains("3 1 1"), "{e}");
+    let short = write(
+        "short.mtx",
+        "%%MatrixMarket matrix coordinate real general\n2 2 3\n1 1 4\n",
+    );
+    let e = super::market::read_matrix_market(&short)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("says 3 entries") && e.contains("has 1"), "{e}");
+    let arr = write(
+        "arr.mtx",
+        "%%MatrixMarket matrix array real general\n1 1\n4\n",
+    );
+    let e = super::market::read_matrix_market(&arr)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("arr.mtx:1:"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
 }

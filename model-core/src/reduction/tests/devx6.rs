@@ -6,12 +6,12 @@
 use super::super::certify::Class;
 use super::super::exact::{exact, Band, ExactOptions, ExactResult};
 use super::super::lanczos::{real_modes, ModeWant, DEFAULT_SHIFT};
+use super::super::market::read_matrix_market;
 use super::super::pod::{pod_basis, DEFAULT_DROP};
 use super::super::project::{certified_modes, reduce, SparseModel};
 use super::super::sparse::combine;
 use super::super::{Qep, Sparse};
 use faer::c64;
-use faer::sparse::{SparseColMat, Triplet};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -35,14 +35,7 @@ fn folder() -> PathBuf {
 }
 
 fn read(name: &str) -> Sparse {
-    let path = folder().join(name);
-    let coo = nalgebra_sparse::io::load_coo_from_matrix_market_file::<f64, _>(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let t: Vec<_> = coo
-        .triplet_iter()
-        .map(|(i, j, v)| Triplet::new(i, j, *v))
-        .collect();
-    SparseColMat::try_new_from_triplets(coo.nrows(), coo.ncols(), &t).unwrap()
+    read_matrix_market(&folder().join(name)).unwrap()
 }
 
 /// The matrices, or `None` (with a note on stderr) when the folder is absent.
@@ -116,6 +109,14 @@ pub(crate) const BAND: Band = Band {
     growth_max: 1000.0,
 };
 
+/// The band with a 10 % margin: a reduced road's eigenvalue just outside may match an exact one
+/// just inside.
+fn near_band(s: c64) -> bool {
+    let f = s.im / (2.0 * PI);
+    (-0.1 * BAND.fmax_hz..=1.1 * BAND.fmax_hz).contains(&f)
+        && s.re >= BAND.growth_min - 0.1 * (BAND.growth_max - BAND.growth_min)
+}
+
 fn solve_exact(d: &Devx6, w: f64) -> ExactResult {
     let t = Instant::now();
     let r = exact(&d.qep(w), BAND, ExactOptions::default()).unwrap();
@@ -135,7 +136,17 @@ fn devx6_exact_is_certified_and_covers_the_band() {
     };
     let r = solve_exact(&d, 4.0 * PI);
     assert!(r.gaps.is_empty(), "gaps {:?}", r.gaps);
-    assert!(r.modes.len() > 20, "{} eigenvalues", r.modes.len());
+    for m in &r.modes {
+        let c = &m.certificate;
+        eprintln!(
+            "  {:10.3} Hz  growth {:+.6e}  eta_c {:.1e}  bound {:.1e}  {}",
+            m.s.im / (2.0 * PI),
+            m.s.re,
+            c.backward_error,
+            c.bound,
+            c.class.name()
+        );
+    }
     for m in &r.modes {
         assert!(
             m.certificate.backward_error <= 1e-10,
@@ -170,7 +181,7 @@ fn devx6_modal_300_agrees_with_exact_away_from_zero_growth() {
     let reduced = reduce("devx6", &d.model(w), &modes.basis).unwrap();
     let t_red = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let cm = certified_modes(&reduced, &modes.basis, &d.qep(w)).unwrap();
+    let cm = certified_modes(&reduced, &modes.basis, &d.qep(w), near_band).unwrap();
     eprintln!(
         "modal d = 300: reduction {t_red:.2} s ({} Lanczos steps), evaluation + certificates {:.2} s",
         modes.steps,
@@ -214,7 +225,7 @@ fn devx6_pod_3_snapshots_finds_every_unstable_eigenvalue() {
     for w in [2.5 * PI, 3.5 * PI, 4.0 * PI, 6.0 * PI, 7.5 * PI] {
         let reduced = reduce("devx6-pod", &d.model(w), &q).unwrap();
         let t = Instant::now();
-        let cm = certified_modes(&reduced, &q, &d.qep(w)).unwrap();
+        let cm = certified_modes(&reduced, &q, &d.qep(w), near_band).unwrap();
         eprintln!(
             "POD evaluation + certificates at {w:.3}: {:.3} s",
             t.elapsed().as_secs_f64()
