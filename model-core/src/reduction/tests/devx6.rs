@@ -8,7 +8,7 @@ use super::super::exact::{exact, Band, ExactOptions, ExactResult};
 use super::super::lanczos::{real_modes, ModeWant, DEFAULT_SHIFT};
 use super::super::market::read_matrix_market;
 use super::super::pod::{pod_basis, DEFAULT_DROP};
-use super::super::project::{certified_modes, reduce, SparseModel};
+use super::super::project::{certified_modes, reduce, SparseModel, SparsePart};
 use super::super::sparse::combine;
 use super::super::{Qep, Sparse};
 use faer::c64;
@@ -87,6 +87,32 @@ impl Devx6 {
             self.m.nrows(),
             &[(1.0, &self.k1), (w * w - 1.0, &self.kgeo)],
         )
+    }
+
+    /// The affine model: `D1 + D4 / (2 pi 1600)` and `K1 + KR` constant, and one part per
+    /// `omega` factor ([`factors`]), at `omega = 1`.
+    pub(crate) fn affine(&self) -> SparseModel {
+        let n = self.m.nrows();
+        let part = |(name, v): (&str, f64), k: Option<&Sparse>, c: Option<&Sparse>| SparsePart {
+            coefficient: name.into(),
+            value: v,
+            stiffness: k.cloned(),
+            damping: c.cloned(),
+        };
+        let [f_dg, f_dr, f_kg] = factors(1.0);
+        SparseModel {
+            mass: self.m.clone(),
+            stiffness: combine(n, &[(1.0, &self.k1), (1.0, &self.kr)]),
+            damping: Some(combine(
+                n,
+                &[(1.0, &self.d1), (1.0 / (2.0 * PI * 1600.0), &self.d4)],
+            )),
+            parts: vec![
+                part(f_dg, None, Some(&self.dg)),
+                part(f_dr, None, Some(&self.dr)),
+                part(f_kg, Some(&self.kgeo), None),
+            ],
+        }
     }
 
     /// The model at `W` as one affine [`SparseModel`] (every factor evaluated).
@@ -199,53 +225,68 @@ fn devx6_modal_300_agrees_with_exact_away_from_zero_growth() {
     assert!(worst <= MODAL_AGREEMENT, "worst {worst:e}");
 }
 
+/// The three `omega` factors of the affine DEVX6 model, as its parts' coefficient values.
+fn factors(w: f64) -> [(&'static str, f64); 3] {
+    [
+        ("omega", w),
+        ("inv_omega_minus_1", 1.0 / w - 1.0),
+        ("omega2_minus_1", w * w - 1.0),
+    ]
+}
+
+/// The reduced model moved to `omega = w` (its three coefficients set).
+fn set_omega(reduced: &mut crate::matrix_model::MatrixModel, w: f64) {
+    use crate::model::Model;
+    for (name, v) in factors(w) {
+        let slot = reduced.slot(name).unwrap();
+        reduced.set(slot, v).unwrap();
+    }
+}
+
 #[test]
+#[ignore = "about 60 s in release (eight exact solves of DEVX6); run with --ignored"]
 fn devx6_pod_3_snapshots_finds_every_unstable_eigenvalue() {
     let Some(d) = load("devx6_pod_3_snapshots_finds_every_unstable_eigenvalue") else {
         return;
     };
     let t = Instant::now();
     let mut snaps = Vec::new();
+    // Snapshots need right vectors only: no left run (and so no error bounds, unused here).
+    let opts = ExactOptions {
+        left: false,
+        ..Default::default()
+    };
     for w in [2.0 * PI, 5.0 * PI, 8.0 * PI] {
-        let r = solve_exact(&d, w);
-        snaps.extend(
-            r.modes
-                .into_iter()
-                .filter(|m| m.s.re > -50.0)
-                .map(|m| m.vector),
-        );
+        let r = exact(&d.qep(w), BAND, opts).unwrap();
+        snaps.extend(r.modes.into_iter().map(|m| m.vector));
     }
-    let (q, _) = pod_basis(&snaps, snaps.len(), DEFAULT_DROP).unwrap();
+    // [Re X, Im X] has two columns per snapshot.
+    let (q, _) = pod_basis(&snaps, 2 * snaps.len(), DEFAULT_DROP).unwrap();
+    let mut reduced = reduce("devx6-pod", &d.affine(), &q).unwrap();
     eprintln!(
         "POD: {} snapshots, d = {}, reduction {:.2} s",
         snaps.len(),
         q.ncols(),
         t.elapsed().as_secs_f64()
     );
+    let mut checked = 0;
     for w in [2.5 * PI, 3.5 * PI, 4.0 * PI, 6.0 * PI, 7.5 * PI] {
-        let reduced = reduce("devx6-pod", &d.model(w), &q).unwrap();
-        let t = Instant::now();
+        set_omega(&mut reduced, w);
         let cm = certified_modes(&reduced, &q, &d.qep(w), near_band).unwrap();
-        eprintln!(
-            "POD evaluation + certificates at {w:.3}: {:.3} s",
-            t.elapsed().as_secs_f64()
-        );
         let r = exact(&d.qep(w), BAND, ExactOptions::default()).unwrap();
-        for m in r
-            .modes
-            .iter()
-            .filter(|m| m.certificate.class == Class::Unstable)
-        {
+        for m in r.modes.iter().filter(|m| m.s.re > 0.0) {
             let near = cm
                 .iter()
                 .map(|c| (c.s - m.s).norm())
                 .fold(f64::INFINITY, f64::min);
-            assert!(
-                near <= 1e-6 * m.s.norm(),
-                "W = {w}: {} found to {:e}",
-                m.s,
-                near / m.s.norm()
-            );
+            let rel = near / m.s.norm();
+            eprintln!("W = {w:.4}: exact {:.6} found by POD to {rel:.1e}", m.s);
+            assert!(rel <= 1e-6, "W = {w}: {} found to {rel:e}", m.s);
+            checked += 1;
         }
     }
+    assert!(
+        checked >= 5,
+        "only {checked} right-half-plane eigenvalues checked"
+    );
 }
