@@ -115,8 +115,19 @@ pub fn exact(q: &Qep, band: Band, opts: ExactOptions) -> Result<ExactResult, Red
             let tau = c64::new(band.growth_min + (c as f64 + 0.5) * width, im);
             out.shifts.push(tau);
             let found = shift_solve(q, &pattern, tau, &opts)?;
-            keep(&mut out, q, &norms, &band, (w_lo, w_hi), &opts, found.pairs);
-            let r = found.radius;
+            // The disc is trusted only up to the nearest eigenvalue that failed its test: beyond
+            // it, the Krylov space resolved eigenvalues too coarsely to vouch for what it missed.
+            let failed = keep(
+                &mut out,
+                q,
+                &norms,
+                &band,
+                (w_lo, w_hi),
+                &opts,
+                tau,
+                found.pairs,
+            );
+            let r = found.radius.min(failed);
             narrowest = narrowest.min(r);
             h = h.min(if r > 0.5 * width {
                 (r * r - 0.25 * width * width).sqrt()
@@ -148,7 +159,9 @@ pub fn exact(q: &Qep, band: Band, opts: ExactOptions) -> Result<ExactResult, Red
     Ok(out)
 }
 
-/// Certifies the pairs one shift found that lie in the band, keeping the accepted ones.
+/// Certifies the pairs one shift `tau` found that lie in the band, keeping the accepted ones;
+/// returns the distance from `tau` of the nearest rejected one (infinite if none).
+#[allow(clippy::too_many_arguments)]
 fn keep(
     out: &mut ExactResult,
     q: &Qep,
@@ -156,8 +169,10 @@ fn keep(
     band: &Band,
     (w_lo, w_hi): (f64, f64),
     opts: &ExactOptions,
+    tau: c64,
     pairs: Vec<Pair>,
-) {
+) -> f64 {
+    let mut failed = f64::INFINITY;
     for (s, x, y) in pairs {
         let inside =
             s.re >= band.growth_min && s.re <= band.growth_max && s.im >= w_lo && s.im <= w_hi;
@@ -167,6 +182,7 @@ fn keep(
         let c = certify(q, norms, s, &x, y.as_deref());
         if c.backward_error > opts.accept {
             out.rejected.push((s, c.backward_error));
+            failed = failed.min((s - tau).norm());
             continue;
         }
         insert(
@@ -178,6 +194,7 @@ fn keep(
             },
         );
     }
+    failed
 }
 
 fn check_band(band: &Band, opts: &ExactOptions) -> Result<(), ReductionError> {

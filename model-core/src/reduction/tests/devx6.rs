@@ -182,6 +182,21 @@ fn devx6_exact_is_certified_and_covers_the_band() {
         );
         assert!(m.s.im <= 2.0 * PI * 3200.0 && m.s.re >= -50.0);
     }
+    // The paper's picture at 4 pi: two squealing modes, and one at 816.6 Hz whose growth rate
+    // (about 1e-4 1/s) is zero to the certified accuracy.
+    let at = |hz: f64| {
+        r.modes
+            .iter()
+            .find(|m| (m.s.im / (2.0 * PI) - hz).abs() < 0.5)
+    };
+    for (hz, class) in [
+        (785.0, Class::Unstable),
+        (2769.2, Class::Unstable),
+        (816.6, Class::Neutral),
+    ] {
+        let m = at(hz).unwrap_or_else(|| panic!("no eigenvalue at {hz} Hz"));
+        assert_eq!(m.certificate.class, class, "{hz} Hz: {}", m.s);
+    }
     let unstable: Vec<c64> = r
         .modes
         .iter()
@@ -189,7 +204,7 @@ fn devx6_exact_is_certified_and_covers_the_band() {
         .map(|m| m.s)
         .collect();
     eprintln!("unstable at 4 pi: {unstable:?}");
-    assert!(!unstable.is_empty(), "DEVX6 squeals at 4 pi");
+    assert_eq!(unstable.len(), 2, "DEVX6 squeals at 4 pi in two modes");
 }
 
 /// Relative agreement the modal projection with d = 300 gives on modes with `|Re l| > 1` 1/s.
