@@ -64,10 +64,6 @@ fn brake66_exact_equals_the_dense_solve() {
     let r = exact(&sm.qep(), band, ExactOptions::default()).unwrap();
     assert!(r.gaps.is_empty(), "gaps {:?}", r.gaps);
     let s: Vec<c64> = r.modes.iter().map(|m| m.s).collect();
-    eprintln!(r.shifts, r.covered, r.rejected);
-    for d in &dense {
-        eprintln!(s.iter().any(|x| (x - d).norm() < 1e-6 * d.norm()));
-    }
     assert_eq!(s.len(), dense.len());
     let err = worst_relative(&s, &dense);
     assert!(err <= 1e-9, "exact vs dense: {err:e}");
