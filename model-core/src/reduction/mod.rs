@@ -3,7 +3,10 @@
 //! quadratic problem, each eigenvalue certified by the full model's backward error.
 //!
 //! Matrices are faer's compressed sparse columns ([`Sparse`]); memory is `O(nnz)` plus the
-//! basis (`n x d`) and the Krylov vectors, never `n^2`.
+//! basis (`n x d`) and the Krylov vectors, never `n^2`. faer, because one crate already in the
+//! tree has all three pieces these roads need: a supernodal sparse Cholesky (real modes), a
+//! sparse LU in complex arithmetic (the dynamic stiffness at a complex shift) and a Krylov-Schur
+//! partial eigen-solver over any linear operator; nalgebra-sparse has Cholesky only, real only.
 //! - [`lanczos::real_modes`]: real modes of the symmetric pair `(K_ref, M)` by shift-invert
 //!   Lanczos in the `M` inner product, on a sparse Cholesky of `K_ref - sigma M`;
 //! - [`project`]: `Q^T A Q` of every part, and the small [`crate::matrix_model::MatrixModel`]
