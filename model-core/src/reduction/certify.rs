@@ -148,7 +148,7 @@ pub enum Class {
 impl Class {
     /// The class of `l` with error bound `bound` (NaN or infinite: unresolved).
     pub fn of(l: c64, bound: f64) -> Class {
-        if !(bound >= 0.0) || !bound.is_finite() || !l.re.is_finite() {
+        if bound.is_nan() || bound < 0.0 || !bound.is_finite() || !l.re.is_finite() {
             return Class::Unresolved;
         }
         let tol = UNSTABLE_GROWTH.max(UNSTABLE_RELATIVE * l.norm());

@@ -211,7 +211,7 @@ fn check_band(band: &Band, opts: &ExactOptions) -> Result<(), ReductionError> {
             band.fmin_hz, band.fmax_hz, band.growth_min, band.growth_max
         )));
     }
-    if opts.per_shift == 0 || opts.max_shifts == 0 || !(opts.accept > 0.0) {
+    if opts.per_shift == 0 || opts.max_shifts == 0 || opts.accept.is_nan() || opts.accept <= 0.0 {
         return Err(ReductionError::Input(format!(
             "exact options: {} per shift, {} shifts, accept {}: each must be positive",
             opts.per_shift, opts.max_shifts, opts.accept
@@ -376,7 +376,7 @@ fn check_factor(
         }
     }
     let res = (0..n).map(|i| r[i].norm()).fold(0.0, f64::max);
-    if !(res <= 1e-6 * scale.max(f64::MIN_POSITIVE)) {
+    if res.is_nan() || res > 1e-6 * scale.max(f64::MIN_POSITIVE) {
         return Err(singular(
             tau,
             "the factor is numerically singular (move the band or the shift)",

@@ -232,7 +232,7 @@ impl Krylov {
 }
 
 fn dot(a: &Col<f64>, b: &Col<f64>) -> f64 {
-    (a.transpose() * b).into()
+    a.transpose() * b
 }
 
 /// `M u` and `u^T M u`.
