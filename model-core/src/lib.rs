@@ -19,6 +19,8 @@
 pub mod brakes;
 #[cfg(feature = "linalg")]
 pub mod modes;
+#[cfg(feature = "linalg")]
+mod reduction;
 pub mod spec;
 #[cfg(feature = "linalg")]
 pub mod studies;
@@ -209,4 +211,11 @@ pub mod __private {
     }
     #[cfg(feature = "linalg")]
     pub use nalgebra;
+    /// The sparse roads for finite-element brakes (modal, POD, exact).
+    #[cfg(feature = "linalg")]
+    pub mod reduction {
+        pub use crate::reduction::{
+            certify, exact, lanczos, market, pod, project, sparse, Qep, ReductionError, Sparse,
+        };
+    }
 }
