@@ -94,7 +94,10 @@ fn devx6_manifest() -> Option<std::path::PathBuf> {
         .map_or_else(|| "../shared".into(), std::path::PathBuf::from);
     let dir = root.join("fe/devx6");
     if !dir.join("K1.mtx").is_file() {
-        eprintln!("SKIP: devx6/load: DEVX6 test data not found at {}", dir.display());
+        eprintln!(
+            "SKIP: devx6/load: DEVX6 test data not found at {}",
+            dir.display()
+        );
         return None;
     }
     let text = std::fs::read_to_string("examples/devx6.toml").expect("examples/devx6.toml");

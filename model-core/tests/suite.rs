@@ -21,6 +21,8 @@ mod groups;
 mod input_bounds;
 #[path = "matrix_factors.rs"]
 mod matrix_factors;
+#[path = "matrix_large.rs"]
+mod matrix_large;
 #[path = "matrix_model.rs"]
 mod matrix_model;
 #[path = "modes_damped.rs"]
