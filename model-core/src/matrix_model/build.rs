@@ -194,12 +194,12 @@ pub(super) fn build(plan: Plan) -> Result<MatrixModel, MatrixModelError> {
         name: plan.name,
         n,
         coefficients,
-        grouped: super::sums::grouped(&parts, n),
+        grouped: Box::new(super::sums::grouped(&parts, n)),
         parts,
         dense: None,
     };
     if n <= MAX_DOFS {
-        model.dense = Some(super::sums::Dense::new(&model));
+        model.dense = Some(Box::new(super::sums::Dense::new(&model)));
     }
     Ok(model)
 }

@@ -141,10 +141,10 @@ pub struct MatrixModel {
     /// first, each matrix's in manifest order).
     parts: Vec<Part>,
     /// One coefficient group per part (`O(nnz)`).
-    grouped: crate::assembly::GroupedTables,
+    grouped: Box<crate::assembly::GroupedTables>,
     /// The dense mass and running sums of a model of at most [`MAX_DOFS`] dofs (`3 n^2`
     /// numbers, 216 MB at most); a larger model sums `K` and `C` from its parts on demand.
-    dense: Option<sums::Dense>,
+    dense: Option<Box<sums::Dense>>,
 }
 
 impl PartialEq for MatrixModel {
