@@ -75,7 +75,7 @@ pub enum MatrixModelError {
         /// The rule's reason.
         why: String,
     },
-    /// More parts than [`MAX_PARTS`].
+    /// More parts than [`super::MAX_PARTS`].
     #[error("{file}: {count} parts, more than the limit of {limit}")]
     TooManyParts {
         /// The manifest.

@@ -11,7 +11,7 @@
 //! - [`eigenvalues_of`]: values only (what sweeps and maps solve at each point);
 //! - [`solve_model`]: `s` with right and/or left vectors (sensitivities);
 //! - [`aligned_vectors`]: right vectors lined up with a list of `s` from [`eigenvalues_of`];
-//! - [`vectors::Vectors::solve`]: `s` with every residual checked, and the vector of any mode
+//! - `vectors::Vectors::solve`: `s` with every residual checked, and the vector of any mode
 //!   on request (what propensity solves per sample).
 
 pub(crate) mod certify;
