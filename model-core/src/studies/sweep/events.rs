@@ -53,17 +53,11 @@ pub(super) enum Done {
     Waves(Vec<Option<DiscWave>>),
 }
 
-/// Refines every event of `sweep` and fills [`Track::samples`] (the wave at the first and last
-/// value of every track and at the growth peak of every track that turns unstable); returns
-/// the number of vector solves.
-pub(super) fn events_and_waves<M: Model + Clone>(
-    model: &M,
-    range: &Admitted,
-    sweep: &mut Sweep,
-    options: &SweepOptions,
-) -> Result<usize, StudyError> {
+/// Per track, the value indices whose wave it reports: the first and last value, and the
+/// growth peak of a track that turns unstable.
+fn wanted_samples(sweep: &Sweep) -> Vec<Vec<usize>> {
     let last = sweep.values.len() - 1;
-    let wanted: Vec<Vec<usize>> = sweep
+    sweep
         .tracks
         .iter()
         .map(|t| {
@@ -75,13 +69,18 @@ pub(super) fn events_and_waves<M: Model + Clone>(
             w.dedup();
             w
         })
-        .collect();
+        .collect()
+}
+
+/// The jobs of the batch: every event, and (without vectors everywhere) the waves wanted at
+/// each value; with vectors everywhere the samples are filled from the waves already known.
+fn plan_jobs(sweep: &mut Sweep, wanted: &[Vec<usize>], options: &SweepOptions) -> Vec<Job> {
     let mut jobs: Vec<Job> = raw_events(sweep.values.len(), &sweep.tracks)
         .into_iter()
         .map(Job::Event)
         .collect();
     if options.vectors_everywhere {
-        for (t, idx) in sweep.tracks.iter_mut().zip(&wanted) {
+        for (t, idx) in sweep.tracks.iter_mut().zip(wanted) {
             t.samples = idx
                 .iter()
                 .map(|&index| WaveSample {
@@ -103,35 +102,40 @@ pub(super) fn events_and_waves<M: Model + Clone>(
         }
         jobs.extend(points.into_iter().map(|(i, ts)| Job::Waves(i, ts)));
     }
-    let layout = model.layout();
-    let shared: &Sweep = sweep;
-    let run = |m: &mut M, job: &Job| -> Result<Done, StudyError> {
-        match job {
-            Job::Event(ev) => Ok(Done::Event(Box::new(refine(
-                m, range, shared, ev, options,
-            )?))),
-            Job::Waves(i, ts) => {
-                options.control.check()?;
-                put(m, range, shared.values[*i])?;
-                let s: Vec<Complex64> = ts.iter().map(|&t| shared.tracks[t].s[*i]).collect();
-                let x = vectors_for(m, &s)?;
-                options.control.tick(1);
-                Ok(Done::Waves(
-                    (0..ts.len())
-                        .map(|c| disc_wave(&layout, &x.column(c).into_owned()))
-                        .collect(),
-                ))
-            }
+    jobs
+}
+
+/// Runs one job on the model `m`.
+fn run_job<M: Model>(
+    m: &mut M,
+    range: &Admitted,
+    shared: &Sweep,
+    layout: &Layout,
+    job: &Job,
+    options: &SweepOptions,
+) -> Result<Done, StudyError> {
+    match job {
+        Job::Event(ev) => Ok(Done::Event(Box::new(refine(
+            m, range, shared, ev, options,
+        )?))),
+        Job::Waves(i, ts) => {
+            options.control.check()?;
+            put(m, range, shared.values[*i])?;
+            let s: Vec<Complex64> = ts.iter().map(|&t| shared.tracks[t].s[*i]).collect();
+            let x = vectors_for(m, &s)?;
+            options.control.tick(1);
+            Ok(Done::Waves(
+                (0..ts.len())
+                    .map(|c| disc_wave(layout, &x.column(c).into_owned()))
+                    .collect(),
+            ))
         }
-    };
-    let done: Vec<Done> = if options.parallel {
-        par_each(model, jobs.len(), |m, k| run(m, &jobs[k]))?
-    } else {
-        let mut m = model.clone();
-        jobs.iter()
-            .map(|job| run(&mut m, job))
-            .collect::<Result<_, _>>()?
-    };
+    }
+}
+
+/// Puts the jobs' results into `sweep`: crossings on their tracks, wave samples, and the
+/// coalescences in order of value.
+fn apply_done(sweep: &mut Sweep, jobs: &[Job], done: Vec<Done>) {
     let mut coalescences = Vec::new();
     for (job, result) in jobs.iter().zip(done) {
         match (job, result) {
@@ -154,6 +158,31 @@ pub(super) fn events_and_waves<M: Model + Clone>(
     }
     coalescences.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.tracks.cmp(&b.tracks)));
     sweep.coalescences = coalescences;
+}
+
+/// Refines every event of `sweep` and fills [`Track::samples`] (the wave at the first and last
+/// value of every track and at the growth peak of every track that turns unstable); returns
+/// the number of vector solves.
+pub(super) fn events_and_waves<M: Model + Clone>(
+    model: &M,
+    range: &Admitted,
+    sweep: &mut Sweep,
+    options: &SweepOptions,
+) -> Result<usize, StudyError> {
+    let wanted = wanted_samples(sweep);
+    let jobs = plan_jobs(sweep, &wanted, options);
+    let layout = model.layout();
+    let shared: &Sweep = sweep;
+    let run = |m: &mut M, job: &Job| run_job(m, range, shared, &layout, job, options);
+    let done: Vec<Done> = if options.parallel {
+        par_each(model, jobs.len(), |m, k| run(m, &jobs[k]))?
+    } else {
+        let mut m = model.clone();
+        jobs.iter()
+            .map(|job| run(&mut m, job))
+            .collect::<Result<_, _>>()?
+    };
+    apply_done(sweep, &jobs, done);
     // One vector solve a job: at each refined event and at each value reporting waves.
     Ok(jobs.len())
 }

@@ -128,26 +128,36 @@ pub(super) struct Refined {
 /// Grid values on each side of an event's bracket whose tracks feed its first interpolation.
 pub const NEIGHBOURS: usize = 3;
 
-/// Refines one event inside its step (module docs, *Events*).
-pub(super) fn refine<M: Model>(
-    model: &mut M,
-    range: &Admitted,
-    sweep: &Sweep,
-    ev: &RawEvent,
-    options: &SweepOptions,
-) -> Result<Refined, StudyError> {
-    let name = sweep.coefficient.as_str();
+/// Every track's `s` at grid value `i` of the sweep.
+fn at(sweep: &Sweep, i: usize) -> Vec<Complex64> {
+    sweep.tracks.iter().map(|t| t.s[i]).collect()
+}
+
+/// The bracket end at grid value `i` of the sweep, with `level` evaluated there.
+fn end(sweep: &Sweep, i: usize, level: Level) -> End {
+    let s = at(sweep, i);
+    End {
+        v: sweep.values[i],
+        f: level.eval(&s),
+        s,
+    }
+}
+
+/// An event's starting bracket on the grid: its level, its ends (grid indices `il`, `ih`) and
+/// the end where the level is exactly zero, if any.
+struct Bracket {
+    level: Level,
+    lo: End,
+    hi: End,
+    il: usize,
+    ih: usize,
+    exact: Option<End>,
+}
+
+/// Chooses the level of an event and the grid step that brackets its zero.
+fn bracket(sweep: &Sweep, ev: &RawEvent) -> Bracket {
     let len = sweep.values.len();
     let (k, u) = (ev.step, ev.track);
-    let at = |i: usize| -> Vec<Complex64> { sweep.tracks.iter().map(|t| t.s[i]).collect() };
-    let end = |i: usize, level: Level| -> End {
-        let s = at(i);
-        End {
-            v: sweep.values[i],
-            f: level.eval(&s),
-            s,
-        }
-    };
     // A mode damped on its stable side: bracket its own `Re s = 0`, which may lie a few values
     // before the first value classified unstable (growth below the threshold of
     // `is_unstable` in between). Otherwise a merge of neutral modes, or a neutral mode alone.
@@ -162,24 +172,24 @@ pub(super) fn refine<M: Model>(
             None => Level::Threshold(u),
         },
     };
-    let (mut lo, mut hi) = (end(il, level), end(ih, level));
+    let (mut lo, mut hi) = (end(sweep, il, level), end(sweep, ih, level));
     // A merge just before the first point classified unstable (its growth still below the
     // threshold of `is_unstable` there): the zero of the pair's level is one step back.
     if matches!(level, Level::Pair(..)) && lo.f * hi.f >= 0.0 {
         if ev.onset && k > 0 {
-            let e = end(k - 1, level);
+            let e = end(sweep, k - 1, level);
             if e.f * hi.f < 0.0 {
                 (lo, il) = (e, k - 1);
             }
         } else if !ev.onset && k + 2 < len {
-            let e = end(k + 2, level);
+            let e = end(sweep, k + 2, level);
             if e.f * lo.f < 0.0 {
                 (hi, ih) = (e, k + 2);
             }
         }
     }
     // `Re s = 0` exactly at a value of the sweep: that value is the crossing.
-    let mut exact = match level {
+    let exact = match level {
         Level::Growth(_) if lo.f == 0.0 => Some(lo.clone()),
         Level::Growth(_) if hi.f == 0.0 => Some(hi.clone()),
         _ => None,
@@ -191,65 +201,103 @@ pub(super) fn refine<M: Model>(
         lo.f = level.eval(&lo.s);
         hi.f = level.eval(&hi.s);
     }
-    let smooth = !matches!(level, Level::Threshold(_));
-    let interpolate = smooth && options.event_search == EventSearch::Interpolation;
-    // The tracks at the grid values around the bracket are known without a solve.
-    let mut known: Vec<(f64, f64)> = Vec::new();
-    if interpolate {
-        let first = il.saturating_sub(NEIGHBOURS);
-        let last = (ih + NEIGHBOURS).min(len - 1);
-        for i in (first..=last).filter(|&i| i != il && i != ih) {
-            known.push((sweep.values[i], level.eval(&at(i))));
-        }
+    Bracket {
+        level,
+        lo,
+        hi,
+        il,
+        ih,
+        exact,
     }
+}
+
+/// The level at the grid values around the bracket, known without a solve.
+fn known_neighbours(sweep: &Sweep, b: &Bracket) -> Vec<(f64, f64)> {
+    let len = sweep.values.len();
+    let first = b.il.saturating_sub(NEIGHBOURS);
+    let last = (b.ih + NEIGHBOURS).min(len - 1);
+    (first..=last)
+        .filter(|&i| i != b.il && i != b.ih)
+        .map(|i| (sweep.values[i], b.level.eval(&at(sweep, i))))
+        .collect()
+}
+
+/// The trial values of one iteration: around or at the interpolated estimate, else the midpoint.
+fn trials(
+    use_estimate: bool,
+    known: &[(f64, f64)],
+    lo: &End,
+    hi: &End,
+    tolerance: f64,
+) -> [Option<f64>; 2] {
+    let mid = 0.5 * (lo.v + hi.v);
+    match use_estimate {
+        true => match estimate(known, lo, hi) {
+            // Close the bracket round a good estimate: two solves, a width of 0.8 tolerance.
+            Some((x, err)) if err <= 0.2 * tolerance => {
+                [Some(x - 0.4 * tolerance), Some(x + 0.4 * tolerance)]
+            }
+            Some((x, _)) => [Some(x), None],
+            None => [Some(mid), None],
+        },
+        false => [Some(mid), None],
+    }
+}
+
+/// Narrows the bracket `b` by solves inside it until it is within the event tolerance, its
+/// level is exactly zero at a trial, or the solves run out.
+fn narrow<M: Model>(
+    model: &mut M,
+    (range, name): (&Admitted, &str),
+    sweep: &Sweep,
+    b: &mut Bracket,
+    interpolate: bool,
+    options: &SweepOptions,
+) -> Result<(), StudyError> {
+    let len = sweep.values.len();
+    // The tracks at the grid values around the bracket are known without a solve.
+    let mut known: Vec<(f64, f64)> = if interpolate {
+        known_neighbours(sweep, b)
+    } else {
+        Vec::new()
+    };
     let span = (sweep.values[len - 1] - sweep.values[0]).abs();
     let floor = 1e-3 * span;
     let progress = &options.control;
     let mut solves = 0;
     // Bisect when an iteration and the one before it did not halve the bracket together.
     let (mut width_1, mut width_2) = (f64::INFINITY, f64::INFINITY);
-    while exact.is_none() && solves < MAX_EVENT_ITERATIONS {
-        let width = (hi.v - lo.v).abs();
-        let scale = lo.v.abs().max(hi.v.abs()).max(floor);
+    while b.exact.is_none() && solves < MAX_EVENT_ITERATIONS {
+        let width = (b.hi.v - b.lo.v).abs();
+        let scale = b.lo.v.abs().max(b.hi.v.abs()).max(floor);
         let tolerance = options.event_tolerance * scale;
         if width <= tolerance {
             break;
         }
-        let mid = 0.5 * (lo.v + hi.v);
         let stalled = width > 0.5 * width_2;
         (width_2, width_1) = (width_1, width);
-        let trials = match interpolate && !stalled {
-            true => match estimate(&known, &lo, &hi) {
-                // Close the bracket round a good estimate: two solves, a width of 0.8 tolerance.
-                Some((x, err)) if err <= 0.2 * tolerance => {
-                    [Some(x - 0.4 * tolerance), Some(x + 0.4 * tolerance)]
-                }
-                Some((x, _)) => [Some(x), None],
-                None => [Some(mid), None],
-            },
-            false => [Some(mid), None],
-        };
+        let trials = trials(interpolate && !stalled, &known, &b.lo, &b.hi, tolerance);
         let mut moved = false;
         for c in trials.into_iter().flatten() {
             // (a trial outside the bracket narrowed by the first one is not needed)
-            let inside = (c - lo.v) * (c - hi.v) < 0.0;
+            let inside = (c - b.lo.v) * (c - b.hi.v) < 0.0;
             if !inside || solves >= MAX_EVENT_ITERATIONS {
                 continue;
             }
-            let s = identify(model, (range, name), c, &lo, &hi, progress)?;
+            let s = identify(model, (range, name), c, &b.lo, &b.hi, progress)?;
             solves += 1;
             moved = true;
-            let f = level.eval(&s);
+            let f = b.level.eval(&s);
             known.push((c, f));
             let e = End { v: c, s, f };
             if f == 0.0 {
-                exact = Some(e);
+                b.exact = Some(e);
                 break;
             }
-            if f.signum() == lo.f.signum() {
-                lo = e;
+            if f.signum() == b.lo.f.signum() {
+                b.lo = e;
             } else {
-                hi = e;
+                b.hi = e;
             }
         }
         if !moved {
@@ -257,7 +305,14 @@ pub(super) fn refine<M: Model>(
             break;
         }
     }
-    let value = match &exact {
+    Ok(())
+}
+
+/// The refined value of a narrowed bracket: its exact zero, else the secant (when
+/// interpolating and inside the bracket) or the midpoint.
+fn refined_value(b: &Bracket, interpolate: bool) -> f64 {
+    let (lo, hi) = (&b.lo, &b.hi);
+    match &b.exact {
         Some(e) => e.v,
         None if interpolate => {
             let secant = (lo.v * hi.f - hi.v * lo.f) / (hi.f - lo.f);
@@ -268,13 +323,54 @@ pub(super) fn refine<M: Model>(
             }
         }
         None => 0.5 * (lo.v + hi.v),
-    };
+    }
+}
+
+/// Refines one event inside its step (module docs, *Events*).
+pub(super) fn refine<M: Model>(
+    model: &mut M,
+    range: &Admitted,
+    sweep: &Sweep,
+    ev: &RawEvent,
+    options: &SweepOptions,
+) -> Result<Refined, StudyError> {
+    let name = sweep.coefficient.as_str();
+    let mut b = bracket(sweep, ev);
+    let smooth = !matches!(b.level, Level::Threshold(_));
+    let interpolate = smooth && options.event_search == EventSearch::Interpolation;
+    narrow(model, (range, name), sweep, &mut b, interpolate, options)?;
+    let value = refined_value(&b, interpolate);
+    at_value(
+        model,
+        (range, name),
+        sweep,
+        ev,
+        value,
+        (&b.lo, &b.hi),
+        options,
+    )
+}
+
+/// The event's crossing (and coalescence) at its refined `value`: the modes there and their
+/// vectors for the wave, from one vector solve.
+fn at_value<M: Model>(
+    model: &mut M,
+    (range, name): (&Admitted, &str),
+    sweep: &Sweep,
+    ev: &RawEvent,
+    value: f64,
+    (lo, hi): (&End, &End),
+    options: &SweepOptions,
+) -> Result<Refined, StudyError> {
+    let len = sweep.values.len();
+    let (k, u) = (ev.step, ev.track);
+    let progress = &options.control;
     // The modes at the refined value and their vectors for the wave, from one vector solve.
     put(model, range, value)?;
     let sol = solve_model(model, Want::RIGHT)?;
     progress.tick(1);
-    same_count(sol.s.len(), &lo, name, value)?;
-    let order = assign(&interpolated(value, &lo, &hi), &sol.s);
+    same_count(sol.s.len(), lo, name, value)?;
+    let order = assign(&interpolated(value, lo, hi), &sol.s);
     let (su, sp) = (sol.s[order[u]], ev.partner.map(|p| sol.s[order[p]]));
     let (s_u, column) = match (sp, ev.partner) {
         (Some(z), Some(p)) if z.re > su.re => (z, order[p]),

@@ -81,6 +81,53 @@ impl<'a, M: Model> Tracker<'a, M> {
         Ok(())
     }
 
+    /// Each track's index in `b` chosen from its predicted value `pred` by eigenvalue
+    /// continuity, then eigenvector continuity where that is needed; None where ambiguous.
+    fn choices(
+        &mut self,
+        pred: &[Complex64],
+        b: &mut Snapshot,
+    ) -> Result<Vec<Option<usize>>, StudyError> {
+        let n = self.idx.len();
+        // 1. Eigenvalue continuity.
+        let mut eig = eigen_choices(pred, &b.s, self.options.eigen_margin);
+        unclaim_shared(&mut eig, b.s.len());
+        if !self.options.vectors_everywhere && eig.iter().any(|c| c.is_none()) {
+            // A flutter pair (mirror roots): its two vectors are conjugates, MAC cannot help.
+            pair_convention(&mut eig, pred, &b.s, true);
+        }
+        let need_mac: Vec<bool> = if self.options.vectors_everywhere {
+            vec![true; n]
+        } else {
+            eig.iter().map(|c| c.is_none()).collect()
+        };
+        // 2. Eigenvector continuity where needed.
+        let mut mac: Vec<Option<usize>> = vec![None; n];
+        let mac_done = need_mac.iter().any(|&x| x);
+        if mac_done {
+            self.ensure_vectors(Which::Cur, b)?;
+            self.ensure_vectors(Which::Next, b)?;
+            let xa = self.cur.x.as_ref().expect("ensured");
+            let xb = b.x.as_ref().expect("ensured");
+            for t in (0..n).filter(|&t| need_mac[t]) {
+                mac[t] = mac_choice(xa, self.idx[t], xb, self.options.mac_min);
+            }
+        }
+        let mut choice: Vec<Option<usize>> = (0..n)
+            .map(|t| match (eig[t], mac[t]) {
+                (Some(e), Some(m)) if e != m => None,
+                (Some(e), _) => Some(e),
+                (None, m) => m,
+            })
+            .collect();
+        unclaim_shared(&mut choice, b.s.len());
+        // A pair of tracks meeting at one frequency: the convention decides, no refinement.
+        if choice.iter().any(|c| c.is_none()) && mac_done {
+            pair_convention(&mut choice, pred, &b.s, false);
+        }
+        Ok(choice)
+    }
+
     /// Moves the tracks from `cur` to `b`, refining the step when it is ambiguous.
     pub(super) fn step(
         &mut self,
@@ -101,42 +148,7 @@ impl<'a, M: Model> Tracker<'a, M> {
         let pred: Vec<Complex64> = (0..n)
             .map(|t| self.cur.s[self.idx[t]] + self.slope[t] * h)
             .collect();
-        // 1. Eigenvalue continuity.
-        let mut eig = eigen_choices(&pred, &b.s, self.options.eigen_margin);
-        unclaim_shared(&mut eig, b.s.len());
-        if !self.options.vectors_everywhere && eig.iter().any(|c| c.is_none()) {
-            // A flutter pair (mirror roots): its two vectors are conjugates, MAC cannot help.
-            pair_convention(&mut eig, &pred, &b.s, true);
-        }
-        let need_mac: Vec<bool> = if self.options.vectors_everywhere {
-            vec![true; n]
-        } else {
-            eig.iter().map(|c| c.is_none()).collect()
-        };
-        // 2. Eigenvector continuity where needed.
-        let mut mac: Vec<Option<usize>> = vec![None; n];
-        let mac_done = need_mac.iter().any(|&x| x);
-        if mac_done {
-            self.ensure_vectors(Which::Cur, &mut b)?;
-            self.ensure_vectors(Which::Next, &mut b)?;
-            let xa = self.cur.x.as_ref().expect("ensured");
-            let xb = b.x.as_ref().expect("ensured");
-            for t in (0..n).filter(|&t| need_mac[t]) {
-                mac[t] = mac_choice(xa, self.idx[t], xb, self.options.mac_min);
-            }
-        }
-        let mut choice: Vec<Option<usize>> = (0..n)
-            .map(|t| match (eig[t], mac[t]) {
-                (Some(e), Some(m)) if e != m => None,
-                (Some(e), _) => Some(e),
-                (None, m) => m,
-            })
-            .collect();
-        unclaim_shared(&mut choice, b.s.len());
-        // A pair of tracks meeting at one frequency: the convention decides, no refinement.
-        if choice.iter().any(|c| c.is_none()) && mac_done {
-            pair_convention(&mut choice, &pred, &b.s, false);
-        }
+        let mut choice = self.choices(&pred, &mut b)?;
         let ambiguous = choice.iter().any(|c| c.is_none());
         // 3. Refinement.
         if ambiguous && depth < self.options.max_refine {
