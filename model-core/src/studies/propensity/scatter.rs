@@ -5,11 +5,11 @@
 //! ([`parse_vary`]). Both end in a [`Scatter`], whose [`Sampler`] draws values (rand_distr) and
 //! maps unit numbers through the inverse CDF (statrs) for stratified designs.
 
-use rand::Rng;
-use rand_distr::Distribution as _;
 use serde::{Deserialize, Serialize};
-use statrs::distribution::ContinuousCDF;
 use std::fmt;
+
+mod sampler;
+pub use sampler::Sampler;
 
 /// A distribution of one coefficient.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -149,6 +149,32 @@ impl ScatterEntry {
             entry: entry.clone(),
             message,
         };
+        let (distribution, fields) = self.distribution_of(&bad)?;
+        self.no_foreign_fields(fields, &bad)?;
+        let truncate = match self.truncate.as_deref() {
+            None => None,
+            Some(&[lo, hi]) => Some([lo, hi]),
+            Some(other) => {
+                return Err(bad(format!(
+                    "truncate must be [lo, hi], two numbers; got {} numbers",
+                    other.len()
+                )))
+            }
+        };
+        let s = Scatter {
+            coefficient: self.coefficient.clone(),
+            distribution,
+            truncate,
+        };
+        validate(&s).map_err(bad)?;
+        Ok(s)
+    }
+
+    /// The entry's distribution from its named fields, with the fields it takes.
+    fn distribution_of(
+        &self,
+        bad: &impl Fn(String) -> ScatterError,
+    ) -> Result<(Distribution, &'static [&'static str]), ScatterError> {
         let need = |field: &str, v: Option<f64>| {
             v.ok_or_else(|| {
                 bad(format!(
@@ -157,17 +183,7 @@ impl ScatterEntry {
                 ))
             })
         };
-        // Fields that belong to another distribution are a mistake worth naming.
-        let given: [(&str, Option<f64>); 7] = [
-            ("mean", self.mean),
-            ("sd", self.sd),
-            ("median", self.median),
-            ("sd_log", self.sd_log),
-            ("lo", self.lo),
-            ("mode", self.mode),
-            ("hi", self.hi),
-        ];
-        let (distribution, fields): (Distribution, &[&str]) = match self.distribution.as_str() {
+        let found: (Distribution, &'static [&'static str]) = match self.distribution.as_str() {
             "normal" => (
                 Distribution::Normal {
                     mean: need("mean", self.mean)?,
@@ -203,6 +219,25 @@ impl ScatterEntry {
                 )))
             }
         };
+        Ok(found)
+    }
+
+    /// Refuses a field that belongs to another distribution than the entry's (it takes `fields`).
+    fn no_foreign_fields(
+        &self,
+        fields: &[&str],
+        bad: &impl Fn(String) -> ScatterError,
+    ) -> Result<(), ScatterError> {
+        // Fields that belong to another distribution are a mistake worth naming.
+        let given: [(&str, Option<f64>); 7] = [
+            ("mean", self.mean),
+            ("sd", self.sd),
+            ("median", self.median),
+            ("sd_log", self.sd_log),
+            ("lo", self.lo),
+            ("mode", self.mode),
+            ("hi", self.hi),
+        ];
         if let Some((name, _)) = given
             .iter()
             .find(|(name, v)| v.is_some() && !fields.contains(name))
@@ -213,23 +248,7 @@ impl ScatterEntry {
                 fields.join(", ")
             )));
         }
-        let truncate = match self.truncate.as_deref() {
-            None => None,
-            Some(&[lo, hi]) => Some([lo, hi]),
-            Some(other) => {
-                return Err(bad(format!(
-                    "truncate must be [lo, hi], two numbers; got {} numbers",
-                    other.len()
-                )))
-            }
-        };
-        let s = Scatter {
-            coefficient: self.coefficient.clone(),
-            distribution,
-            truncate,
-        };
-        validate(&s).map_err(bad)?;
-        Ok(s)
+        Ok(())
     }
 }
 
@@ -262,34 +281,65 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
         .filter(|&c| c > open)
         .ok_or_else(|| bad(format!("`{}`: missing `)`", echo(rest))))?;
     let kind = rest[..open].trim();
-    let numbers = |list: &str, what: &str| -> Result<Vec<f64>, ScatterError> {
-        list.split(',')
-            .map(|t| {
-                let t = t.trim();
-                t.parse::<f64>()
-                    .map_err(|_| bad(format!("{}: `{}` is not a number", echo(what), echo(t))))
-            })
-            .collect()
+    let args = vary_numbers(&rest[open + 1..close], kind, &bad)?;
+    let truncate = vary_truncation(rest[close + 1..].trim(), &bad)?;
+    let distribution = vary_distribution(kind, &args, &bad)?;
+    let s = Scatter {
+        coefficient: name.to_string(),
+        distribution,
+        truncate,
     };
-    let args = numbers(&rest[open + 1..close], kind)?;
-    let tail = rest[close + 1..].trim();
-    let truncate = if tail.is_empty() {
-        None
-    } else {
-        let inner = tail
-            .strip_prefix('[')
-            .and_then(|t| t.strip_suffix(']'))
-            .ok_or_else(|| {
-                bad(format!(
-                    "`{}` after the distribution: expected a truncation [LO,HI]",
-                    echo(tail)
-                ))
-            })?;
-        match numbers(inner, "truncation")?[..] {
-            [lo, hi] => Some([lo, hi]),
-            _ => return Err(bad("a truncation is [LO,HI], two numbers".into())),
-        }
-    };
+    validate(&s).map_err(bad)?;
+    Ok(s)
+}
+
+/// The comma-separated numbers of `list` (the arguments of `what`).
+fn vary_numbers(
+    list: &str,
+    what: &str,
+    bad: &impl Fn(String) -> ScatterError,
+) -> Result<Vec<f64>, ScatterError> {
+    use crate::brake::reader::echo;
+    list.split(',')
+        .map(|t| {
+            let t = t.trim();
+            t.parse::<f64>()
+                .map_err(|_| bad(format!("{}: `{}` is not a number", echo(what), echo(t))))
+        })
+        .collect()
+}
+
+/// The truncation `[LO,HI]` written after the distribution, if any.
+fn vary_truncation(
+    tail: &str,
+    bad: &impl Fn(String) -> ScatterError,
+) -> Result<Option<[f64; 2]>, ScatterError> {
+    use crate::brake::reader::echo;
+    if tail.is_empty() {
+        return Ok(None);
+    }
+    let inner = tail
+        .strip_prefix('[')
+        .and_then(|t| t.strip_suffix(']'))
+        .ok_or_else(|| {
+            bad(format!(
+                "`{}` after the distribution: expected a truncation [LO,HI]",
+                echo(tail)
+            ))
+        })?;
+    match vary_numbers(inner, "truncation", bad)?[..] {
+        [lo, hi] => Ok(Some([lo, hi])),
+        _ => Err(bad("a truncation is [LO,HI], two numbers".into())),
+    }
+}
+
+/// The distribution `kind` with its numbers `args`, checked for their count.
+fn vary_distribution(
+    kind: &str,
+    args: &[f64],
+    bad: &impl Fn(String) -> ScatterError,
+) -> Result<Distribution, ScatterError> {
+    use crate::brake::reader::echo;
     let arity = |n: usize, names: &str| {
         if args.len() == n {
             Ok(())
@@ -338,26 +388,40 @@ pub fn parse_vary(text: &str) -> Result<Scatter, ScatterError> {
             )))
         }
     };
-    let s = Scatter {
-        coefficient: name.to_string(),
-        distribution,
-        truncate,
-    };
-    validate(&s).map_err(bad)?;
-    Ok(s)
+    Ok(distribution)
 }
 
 /// The distribution's own rules (no model needed): finite numbers, sd > 0, lo < hi, a
 /// truncation that keeps some probability.
 pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
-    let finite = |name: &str, v: f64| {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("{name} = {} is not a finite number", num(v)))
-        }
-    };
-    match s.distribution {
+    validate_parameters(&s.distribution)?;
+    if let Some([lo, hi]) = s.truncate {
+        validate_truncation(s, lo, hi)?;
+    }
+    // Quantiles past the largest double (`normal(0, 1e308)`, `lognormal(1, 1e3)`) are no values.
+    let sampler = Sampler::new(s)?;
+    let (a, b) = (sampler.at(1e-15), sampler.at(1.0 - 1e-15));
+    if a.abs() >= f64::MAX || b.abs() >= f64::MAX {
+        return Err(format!(
+            "{} reaches beyond the largest number (1.8e308); narrow it or truncate it",
+            s.distribution
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a value `name = v` that is not a finite number.
+fn finite(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{name} = {} is not a finite number", num(v)))
+    }
+}
+
+/// The rules on a distribution's own parameters: finite, sd > 0, lo < hi, mode in [lo, hi].
+fn validate_parameters(d: &Distribution) -> Result<(), String> {
+    match *d {
         Distribution::Normal { mean, sd } => {
             finite("mean", mean)?;
             finite("sd", sd)?;
@@ -399,34 +463,28 @@ pub(crate) fn validate(s: &Scatter) -> Result<(), String> {
             }
         }
     }
-    if let Some([lo, hi]) = s.truncate {
-        finite("truncation lo", lo)?;
-        finite("truncation hi", hi)?;
-        if lo >= hi {
-            return Err(format!(
-                "truncation lo = {} must be < hi = {}",
-                num(lo),
-                num(hi)
-            ));
-        }
-        let sampler = Sampler::new(s)?;
-        // A window holding almost nothing would make every draw a far-tail quantile.
-        if sampler.mass < 1e-9 {
-            return Err(format!(
-                "truncation [{}, {}] keeps {:.1e} of {}: nothing to sample",
-                num(lo),
-                num(hi),
-                sampler.mass,
-                s.distribution
-            ));
-        }
-    }
-    // Quantiles past the largest double (`normal(0, 1e308)`, `lognormal(1, 1e3)`) are no values.
-    let sampler = Sampler::new(s)?;
-    let (a, b) = (sampler.at(1e-15), sampler.at(1.0 - 1e-15));
-    if a.abs() >= f64::MAX || b.abs() >= f64::MAX {
+    Ok(())
+}
+
+/// The rules on a truncation `[lo, hi]`: finite, lo < hi, and some probability kept.
+fn validate_truncation(s: &Scatter, lo: f64, hi: f64) -> Result<(), String> {
+    finite("truncation lo", lo)?;
+    finite("truncation hi", hi)?;
+    if lo >= hi {
         return Err(format!(
-            "{} reaches beyond the largest number (1.8e308); narrow it or truncate it",
+            "truncation lo = {} must be < hi = {}",
+            num(lo),
+            num(hi)
+        ));
+    }
+    let sampler = Sampler::new(s)?;
+    // A window holding almost nothing would make every draw a far-tail quantile.
+    if sampler.mass < 1e-9 {
+        return Err(format!(
+            "truncation [{}, {}] keeps {:.1e} of {}: nothing to sample",
+            num(lo),
+            num(hi),
+            sampler.mass,
             s.distribution
         ));
     }
@@ -449,178 +507,5 @@ pub fn support(s: &Scatter) -> (f64, f64) {
     }
 }
 
-/// The two libraries' view of one distribution: rand_distr to draw, statrs for the CDF.
-#[derive(Clone, Debug)]
-enum Pair {
-    Normal(rand_distr::Normal<f64>, statrs::distribution::Normal),
-    Lognormal(rand_distr::LogNormal<f64>, statrs::distribution::LogNormal),
-    Uniform(rand_distr::Uniform<f64>, statrs::distribution::Uniform),
-    Triangular(
-        rand_distr::Triangular<f64>,
-        statrs::distribution::Triangular,
-    ),
-}
-
-/// Draws values of one scatter: directly (Monte Carlo) or from a unit number (stratified designs).
-#[derive(Clone, Debug)]
-pub struct Sampler {
-    pair: Pair,
-    /// Truncation window (infinite when none).
-    lo: f64,
-    hi: f64,
-    /// CDF at the window's ends.
-    f_lo: f64,
-    f_hi: f64,
-    /// Probability inside the window.
-    mass: f64,
-}
-
-/// Rejection tries for a truncated Monte Carlo draw before falling back to the inverse CDF.
-const REJECTION_TRIES: usize = 64;
-
-impl Sampler {
-    /// The sampler of a validated scatter.
-    pub fn new(s: &Scatter) -> Result<Sampler, String> {
-        let e = |e: &dyn fmt::Display| format!("{}: {e}", s.distribution);
-        let pair = match s.distribution {
-            Distribution::Normal { mean, sd } => Pair::Normal(
-                rand_distr::Normal::new(mean, sd).map_err(|x| e(&x))?,
-                statrs::distribution::Normal::new(mean, sd).map_err(|x| e(&x))?,
-            ),
-            Distribution::Lognormal { median, sd_log } => Pair::Lognormal(
-                rand_distr::LogNormal::new(median.ln(), sd_log).map_err(|x| e(&x))?,
-                statrs::distribution::LogNormal::new(median.ln(), sd_log).map_err(|x| e(&x))?,
-            ),
-            Distribution::Uniform { lo, hi } => Pair::Uniform(
-                rand_distr::Uniform::new_inclusive(lo, hi).map_err(|x| e(&x))?,
-                statrs::distribution::Uniform::new(lo, hi).map_err(|x| e(&x))?,
-            ),
-            Distribution::Triangular { lo, mode, hi } => Pair::Triangular(
-                rand_distr::Triangular::new(lo, hi, mode).map_err(|x| e(&x))?,
-                statrs::distribution::Triangular::new(lo, hi, mode).map_err(|x| e(&x))?,
-            ),
-        };
-        // Values are kept in the support (the inverse CDF of a triangular distribution rounds
-        // below its lower end) and finite: a far-tail quantile past the largest double is kept at
-        // it (`validate` refuses a distribution that gets there within 1e-15).
-        let (lo, hi) = support(s);
-        let (lo, hi) = (lo.max(f64::MIN), hi.min(f64::MAX));
-        let mut out = Sampler {
-            pair,
-            lo,
-            hi,
-            f_lo: 0.0,
-            f_hi: 1.0,
-            mass: 1.0,
-        };
-        if s.truncate.is_some() {
-            out.f_lo = out.cdf_raw(lo);
-            out.f_hi = out.cdf_raw(hi);
-            out.mass = out.f_hi - out.f_lo;
-            // Ends far apart (`triangular(-1e300, 0, 1e300)`) overflow the CDF into NaN, which
-            // the inverse CDF would panic on.
-            if !(out.f_lo.is_finite() && out.f_hi.is_finite() && out.mass.is_finite()) {
-                return Err(format!(
-                    "{}: its distribution function cannot be evaluated at the truncation",
-                    s.distribution
-                ));
-            }
-        }
-        Ok(out)
-    }
-
-    fn cdf_raw(&self, x: f64) -> f64 {
-        match &self.pair {
-            Pair::Normal(_, d) => d.cdf(x),
-            Pair::Lognormal(_, d) => d.cdf(x),
-            Pair::Uniform(_, d) => d.cdf(x),
-            Pair::Triangular(_, d) => d.cdf(x),
-        }
-    }
-
-    fn inverse_raw(&self, p: f64) -> f64 {
-        // statrs panics outside [0, 1]; round-off in f_lo + u * mass must not reach it.
-        let p = p.clamp(0.0, 1.0);
-        match &self.pair {
-            Pair::Normal(_, d) => d.inverse_cdf(p),
-            Pair::Lognormal(_, d) => d.inverse_cdf(p),
-            Pair::Uniform(_, d) => d.inverse_cdf(p),
-            Pair::Triangular(_, d) => d.inverse_cdf(p),
-        }
-    }
-
-    /// The value at unit number `u` in (0, 1): the inverse CDF of the truncated distribution.
-    pub fn at(&self, u: f64) -> f64 {
-        let x = self.inverse_raw(self.f_lo + u * self.mass);
-        x.clamp(self.lo, self.hi)
-    }
-
-    /// The truncated CDF at `x`, in [0, 1] (the value's rank among all the scatter can give).
-    pub fn unit(&self, x: f64) -> f64 {
-        if self.mass <= 0.0 {
-            return 0.5;
-        }
-        ((self.cdf_raw(x) - self.f_lo) / self.mass).clamp(0.0, 1.0)
-    }
-
-    /// A Monte Carlo draw with rand_distr (rejection for a truncation; after
-    /// `REJECTION_TRIES` misses, the inverse CDF of one more uniform, so the loop is bounded).
-    pub fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
-        for _ in 0..REJECTION_TRIES {
-            let x = match &self.pair {
-                Pair::Normal(d, _) => d.sample(rng),
-                Pair::Lognormal(d, _) => d.sample(rng),
-                Pair::Uniform(d, _) => d.sample(rng),
-                Pair::Triangular(d, _) => d.sample(rng),
-            };
-            if (self.lo..=self.hi).contains(&x) {
-                return x;
-            }
-        }
-        let u: f64 = rand_distr::StandardUniform.sample(rng);
-        self.at(u)
-    }
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn vary_parses_each_distribution_and_truncation() {
-        let s = parse_vary("mu=uniform(0.1,0.5)").unwrap();
-        assert_eq!(s.distribution, Distribution::Uniform { lo: 0.1, hi: 0.5 });
-        let s = parse_vary("k_l = normal(1.215e10, 1e9)[1e10,1.4e10]").unwrap();
-        assert_eq!(s.coefficient, "k_l");
-        assert_eq!(s.truncate, Some([1e10, 1.4e10]));
-        assert!(parse_vary("t=triangular(1,2,4)").is_ok());
-        assert!(parse_vary("t=lognormal(1,0.1)").is_ok());
-    }
-
-    #[test]
-    fn vary_errors_name_the_number() {
-        let e = parse_vary("mu=normal(0.3,-1)").unwrap_err();
-        assert!(e.message.contains("sd = -1"), "{e}");
-        let e = parse_vary("mu=uniform(0.5,0.1)").unwrap_err();
-        assert!(e.message.contains("lo = 0.5"), "{e}");
-        let e = parse_vary("mu=gamma(1,2)").unwrap_err();
-        assert!(e.message.contains("gamma"), "{e}");
-        let e = parse_vary("mu=normal(0.3,0.1)[0.5,0.2]").unwrap_err();
-        assert!(e.message.contains("truncation lo = 0.5"), "{e}");
-        let e = parse_vary("mu=normal(0,1)[50,60]").unwrap_err();
-        assert!(e.message.contains("keeps"), "{e}");
-        assert!(parse_vary("mu=uniform(0.1,nan)").is_err());
-        assert!(parse_vary("mu").is_err());
-    }
-
-    #[test]
-    fn inverse_cdf_and_cdf_agree_inside_the_truncation() {
-        let s = parse_vary("x=normal(1,2)[0,3]").unwrap();
-        let d = Sampler::new(&s).unwrap();
-        for u in [0.01, 0.3, 0.5, 0.9, 0.999] {
-            let x = d.at(u);
-            assert!((0.0..=3.0).contains(&x));
-            assert!((d.unit(x) - u).abs() < 1e-9, "{u} {x}");
-        }
-    }
-}
+mod tests;
