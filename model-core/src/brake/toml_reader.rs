@@ -183,6 +183,39 @@ fn got(v: &toml::Value) -> String {
     }
 }
 
+/// A serde type name (`usize`, `f64`, ...) in the words of a spec file.
+fn expected_text(e: &str) -> String {
+    match e.trim() {
+        "usize" | "u32" | "u64" | "u8" | "u16" => "an integer >= 0".into(),
+        "i64" | "i32" => "an integer".into(),
+        "f64" | "f32" => "a number".into(),
+        "a boolean" | "bool" => "true or false".into(),
+        "a string" => "a string".into(),
+        other => other.to_string(),
+    }
+}
+
+/// A serde description of a value found (`floating point `20.5``, `sequence`) as a spec file
+/// shows it.
+fn got_text(g: &str) -> String {
+    let g = g.trim();
+    for (kind, shown) in [
+        ("floating point ", ""),
+        ("integer ", ""),
+        ("boolean ", ""),
+        ("string ", "the string "),
+    ] {
+        if let Some(v) = g.strip_prefix(kind) {
+            return format!("{shown}{}", v.trim_matches('`'));
+        }
+    }
+    match g {
+        "sequence" => "an array".into(),
+        "map" => "a table".into(),
+        other => other.to_string(),
+    }
+}
+
 /// serde's messages in the words of a spec file: `invalid type: floating point `20.5`, expected
 /// usize` becomes `expected an integer, got 20.5`; unknown fields get a did-you-mean.
 fn plain(message: &str) -> String {
@@ -193,38 +226,10 @@ fn plain(message: &str) -> String {
         .collect();
     let message = first.join(" ");
     let message = message.trim().trim_end_matches('.');
-    let expected = |e: &str| -> String {
-        match e.trim() {
-            "usize" | "u32" | "u64" | "u8" | "u16" => "an integer >= 0".into(),
-            "i64" | "i32" => "an integer".into(),
-            "f64" | "f32" => "a number".into(),
-            "a boolean" | "bool" => "true or false".into(),
-            "a string" => "a string".into(),
-            other => other.to_string(),
-        }
-    };
-    let got_text = |g: &str| -> String {
-        let g = g.trim();
-        for (kind, shown) in [
-            ("floating point ", ""),
-            ("integer ", ""),
-            ("boolean ", ""),
-            ("string ", "the string "),
-        ] {
-            if let Some(v) = g.strip_prefix(kind) {
-                return format!("{shown}{}", v.trim_matches('`'));
-            }
-        }
-        match g {
-            "sequence" => "an array".into(),
-            "map" => "a table".into(),
-            other => other.to_string(),
-        }
-    };
     for prefix in ["invalid type: ", "invalid value: "] {
         if let Some(rest) = message.strip_prefix(prefix) {
             if let Some((g, e)) = rest.split_once(", expected ") {
-                return format!("expected {}, got {}", expected(e), got_text(g));
+                return format!("expected {}, got {}", expected_text(e), got_text(g));
             }
         }
     }

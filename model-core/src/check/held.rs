@@ -10,8 +10,8 @@ use super::{Problem, Site};
 use crate::spec::{BodyKind, Spec};
 use std::collections::HashMap;
 
+/// Reports every body that nothing holds (by a lining, or springs to ground or a held body).
 pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
-    let n = spec.bodies.len();
     let names: HashMap<&str, usize> = spec
         .bodies
         .iter()
@@ -46,6 +46,26 @@ pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
             sides.push((b, a, positions_b));
         }
     }
+    spread(&sides, &rigid_motions, &mut held);
+    for (i, b) in spec.bodies.iter().enumerate() {
+        if !held[i] {
+            let what = match rigid_motions[i] {
+                1 => "its translation",
+                _ => "its translation and rotation",
+            };
+            let message = format!(
+                "nothing holds {what} (K0 would be singular): connect `{}` by a lining, or by springs at {} distinct point(s), to ground or to a held body",
+                b.name, rigid_motions[i]
+            );
+            problems.push(Problem::at(spec, Site::BodyNamed(i), message));
+        }
+    }
+}
+
+/// Spreads holding from ground outwards over the spring `sides` until nothing changes: a body
+/// with springs at as many distinct points as its `rigid_motions`, to held ends, is held.
+fn spread(sides: &[(usize, Option<usize>, &[f64])], rigid_motions: &[usize], held: &mut [bool]) {
+    let n = held.len();
     // Holding spreads by at least one body per round, so at most `n` rounds of one pass over
     // the springs each: O(n * springs), with n bounded by `MAX_DOFS`.
     let mut points: Vec<Vec<f64>> = vec![Vec::new(); n];
@@ -53,7 +73,7 @@ pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
         for p in &mut points {
             p.clear();
         }
-        for &(me, other, xs) in &sides {
+        for &(me, other, xs) in sides {
             if !held[me] && other.is_none_or(|o| held[o]) {
                 points[me].extend_from_slice(xs);
             }
@@ -78,19 +98,6 @@ pub(super) fn check_held(spec: &Spec, problems: &mut Vec<Problem>) {
         }
         if !changed {
             break;
-        }
-    }
-    for (i, b) in spec.bodies.iter().enumerate() {
-        if !held[i] {
-            let what = match rigid_motions[i] {
-                1 => "its translation",
-                _ => "its translation and rotation",
-            };
-            let message = format!(
-                "nothing holds {what} (K0 would be singular): connect `{}` by a lining, or by springs at {} distinct point(s), to ground or to a held body",
-                b.name, rigid_motions[i]
-            );
-            problems.push(Problem::at(spec, Site::BodyNamed(i), message));
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use super::{Problem, Site, MAX_DOFS, MAX_FUNCTIONS};
 use crate::coefficient::{CoefficientId, Field, Owner};
-use crate::spec::{BodyKind, Spec, Value, GROUND};
+use crate::spec::{BodyKind, Disc, Pad, Rigid, Spec, Spring, Value, GROUND};
 use crate::suggest::did_you_mean;
 use std::collections::HashMap;
 
@@ -164,24 +164,7 @@ fn check_bodies(cx: &Cx, out: &mut Out) {
     let mut discs = 0;
     let mut ndof = 0usize;
     for (i, b) in spec.bodies.iter().enumerate() {
-        if !is_identifier(&b.name) {
-            out.push(
-                format!("bodies[{i}].name"),
-                format!("must be an identifier, got `{}`", b.name),
-            );
-        } else if b.name == GROUND {
-            out.push(
-                format!("bodies[{i}].name"),
-                "`ground` is reserved for the fixed frame",
-            );
-        }
-        if cx.bodies.get(b.name.as_str()) != Some(&i) {
-            out.push(
-                format!("bodies[{i}].name"),
-                format!("duplicate body name `{}`", b.name),
-            );
-        }
-        let p = |f: &str| format!("bodies.{}.{f}", b.name);
+        check_body_name(cx, out, i, &b.name);
         let o = Owner::Body(i);
         match &b.kind {
             BodyKind::Disc(d) => {
@@ -192,50 +175,13 @@ fn check_bodies(cx: &Cx, out: &mut Out) {
                         format!("a model has one disc; `{}` is a second", b.name),
                     );
                 }
-                out.number(&p("length"), d.length, true);
-                out.value(cx, o, Field::Ei, &d.ei);
-                out.value(cx, o, Field::Mass, &d.mass);
-                out.value(cx, o, Field::Thickness, &d.thickness);
-                out.value(cx, o, Field::Foundation, &d.foundation);
-                body_damping(cx, out, o, &d.damping_ratio, &d.loss_factor);
-                if d.functions == 0 || d.functions % 2 == 1 {
-                    out.push(
-                        p("functions"),
-                        format!("must be even and >= 2 (a sine and a cosine per nodal-diameter count), got {}", d.functions),
-                    );
-                }
-                functions_limit(out, &p("functions"), d.functions);
-                ndof = ndof.saturating_add(d.functions);
+                ndof = ndof.saturating_add(check_disc(cx, out, &b.name, o, d));
             }
             BodyKind::Pad(pad) => {
-                out.number(&p("length"), pad.length, true);
-                out.number(&p("centre"), pad.centre, false);
-                out.value(cx, o, Field::Ei, &pad.ei);
-                out.value(cx, o, Field::Mass, &pad.mass);
-                out.value(cx, o, Field::Offset, &pad.offset);
-                body_damping(cx, out, o, &pad.damping_ratio, &pad.loss_factor);
-                if pad.functions < 2 {
-                    out.push(
-                        p("functions"),
-                        format!(
-                            "must be >= 2 (translation and rotation come first), got {}",
-                            pad.functions
-                        ),
-                    );
-                }
-                functions_limit(out, &p("functions"), pad.functions);
-                ndof = ndof.saturating_add(pad.functions);
+                ndof = ndof.saturating_add(check_pad(cx, out, &b.name, o, pad));
             }
             BodyKind::Rigid(r) => {
-                out.value(cx, o, Field::Mass, &r.mass);
-                out.number(&p("centre"), r.centre, false);
-                ndof = ndof.saturating_add(1 + usize::from(r.pitch.is_some()));
-                if let Some(pitch) = &r.pitch {
-                    out.number(&p("pitch.length"), pitch.length, true);
-                    if let Some(j) = &pitch.inertia {
-                        out.value(cx, o, Field::PitchInertia, j);
-                    }
-                }
+                ndof = ndof.saturating_add(check_rigid(cx, out, &b.name, o, r));
             }
         }
     }
@@ -245,6 +191,85 @@ fn check_bodies(cx: &Cx, out: &mut Out) {
             format!("{ndof} degrees of freedom in all exceed the limit of {MAX_DOFS}"),
         );
     }
+}
+
+/// Body `i`'s name: an identifier, not `ground`, not used by another body.
+fn check_body_name(cx: &Cx, out: &mut Out, i: usize, name: &str) {
+    if !is_identifier(name) {
+        out.push(
+            format!("bodies[{i}].name"),
+            format!("must be an identifier, got `{name}`"),
+        );
+    } else if name == GROUND {
+        out.push(
+            format!("bodies[{i}].name"),
+            "`ground` is reserved for the fixed frame",
+        );
+    }
+    if cx.bodies.get(name) != Some(&i) {
+        out.push(
+            format!("bodies[{i}].name"),
+            format!("duplicate body name `{name}`"),
+        );
+    }
+}
+
+/// A disc body's fields; returns its degrees of freedom.
+fn check_disc(cx: &Cx, out: &mut Out, name: &str, o: Owner, d: &Disc) -> usize {
+    let p = |f: &str| format!("bodies.{name}.{f}");
+    out.number(&p("length"), d.length, true);
+    out.value(cx, o, Field::Ei, &d.ei);
+    out.value(cx, o, Field::Mass, &d.mass);
+    out.value(cx, o, Field::Thickness, &d.thickness);
+    out.value(cx, o, Field::Foundation, &d.foundation);
+    body_damping(cx, out, o, &d.damping_ratio, &d.loss_factor);
+    if d.functions == 0 || d.functions % 2 == 1 {
+        out.push(
+            p("functions"),
+            format!(
+                "must be even and >= 2 (a sine and a cosine per nodal-diameter count), got {}",
+                d.functions
+            ),
+        );
+    }
+    functions_limit(out, &p("functions"), d.functions);
+    d.functions
+}
+
+/// A pad body's fields; returns its degrees of freedom.
+fn check_pad(cx: &Cx, out: &mut Out, name: &str, o: Owner, pad: &Pad) -> usize {
+    let p = |f: &str| format!("bodies.{name}.{f}");
+    out.number(&p("length"), pad.length, true);
+    out.number(&p("centre"), pad.centre, false);
+    out.value(cx, o, Field::Ei, &pad.ei);
+    out.value(cx, o, Field::Mass, &pad.mass);
+    out.value(cx, o, Field::Offset, &pad.offset);
+    body_damping(cx, out, o, &pad.damping_ratio, &pad.loss_factor);
+    if pad.functions < 2 {
+        out.push(
+            p("functions"),
+            format!(
+                "must be >= 2 (translation and rotation come first), got {}",
+                pad.functions
+            ),
+        );
+    }
+    functions_limit(out, &p("functions"), pad.functions);
+    pad.functions
+}
+
+/// A rigid body's fields; returns its degrees of freedom.
+fn check_rigid(cx: &Cx, out: &mut Out, name: &str, o: Owner, r: &Rigid) -> usize {
+    let p = |f: &str| format!("bodies.{name}.{f}");
+    out.value(cx, o, Field::Mass, &r.mass);
+    out.number(&p("centre"), r.centre, false);
+    if let Some(pitch) = &r.pitch {
+        out.number(&p("pitch.length"), pitch.length, true);
+        if let Some(j) = &pitch.inertia {
+            out.value(cx, o, Field::PitchInertia, j);
+        }
+    }
+    1 + usize::from(r.pitch.is_some())
 }
 
 /// A body's optional modal damping ratio and loss factor.
@@ -398,71 +423,91 @@ fn check_springs(cx: &Cx, out: &mut Out) {
         };
         let ka = body(out, "a", &s.a);
         let kb = body(out, "b", &s.b);
-        if s.at.is_empty() {
-            out.push(p("at"), "needs at least one position");
-        }
-        let n = s.at.len();
-        if let Some(at_b) = &s.at_b {
-            if at_b.len() != n {
-                out.push(
-                    p("at_b"),
-                    format!("has {} positions but `at` has {n}", at_b.len()),
-                );
-            }
-        }
-        if s.stiffness.len() != n && s.stiffness.len() != 1 {
+        check_spring_values(cx, out, i, s);
+        check_spring_positions(out, i, s, [ka, kb]);
+    }
+}
+
+/// Spring `i`'s positions and coefficients: as many stiffnesses (and dampings) as positions,
+/// or one.
+fn check_spring_values(cx: &Cx, out: &mut Out, i: usize, s: &Spring) {
+    let p = |f: &str| format!("springs[{i}].{f}");
+    if s.at.is_empty() {
+        out.push(p("at"), "needs at least one position");
+    }
+    let n = s.at.len();
+    if let Some(at_b) = &s.at_b {
+        if at_b.len() != n {
             out.push(
-                p("stiffness"),
+                p("at_b"),
+                format!("has {} positions but `at` has {n}", at_b.len()),
+            );
+        }
+    }
+    if s.stiffness.len() != n && s.stiffness.len() != 1 {
+        out.push(
+            p("stiffness"),
+            format!(
+                "has {} values but `at` has {n} positions (give one value or one per position)",
+                s.stiffness.len()
+            ),
+        );
+    }
+    for (j, k) in s.stiffness.iter().enumerate() {
+        let o = Owner::Spring {
+            spring: i,
+            position: j,
+        };
+        out.value(cx, o, Field::Stiffness, k);
+    }
+    if let Some(c) = &s.damping {
+        if c.len() != n && c.len() != 1 {
+            out.push(
+                p("damping"),
                 format!(
                     "has {} values but `at` has {n} positions (give one value or one per position)",
-                    s.stiffness.len()
+                    c.len()
                 ),
             );
         }
-        for (j, k) in s.stiffness.iter().enumerate() {
+        for (j, v) in c.iter().enumerate() {
             let o = Owner::Spring {
                 spring: i,
                 position: j,
             };
-            out.value(cx, o, Field::Stiffness, k);
+            out.value(cx, o, Field::Damping, v);
         }
-        if let Some(c) = &s.damping {
-            if c.len() != n && c.len() != 1 {
-                out.push(
-                    p("damping"),
-                    format!(
-                        "has {} values but `at` has {n} positions (give one value or one per position)",
-                        c.len()
-                    ),
-                );
+    }
+}
+
+/// Spring `i`'s ends: finite positions inside the bodies they join (`kinds`: the bodies of `a`
+/// and `b`, `Some(None)` for ground, None when unknown).
+fn check_spring_positions(
+    out: &mut Out,
+    i: usize,
+    s: &Spring,
+    kinds: [Option<Option<&BodyKind>>; 2],
+) {
+    let p = |f: &str| format!("springs[{i}].{f}");
+    let [ka, kb] = kinds;
+    let positions_b = s.at_b.as_ref().unwrap_or(&s.at);
+    for (field, xs, kind, name) in [("at", &s.at, ka, &s.a), ("at_b", positions_b, kb, &s.b)] {
+        let field = if s.at_b.is_none() { "at" } else { field };
+        for (j, &x) in xs.iter().enumerate() {
+            let path = format!("{}[{j}]", p(field));
+            if !out.number(&path, x, false) {
+                continue;
             }
-            for (j, v) in c.iter().enumerate() {
-                let o = Owner::Spring {
-                    spring: i,
-                    position: j,
-                };
-                out.value(cx, o, Field::Damping, v);
-            }
-        }
-        let positions_b = s.at_b.as_ref().unwrap_or(&s.at);
-        for (field, xs, kind, name) in [("at", &s.at, ka, &s.a), ("at_b", positions_b, kb, &s.b)] {
-            let field = if s.at_b.is_none() { "at" } else { field };
-            for (j, &x) in xs.iter().enumerate() {
-                let path = format!("{}[{j}]", p(field));
-                if !out.number(&path, x, false) {
-                    continue;
-                }
-                if let Some(Some(kind)) = kind {
-                    if let Some(sp) = span(kind) {
-                        if !inside(x, sp) {
-                            out.push(
-                                path,
-                                format!(
-                                    "spring at x = {x} lies outside `{name}`, which spans [{}, {}]",
-                                    sp.0, sp.1
-                                ),
-                            );
-                        }
+            if let Some(Some(kind)) = kind {
+                if let Some(sp) = span(kind) {
+                    if !inside(x, sp) {
+                        out.push(
+                            path,
+                            format!(
+                                "spring at x = {x} lies outside `{name}`, which spans [{}, {}]",
+                                sp.0, sp.1
+                            ),
+                        );
                     }
                 }
             }

@@ -219,6 +219,25 @@ const WINDOW: f64 = 0.02;
 /// Most solves of [`confirmed`]'s bisection (each halves the bracket: 2^-60 of a step).
 const MAX_BISECTIONS: usize = 60;
 
+/// The unstable modes of `m` within [`WINDOW`] of `f0` at `v`, the most growing first.
+fn unstable_near<M: Model>(
+    m: &mut M,
+    range: &Admitted,
+    v: f64,
+    f0: f64,
+    options: &SweepOptions,
+) -> Result<Vec<Complex64>, StudyError> {
+    put(m, range, v)?;
+    let s = point_values(m)?;
+    options.control.tick(1);
+    let mut near: Vec<Complex64> = s
+        .into_iter()
+        .filter(|&z| (frequency_hz(z) - f0).abs() <= WINDOW * f0.abs() && is_unstable(z))
+        .collect();
+    near.sort_by(|a, b| b.re.total_cmp(&a.re));
+    Ok(near)
+}
+
 /// `onset`, confirmed when its refinement ended on a grid value.
 ///
 /// The sweep refines inside a step on the tracked mode; when the two modes of a weakly damped
@@ -258,18 +277,7 @@ fn confirmed<M: Model + Clone>(
     }
     let f0 = onset.frequency_hz;
     let mut m = model.clone();
-    // The unstable modes within the window of `f0` at `v`, the most growing first.
-    let mut unstable_near = |v: f64| -> Result<Vec<Complex64>, StudyError> {
-        put(&mut m, range, v)?;
-        let s = point_values(&m)?;
-        options.control.tick(1);
-        let mut near: Vec<Complex64> = s
-            .into_iter()
-            .filter(|&z| (frequency_hz(z) - f0).abs() <= WINDOW * f0.abs() && is_unstable(z))
-            .collect();
-        near.sort_by(|a, b| b.re.total_cmp(&a.re));
-        Ok(near)
-    };
+    let mut unstable_near = |v: f64| unstable_near(&mut m, range, v, f0, options);
     // An onset adds an unstable mode near its frequency; the same count on both sides of the
     // step is a swap of tracks, not an onset.
     let (mut lo, mut hi) = (values[g - 1], values[g]);

@@ -222,6 +222,12 @@ impl Tally {
                 ))
             }
         }
+        self.check_joint()
+    }
+
+    /// Each input's joint counts: keys in range, filled cells only, and the growth histogram as
+    /// their growth marginal.
+    fn check_joint(&self) -> Result<(), String> {
         for (j, cells) in self.joint.iter().enumerate() {
             let mut marginal: BTreeMap<i32, u64> = BTreeMap::new();
             for (&key, &c) in cells {
