@@ -10,7 +10,7 @@ use model_core::studies::{
     sensitivities, stability_boundary, stability_map, sweep, Control, OnsetOptions, ParadoxOptions,
     PropensityOptions, SweepOptions,
 };
-use model_core::{studies, BuiltIn, Model, Source};
+use model_core::{studies, Brake, BuiltIn, Model, Slot, Source};
 use std::error::Error;
 use std::path::PathBuf;
 
@@ -34,6 +34,16 @@ fn main() -> Result<(), Box<dyn Error>> {
 /// The example's steps, each reported as one line.
 fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
     let mut out = Vec::new();
+    open_each(&mut out)?;
+    let (brake, mu, k_l) = slots(&mut out)?;
+    grid_studies(&mut out, &brake, mu, k_l, size)?;
+    mode_studies(&mut out, &brake)?;
+    scatter_studies(&mut out, &brake, size)?;
+    Ok(out)
+}
+
+/// Opens each kind of brake and reports its size and unstable modes.
+fn open_each(out: &mut Vec<String>) -> Result<(), Box<dyn Error>> {
     // One call opens any brake: built-in, spec file, spec text or a manifest of matrices.
     let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let sources = [
@@ -59,7 +69,11 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
             brake.ndof()
         ));
     }
+    Ok(())
+}
 
+/// Resolves `mu` and `k_l` to slots on the calibrated brake; sets one and shows a refusal.
+fn slots(out: &mut Vec<String>) -> Result<(Brake, Slot, Slot), Box<dyn Error>> {
     // Names are resolved once, at the edge; every later read or write is by slot.
     let mut brake = model_core::Brake::open(Source::BuiltIn(BuiltIn::Calibrated))?;
     let mu = brake.slot("mu")?;
@@ -68,12 +82,22 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
     if brake.set(mu, -1.0).is_err() {
         out.push("set mu = -1: refused by its rule".to_string());
     }
+    Ok((brake, mu, k_l))
+}
 
+/// The studies over a grid of values: sweep, map, onsets and stability boundary.
+fn grid_studies(
+    out: &mut Vec<String>,
+    brake: &Brake,
+    mu: Slot,
+    k_l: Slot,
+    size: Size,
+) -> Result<(), Box<dyn Error>> {
     let steps = size.steps;
     let values: Vec<f64> = (0..steps)
         .map(|i| 0.7 * i as f64 / (steps - 1) as f64)
         .collect();
-    let swept = sweep(&brake, mu, &values, &SweepOptions::default())?;
+    let swept = sweep(brake, mu, &values, &SweepOptions::default())?;
     out.push(format!(
         "sweep mu: {} tracks, {} coalescences",
         swept.tracks.len(),
@@ -84,17 +108,17 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
         .iter()
         .map(|f| f * brake.value(k_l).unwrap_or(1.0))
         .collect();
-    let map = stability_map(&brake, mu, &values[..values.len().min(9)], k_l, &k_values)?;
+    let map = stability_map(brake, mu, &values[..values.len().min(9)], k_l, &k_values)?;
     out.push(format!(
         "map mu x k_l: {} x {}",
         map.a_values.len(),
         map.b_values.len()
     ));
 
-    let found = onsets(&brake, mu, 0.0, 0.7, &OnsetOptions::default())?;
+    let found = onsets(brake, mu, 0.0, 0.7, &OnsetOptions::default())?;
     out.push(format!("onsets of mu: {}", found.onsets.len()));
     let boundary = stability_boundary(
-        &brake,
+        brake,
         mu,
         0.0,
         0.7,
@@ -103,32 +127,40 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
         &OnsetOptions::default(),
     )?;
     out.push(format!("boundary: {} branches", boundary.branches.len()));
+    Ok(())
+}
 
-    let ranked = sensitivities(&brake)?;
+/// The studies of one model's modes: sensitivities, mechanisms, shapes and convergence.
+fn mode_studies(out: &mut Vec<String>, brake: &Brake) -> Result<(), Box<dyn Error>> {
+    let ranked = sensitivities(brake)?;
     out.push(format!(
         "sensitivities: {} coefficients",
         ranked.coefficients.len()
     ));
-    let split = mechanism_split(&brake)?;
+    let split = mechanism_split(brake)?;
     out.push(format!(
         "mechanisms: {} unstable without K_LD",
         split.without_lining_deformation.unstable().count()
     ));
-    let modes = complex_modes(&brake)?;
+    let modes = complex_modes(brake)?;
     if let Some(mode) = modes.unstable().next() {
-        let shape = deflection_shapes(&brake, mode, 41, 8)?;
+        let shape = deflection_shapes(brake, mode, 41, 8)?;
         out.push(format!(
             "shape of {:.0} Hz: {} bodies",
             mode.frequency_hz,
             shape.bodies.len()
         ));
     }
-    let conv = convergence(&brake, &["disc"], &[8, 12])?;
+    let conv = convergence(brake, &["disc"], &[8, 12])?;
     out.push(format!("convergence: {} points", conv.points.len()));
+    Ok(())
+}
 
+/// The studies of declared scatter and of the declaration itself: propensity and paradox.
+fn scatter_studies(out: &mut Vec<String>, brake: &Brake, size: Size) -> Result<(), Box<dyn Error>> {
     let scatter = [parse_vary("mu=uniform(0.3,0.5)")?];
     let options = PropensityOptions::new(studies::Sampling::MonteCarlo, size.samples, 7);
-    let p = propensity(&brake, &scatter, &options, &Control::default(), &mut |_| {
+    let p = propensity(brake, &scatter, &options, &Control::default(), &mut |_| {
         Ok(())
     })?;
     out.push(format!(
@@ -147,7 +179,7 @@ fn run(size: Size) -> Result<Vec<String>, Box<dyn Error>> {
         let result = paradox(spec, &options)?;
         out.push(format!("paradox: {} paths", result.paths.len()));
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -45,4 +45,6 @@ pub use normalize::{normalize_units, with_units, ParamDimensions, UnitProblem};
 pub use parse::{is_quantity, parse, parse_as, parse_quantity, parse_unit};
 
 #[cfg(test)]
+mod spec_tests;
+#[cfg(test)]
 mod tests;
