@@ -106,37 +106,47 @@ fn parts(c: &CheckedSpec, fields: &Fields) -> Parts {
 fn helpers(p: &Parts) -> TokenStream {
     let Parts { bm, na, mat, n, .. } = p;
     quote! {
-    /// Writes one part through model-core's grouped engine (the runtime assembler's road).
-    fn __bm_sum(values: &[f64], part: #bm::Part) -> #mat {
-        let mut m = <#mat>::zeros();
-        __BM_GROUPS.write_part(part, values, m.as_mut_slice(), #n);
-        if part == #bm::Part::Damping {
-            __BM_TABLES.add_modal(values, m.as_mut_slice(), #n);
+        /// Writes one part through model-core's grouped engine (the runtime assembler's road).
+        fn __bm_sum(values: &[f64], part: #bm::Part) -> #mat {
+            let mut m = <#mat>::zeros();
+            __BM_GROUPS.write_part(part, values, m.as_mut_slice(), #n);
+            if part == #bm::Part::Damping {
+                __BM_TABLES.add_modal(values, m.as_mut_slice(), #n);
+            }
+            m
         }
-        m
-    }
 
-    /// The exact derivative of one part with respect to coefficient `slot` (engine's).
-    fn __bm_derivative(values: &[f64], part: #bm::Part, slot: usize) -> #na::DMatrix<f64> {
-        let mut m = #na::DMatrix::zeros(#n, #n);
-        __BM_GROUPS.add_part_derivative(part, values, slot, m.as_mut_slice(), #n);
-        if part == #bm::Part::Damping {
-            __BM_TABLES.add_modal_derivative(values, slot, m.as_mut_slice(), #n);
+        /// The exact derivative of one part with respect to coefficient `slot` (engine's).
+        fn __bm_derivative(values: &[f64], part: #bm::Part, slot: usize) -> #na::DMatrix<f64> {
+            let mut m = #na::DMatrix::zeros(#n, #n);
+            __BM_GROUPS.add_part_derivative(part, values, slot, m.as_mut_slice(), #n);
+            if part == #bm::Part::Damping {
+                __BM_TABLES.add_modal_derivative(values, slot, m.as_mut_slice(), #n);
+            }
+            m
         }
-        m
-    }
 
-    fn __bm_dense(m: &#mat) -> #na::DMatrix<f64> {
-        #na::DMatrix::from_column_slice(#n, #n, m.as_slice())
-    }
+        fn __bm_dense(m: &#mat) -> #na::DMatrix<f64> {
+            #na::DMatrix::from_column_slice(#n, #n, m.as_slice())
+        }
     }
 }
 
 /// The inherent API on the struct: constants, coefficient access, matrices, re-assembly, spec.
 fn inherent(p: &Parts, name: &Ident) -> TokenStream {
+    let (access, matrices) = (inherent_access(p), inherent_matrices(p));
+    quote! {
+        impl #name {
+            #access
+
+            #matrices
+        }
+    }
+}
+
+/// The inherent constants (sizes, labels, names) and the coefficient reads and writes.
+fn inherent_access(p: &Parts) -> TokenStream {
     let Parts {
-        bm,
-        mat,
         n,
         nc,
         np,
@@ -144,13 +154,10 @@ fn inherent(p: &Parts, name: &Ident) -> TokenStream {
         reads,
         writes,
         labels,
-        declared_spec,
         damped,
-        modal,
         ..
     } = p;
     quote! {
-    impl #name {
         /// Number of degrees of freedom.
         pub const NDOF: usize = #n;
         /// Label of every degree of freedom, `body: function`.
@@ -176,7 +183,20 @@ fn inherent(p: &Parts, name: &Ident) -> TokenStream {
                 _ => {}
             }
         }
+    }
+}
 
+/// The inherent matrices, re-assembly and spec, each a call into the grouped engine.
+fn inherent_matrices(p: &Parts) -> TokenStream {
+    let Parts {
+        bm,
+        mat,
+        n,
+        declared_spec,
+        modal,
+        ..
+    } = p;
+    quote! {
         /// Mass matrix `M`.
         pub fn mass(&self) -> #mat {
             __bm_sum(&self.coefficient_values(), #bm::Part::Mass)
@@ -224,7 +244,6 @@ fn inherent(p: &Parts, name: &Ident) -> TokenStream {
             #bm::rebuild_spec(#declared_spec, &__BM_IDS, &self.coefficient_values())
         }
     }
-    }
 }
 
 /// The `model_core::Model` impl, calling the inherent API.
@@ -238,73 +257,73 @@ fn model_impl(p: &Parts, name: &Ident) -> TokenStream {
         ..
     } = p;
     quote! {
-    impl ::model_core::Model for #name {
-        fn ndof(&self) -> usize {
-            #n
-        }
-        fn dof_labels(&self) -> ::std::vec::Vec<::std::string::String> {
-            Self::DOF_LABELS.iter().map(|s| ::std::string::String::from(*s)).collect()
-        }
-        fn layout(&self) -> ::model_core::__private::model::Layout {
-            ::model_core::__private::model::Layout { bodies: ::std::vec![#(#layout),*] }
-        }
-        fn mass(&self) -> #na::DMatrix<f64> {
-            __bm_dense(&#name::mass(self))
-        }
-        fn stiffness_parts(&self) -> ::model_core::StiffnessParts {
-            let (k0, kff, kld) = #name::stiffness_parts(self);
-            ::model_core::StiffnessParts { k0: __bm_dense(&k0), kff: __bm_dense(&kff), kld: __bm_dense(&kld) }
-        }
-        fn damping_parts(&self) -> ::core::option::Option<::model_core::DampingParts> {
-            if !Self::DAMPED {
-                return ::core::option::Option::None;
+        impl ::model_core::Model for #name {
+            fn ndof(&self) -> usize {
+                #n
             }
-            let (c, k_imag) = #name::damping(self);
-            ::core::option::Option::Some(::model_core::DampingParts { c: __bm_dense(&c), k_imag: __bm_dense(&k_imag) })
-        }
-        fn derivatives(&self, index: usize) -> ::core::option::Option<::model_core::Derivatives> {
-            if index >= #nc {
-                return ::core::option::Option::None;
+            fn dof_labels(&self) -> ::std::vec::Vec<::std::string::String> {
+                Self::DOF_LABELS.iter().map(|s| ::std::string::String::from(*s)).collect()
             }
-            let v = self.coefficient_values();
-            let d = |part| __bm_derivative(&v, part, index);
-            ::core::option::Option::Some(::model_core::Derivatives {
-                mass: d(#bm::Part::Mass),
-                stiffness: ::model_core::StiffnessParts { k0: d(#bm::Part::K0), kff: d(#bm::Part::Kff), kld: d(#bm::Part::Kld) },
-                damping: if Self::DAMPED {
-                    ::core::option::Option::Some(::model_core::DampingParts { c: d(#bm::Part::Damping), k_imag: d(#bm::Part::KImag) })
-                } else {
-                    ::core::option::Option::None
-                },
-            })
+            fn layout(&self) -> ::model_core::__private::model::Layout {
+                ::model_core::__private::model::Layout { bodies: ::std::vec![#(#layout),*] }
+            }
+            fn mass(&self) -> #na::DMatrix<f64> {
+                __bm_dense(&#name::mass(self))
+            }
+            fn stiffness_parts(&self) -> ::model_core::StiffnessParts {
+                let (k0, kff, kld) = #name::stiffness_parts(self);
+                ::model_core::StiffnessParts { k0: __bm_dense(&k0), kff: __bm_dense(&kff), kld: __bm_dense(&kld) }
+            }
+            fn damping_parts(&self) -> ::core::option::Option<::model_core::DampingParts> {
+                if !Self::DAMPED {
+                    return ::core::option::Option::None;
+                }
+                let (c, k_imag) = #name::damping(self);
+                ::core::option::Option::Some(::model_core::DampingParts { c: __bm_dense(&c), k_imag: __bm_dense(&k_imag) })
+            }
+            fn derivatives(&self, index: usize) -> ::core::option::Option<::model_core::Derivatives> {
+                if index >= #nc {
+                    return ::core::option::Option::None;
+                }
+                let v = self.coefficient_values();
+                let d = |part| __bm_derivative(&v, part, index);
+                ::core::option::Option::Some(::model_core::Derivatives {
+                    mass: d(#bm::Part::Mass),
+                    stiffness: ::model_core::StiffnessParts { k0: d(#bm::Part::K0), kff: d(#bm::Part::Kff), kld: d(#bm::Part::Kld) },
+                    damping: if Self::DAMPED {
+                        ::core::option::Option::Some(::model_core::DampingParts { c: d(#bm::Part::Damping), k_imag: d(#bm::Part::KImag) })
+                    } else {
+                        ::core::option::Option::None
+                    },
+                })
+            }
+            fn spec(&self) -> ::core::option::Option<::model_core::spec::Spec> {
+                ::core::option::Option::Some(#name::spec(self))
+            }
+            fn coefficients(&self) -> ::std::vec::Vec<::model_core::Coefficient> {
+                #bm::coefficient_list(&Self::COEFFICIENT_NAMES, &__BM_IDS, &__BM_RULES, &self.coefficient_values())
+            }
+            fn groups(&self) -> ::core::option::Option<(#bm::Groups<'_>, ::std::vec::Vec<f64>)> {
+                ::core::option::Option::Some((__BM_GROUPS, self.coefficient_values().to_vec()))
+            }
+            fn has_modal_damping(&self) -> bool {
+                Self::MODAL_DAMPING
+            }
+            fn reassemble<'r>(&self, r: &'r mut ::model_core::__private::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
+                #name::reassemble(self, r)
+            }
+            fn slot(&self, name: &str) -> ::core::result::Result<::model_core::Slot, ::model_core::CoefficientError> {
+                #bm::find_slot(Self::COEFFICIENT_NAMES.iter().copied(), name)
+            }
+            fn rule(&self, slot: ::model_core::Slot) -> ::core::option::Option<#bm::Rule> {
+                __BM_RULES.get(slot.index()).copied()
+            }
+            fn value(&self, slot: ::model_core::Slot) -> ::core::option::Option<f64> {
+                self.coefficient_values().get(slot.index()).copied()
+            }
+            fn apply(&mut self, value: ::model_core::Checked) {
+                self.set_coefficient_at(value.slot().index(), value.value());
+            }
         }
-        fn spec(&self) -> ::core::option::Option<::model_core::spec::Spec> {
-            ::core::option::Option::Some(#name::spec(self))
-        }
-        fn coefficients(&self) -> ::std::vec::Vec<::model_core::Coefficient> {
-            #bm::coefficient_list(&Self::COEFFICIENT_NAMES, &__BM_IDS, &__BM_RULES, &self.coefficient_values())
-        }
-        fn groups(&self) -> ::core::option::Option<(#bm::Groups<'_>, ::std::vec::Vec<f64>)> {
-            ::core::option::Option::Some((__BM_GROUPS, self.coefficient_values().to_vec()))
-        }
-        fn has_modal_damping(&self) -> bool {
-            Self::MODAL_DAMPING
-        }
-        fn reassemble<'r>(&self, r: &'r mut ::model_core::__private::assembly::Reassembly) -> &'r ::model_core::StiffnessParts {
-            #name::reassemble(self, r)
-        }
-        fn slot(&self, name: &str) -> ::core::result::Result<::model_core::Slot, ::model_core::CoefficientError> {
-            #bm::find_slot(Self::COEFFICIENT_NAMES.iter().copied(), name)
-        }
-        fn rule(&self, slot: ::model_core::Slot) -> ::core::option::Option<#bm::Rule> {
-            __BM_RULES.get(slot.index()).copied()
-        }
-        fn value(&self, slot: ::model_core::Slot) -> ::core::option::Option<f64> {
-            self.coefficient_values().get(slot.index()).copied()
-        }
-        fn apply(&mut self, value: ::model_core::Checked) {
-            self.set_coefficient_at(value.slot().index(), value.value());
-        }
-    }
     }
 }
