@@ -45,4 +45,6 @@ pub use normalize::{normalize_units, unsigned_zeros, with_units, ParamDimensions
 pub use parse::{is_quantity, parse, parse_as, parse_quantity, parse_unit};
 
 #[cfg(test)]
+mod spec_tests;
+#[cfg(test)]
 mod tests;
