@@ -254,3 +254,51 @@ fn bad_settings_are_usage_errors_naming_them() {
     let o = squeal(&["analyze", "--set", "k_l=-1"]);
     refused(&o, "k_l");
 }
+
+/// A command without a bar of its own shows a spinner on a terminal's stderr once it runs past
+/// two seconds (issue 18): `analyze` of DEVX6 (a dense solve of 4,669 dofs, far longer than two
+/// seconds) on a pseudo-terminal, read for four seconds, then stopped. Python's `pty` module
+/// opens the terminal; the test says when it skips.
+#[test]
+fn a_long_command_shows_a_spinner_on_a_terminal() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    if !root.join("../shared/fe/devx6").is_dir() {
+        eprintln!("SKIP: ../shared/fe/devx6 not found (the spinner test needs a long solve)");
+        return;
+    }
+    let script = r#"
+import os, pty, select, subprocess, sys, time
+m, s = pty.openpty()
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=s)
+os.close(s)
+out, t = b"", time.time()
+while time.time() - t < 4:
+    if select.select([m], [], [], 0.2)[0]:
+        try:
+            out += os.read(m, 4096)
+        except OSError:
+            break
+p.kill()
+sys.stdout.write(out.decode("utf-8", "replace"))
+"#;
+    let manifest = root.join("examples/devx6.toml");
+    let run = std::process::Command::new("python3")
+        .args([
+            "-c",
+            script,
+            env!("CARGO_BIN_EXE_squeal"),
+            "analyze",
+            "--matrices",
+        ])
+        .arg(&manifest)
+        .output();
+    let Ok(run) = run else {
+        eprintln!("SKIP: python3 not found (it opens the pseudo-terminal)");
+        return;
+    };
+    let seen = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        seen.contains("squeal analyze: solving"),
+        "stderr on the terminal: {seen:?}"
+    );
+}
