@@ -197,7 +197,9 @@ mod tests {
         let deep = format!("error: /{}/b.toml: bad", "folder/".repeat(40));
         assert_eq!(shortened(&deep), deep);
         let value = format!("error: got {}", "9".repeat(400));
-        assert!(shortened(&value).lines().all(|l| l.chars().count() <= MAX_WIDTH));
+        assert!(shortened(&value)
+            .lines()
+            .all(|l| l.chars().count() <= MAX_WIDTH));
     }
 
     #[test]
