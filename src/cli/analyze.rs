@@ -7,6 +7,7 @@ use super::error::CliError;
 use super::format;
 use super::json::{csv_of, ModelSummary, Report, Thresholds, SCHEMA_VERSION};
 use super::output::{self, Mode, OutputArgs, Supports};
+use super::solver::{summary_line, SolverArgs, SolverSummary};
 use super::table::{Align, Table};
 use clap::Args;
 use model_core::__private::modes::classify::{UNSTABLE_GROWTH, UNSTABLE_RELATIVE};
@@ -19,6 +20,10 @@ pub struct AnalyzeArgs {
     #[command(flatten)]
     /// Which brake, and overrides.
     pub brake: BrakeArgs,
+
+    #[command(flatten)]
+    /// Which eigen-solver (matrix models).
+    pub solver: SolverArgs,
 
     #[command(flatten)]
     /// JSON or CSV instead of tables.
@@ -39,9 +44,13 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         },
         &args.brake.inputs(),
     )?;
-    let solved = args.brake.solve()?;
+    args.solver.check(&args.brake)?;
+    let (solved, summary) = solve(args)?;
     match out.mode {
-        Mode::Json => output::json(&report(&solved)),
+        Mode::Json => output::json(&Report {
+            solver: summary.as_ref(),
+            ..report(&solved)
+        }),
         Mode::Csv => csv_of(
             solved
                 .modes
@@ -50,7 +59,34 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
                 .filter(|m| m.unstable || !args.unstable_only),
             &CSV_KEYS,
         ),
-        Mode::Text => Ok(render(&solved, args.unstable_only)),
+        Mode::Text => {
+            let text = render(&solved, args.unstable_only);
+            Ok(match &summary {
+                // The solver's line goes after the title, before the counts.
+                Some(s) => match text.split_once('\n') {
+                    Some((title, rest)) => format!("{title}\n{}\n{rest}", summary_line(s)),
+                    None => text,
+                },
+                None => text,
+            })
+        }
+    }
+}
+
+/// The dense solve (with the trust check), or the sparse road `--solver` names.
+fn solve(args: &AnalyzeArgs) -> Result<(Solved, Option<SolverSummary>), CliError> {
+    let loaded = args.brake.model()?;
+    match args.solver.solve(&loaded) {
+        None => Ok((args.brake.solve()?, None)),
+        Some(found) => {
+            let (modes, summary) = found?;
+            let solved = Solved {
+                brake: loaded.brake,
+                model: loaded.model,
+                modes,
+            };
+            Ok((solved, Some(summary)))
+        }
     }
 }
 
@@ -88,6 +124,7 @@ pub fn report(a: &Solved) -> Report<'_> {
             unstable_threshold: Thresholds::default(),
         },
         modes: &a.modes,
+        solver: None,
     }
 }
 

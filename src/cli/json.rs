@@ -21,6 +21,9 @@ pub struct Report<'a> {
     pub model: ModelSummary,
     /// Every mode, by increasing frequency (the mode record's own keys).
     pub modes: &'a Modes,
+    /// The sparse road that found the modes (absent for the dense solve).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<&'a super::solver::SolverSummary>,
 }
 
 /// What was analysed and a digest of the result.

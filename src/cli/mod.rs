@@ -36,6 +36,7 @@ pub mod report;
 pub mod scatter;
 pub mod sensitivity;
 pub mod shapes;
+pub mod solver;
 pub mod spec;
 pub mod sweep;
 pub mod table;
