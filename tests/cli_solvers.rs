@@ -77,7 +77,7 @@ fn exact_and_modal_equal_the_dense_solve_on_the_minimal_model() {
         assert_certified(&summary, dense.len(), 1e-12);
         assert_eq!(summary["reduced_dofs"], 2);
         // The exact road looks in its band and growth window only: the dense modes inside it.
-        let exact = [&base[..], &["--solver", "exact", "--band", "0:1"]].concat();
+        let exact = [&base[..], &["--solver", "exact", "--band", "0:10"]].concat();
         let (s, summary) = eigenvalues(&exact);
         let (glo, ghi) = (
             summary["growth_window"][0].as_f64().unwrap(),
@@ -127,8 +127,9 @@ fn the_text_names_the_solver_and_its_settings() {
 }
 
 /// A usage error (exit 2) whose message contains `needle`.
-fn assert_usage(args: &[&str], needle: &str) {
-    let o = squeal(args);
+fn assert_usage<S: AsRef<str>>(args: &[S], needle: &str) {
+    let args: Vec<&str> = args.iter().map(AsRef::as_ref).collect();
+    let o = squeal(&args);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     let e = stderr(&o);
     assert!(e.contains(needle), "{args:?}: {e}");
@@ -154,7 +155,13 @@ fn a_sparse_solver_on_a_beam_brake_is_a_usage_error() {
 #[test]
 fn bad_solver_flags_are_usage_errors_naming_the_flag() {
     let m = minimal_2dof("model.toml");
-    let with = |extra: &[&str]| [&["analyze", "--matrices", m.as_str()][..], extra].concat();
+    let with = |extra: &[&'static str]| -> Vec<String> {
+        ["analyze", "--matrices", m.as_str()]
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect()
+    };
     for band in ["3:1", "1", "a:2", "-1:2", "0:inf"] {
         assert_usage(&with(&["--solver", "exact", "--band", band]), "--band");
     }

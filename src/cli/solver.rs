@@ -104,7 +104,7 @@ pub struct SolverArgs {
     /// Frequency band FMIN:FMAX, Hz, of the exact and POD roads (required there), and the modes
     /// the modal road reports; growth rates -0.25 % to 5 % of 2 pi FMAX (-50 to 1000 1/s at
     /// 3.2 kHz, the paper's window).
-    #[arg(long, value_name = "FMIN:FMAX", value_parser = parse_band)]
+    #[arg(long, value_name = "FMIN:FMAX", allow_hyphen_values = true, value_parser = parse_band)]
     pub band: Option<(f64, f64)>,
 }
 
