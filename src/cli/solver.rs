@@ -13,7 +13,7 @@ use model_core::__private::reduction::exact::{exact, Band, ExactOptions};
 use model_core::__private::reduction::lanczos::{real_modes, ModeWant, DEFAULT_SHIFT};
 use model_core::__private::reduction::pod::{pod_basis, DEFAULT_DROP};
 use model_core::__private::reduction::project::{certified_modes, reduce, SparseModel};
-use model_core::__private::reduction::sparse::{combine, symmetric_part};
+use model_core::__private::reduction::sparse::{combine, entries, symmetric_part};
 use model_core::__private::reduction::{Qep, ReductionError, Sparse};
 use model_core::modes::{frequency_hz, ComplexMode, ModeClass, Modes};
 use model_core::Model;
@@ -87,7 +87,8 @@ pub struct SolverArgs {
     /// Eigen-solver for a brake given as matrices: `dense` (every mode, up to 3,000 dofs: the
     /// default and the reference for small models), `exact` (the full sparse model in --band,
     /// each eigenvalue verified by its backward error: the answer to quote for a large FE model),
-    /// `modal` (projection onto the real modes: fast, approximate, every mode certified) or
+    /// `modal` (projection onto the real modes of the symmetric stiffness parts: fast,
+    /// approximate, every mode certified) or
     /// `pod:K` (projection onto K exact snapshots over the first coefficient, v/2 to 2v).
     #[arg(long, value_name = "SOLVER", default_value = "dense", value_parser = parse_solver)]
     pub solver: Solver,
@@ -228,7 +229,7 @@ impl SolverArgs {
                     },
                     (None, None, None) => ModeWant::Count(DEFAULT_MODES.min(n)),
                 };
-                let k_ref = symmetric_part(&full.stiffness);
+                let k_ref = reference_stiffness(model);
                 let rm = real_modes(&k_ref, &full.mass, want, DEFAULT_SHIFT).map_err(failure)?;
                 summary.name = "modal".into();
                 summary.reduced_dofs = Some(rm.basis.ncols());
@@ -275,6 +276,28 @@ pub fn qep_of(model: &MatrixModel) -> Qep {
         damping: sum(Which::Damping),
         stiffness: sum(Which::Stiffness).unwrap_or_else(zero),
     }
+}
+
+/// The modal road's `K_ref`: the sum of the symmetric stiffness parts at the current
+/// coefficients (the paper's `K_E + omega^2 K_g`); the non-symmetric parts are the friction
+/// coupling, whose symmetric part need not be definite.
+fn reference_stiffness(model: &MatrixModel) -> Sparse {
+    let n = model.ndof();
+    let parts: Vec<_> = model
+        .sparse_parts()
+        .filter(|p| p.which == Which::Stiffness && is_symmetric(p.matrix))
+        .collect();
+    let terms: Vec<(f64, &Sparse)> = parts.iter().map(|p| (p.value, p.matrix)).collect();
+    combine(n, &terms)
+}
+
+/// Whether `a` equals its transpose to `1e-10` of its largest entry.
+fn is_symmetric(a: &Sparse) -> bool {
+    let top = entries(a).map(|e| e.2.abs()).fold(0.0, f64::max);
+    let sym = symmetric_part(a);
+    let diff = combine(a.nrows(), &[(1.0, a), (-1.0, &sym)]);
+    let symmetric = entries(&diff).all(|e| e.2.abs() <= 1e-10 * top);
+    symmetric
 }
 
 /// The reduced model on basis `q` at the current coefficients, solved dense, each mode in the
