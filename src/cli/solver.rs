@@ -158,9 +158,7 @@ impl SolverArgs {
             ));
         }
         if matches!(self.solver, Solver::Exact | Solver::Pod(_)) && self.band.is_none() {
-            return Err(CliError::usage(
-                "--solver exact and pod:K need --band FMIN:FMAX (Hz), e.g. --band 0:3200",
-            ));
+            return Err(needs_band());
         }
         if self.band.is_some() && self.solver == Solver::Dense {
             return Err(CliError::usage(
@@ -209,9 +207,9 @@ impl SolverArgs {
             neutral_count: 0,
         };
         let found: Vec<(Complex<f64>, Certificate)> = match self.solver {
-            Solver::Dense => unreachable!("the dense road is not sparse"),
+            Solver::Dense => return Err(CliError::usage("--solver dense is not a sparse road")),
             Solver::Exact => {
-                let b = band.expect("checked: exact has a band");
+                let b = band.ok_or_else(needs_band)?;
                 let r = exact(&full, b, ExactOptions::default()).map_err(failure)?;
                 summary.name = "exact".into();
                 summary.shifts = r.shifts.iter().map(|t| (t.re, t.im)).collect();
@@ -236,7 +234,7 @@ impl SolverArgs {
                 project_and_certify(model, &full, &rm.basis, band)?
             }
             Solver::Pod(k) => {
-                let b = band.expect("checked: POD has a band");
+                let b = band.ok_or_else(needs_band)?;
                 let q = pod_of(model, b, k)?;
                 summary.name = format!("pod:{k}");
                 summary.reduced_dofs = Some(q.ncols());
@@ -245,6 +243,10 @@ impl SolverArgs {
         };
         Ok(records(found, summary))
     }
+}
+
+fn needs_band() -> CliError {
+    CliError::usage("--solver exact and pod:K need --band FMIN:FMAX (Hz), e.g. --band 0:3200")
 }
 
 fn c(s: faer::c64) -> Complex<f64> {
