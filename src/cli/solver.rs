@@ -84,12 +84,13 @@ pub fn parse_band(s: &str) -> Result<(f64, f64), String> {
 /// The solver options, flattened into `squeal analyze`.
 #[derive(Args, Clone, Debug)]
 pub struct SolverArgs {
-    /// Eigen-solver for a brake given as matrices: `dense` (every mode, up to 3,000 dofs: the
-    /// default and the reference for small models), `exact` (the full sparse model in --band,
+    /// Eigen-solver for a brake given as matrices: `dense` (every mode, O(n^3) time: the default,
+    /// and the reference up to a few thousand dofs), `exact` (the full sparse model in --band,
     /// each eigenvalue verified by its backward error: the answer to quote for a large FE model),
     /// `modal` (projection onto the real modes of the symmetric stiffness parts: fast,
     /// approximate, every mode certified) or
-    /// `pod:K` (projection onto K exact snapshots over the first coefficient, v/2 to 2v).
+    /// `pod:K` (projection onto the eigenvectors of K exact solves, the first coefficient from half
+    /// to twice its value).
     #[arg(long, value_name = "SOLVER", default_value = "dense", value_parser = parse_solver)]
     pub solver: Solver,
 
