@@ -231,3 +231,21 @@ fn devx6_exact_finds_the_squeal_at_785_and_2769_hz() {
         .expect("a mode at 816.6 Hz");
     assert_eq!(summary["certificates"][near_816]["class"], "neutral");
 }
+
+#[test]
+fn a_truncated_modal_basis_is_certified_worse_and_the_cutoff_counts_modes() {
+    let m = minimal_2dof("model.toml");
+    let base = ["--matrices", m.as_str(), "--mu", "0.3", "--solver", "modal"];
+    // The real modes of K0 are at 0.147 and 0.204 Hz: a 0.18 Hz cut-off takes one, 1 Hz both.
+    for (cutoff, d) in [("0.18", 1), ("1", 2)] {
+        let (_, summary) = eigenvalues(&[&base[..], &["--modal-cutoff", cutoff]].concat());
+        assert_eq!(summary["reduced_dofs"], d, "{summary}");
+    }
+    // One mode of two cannot reproduce the coupled pair: its backward error says so.
+    let (s, summary) = eigenvalues(&[&base[..], &["--modes", "1"]].concat());
+    assert_eq!(s.len(), 1);
+    let e = summary["certificates"][0]["backward_error"]
+        .as_f64()
+        .unwrap();
+    assert!(e > 1e-6, "a 1-mode basis of the coupled 2-dof model: {e:e}");
+}
