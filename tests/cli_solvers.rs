@@ -192,15 +192,25 @@ fn devx6_dir() -> Option<PathBuf> {
     }
 }
 
-#[test]
-fn devx6_exact_finds_the_squeal_at_785_and_2769_hz() {
-    let Some(dir) = devx6_dir() else { return };
+/// `examples/devx6.toml` with its data folder replaced by the one found, in a scratch folder.
+fn devx6_manifest(test: &str) -> Option<String> {
+    let dir = devx6_dir()?;
     let text =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/devx6.toml"))
             .expect("examples/devx6.toml");
     let text = text.replace("../../shared/fe/devx6", &dir.display().to_string());
-    let manifest = write(&scratch("solver-devx6"), "devx6.toml", &text);
-    let manifest = manifest.display().to_string();
+    Some(
+        write(&scratch(test), "devx6.toml", &text)
+            .display()
+            .to_string(),
+    )
+}
+
+#[test]
+fn devx6_exact_finds_the_squeal_at_785_and_2769_hz() {
+    let Some(manifest) = devx6_manifest("solver-devx6") else {
+        return;
+    };
     let args = [
         "analyze",
         "--json",
@@ -248,4 +258,28 @@ fn a_truncated_modal_basis_is_certified_worse_and_the_cutoff_counts_modes() {
         .as_f64()
         .unwrap();
     assert!(e > 1e-6, "a 1-mode basis of the coupled 2-dof model: {e:e}");
+}
+
+#[test]
+fn devx6_modal_300_agrees_with_exact_and_says_what_it_cannot_decide() {
+    let Some(manifest) = devx6_manifest("solver-devx6-modal") else {
+        return;
+    };
+    let base = ["--matrices", manifest.as_str(), "--band", "0:3200"];
+    let (exact, _) = eigenvalues(&[&base[..], &["--solver", "exact"]].concat());
+    let (modal, summary) =
+        eigenvalues(&[&base[..], &["--solver", "modal", "--modes", "300"]].concat());
+    assert_eq!(summary["reduced_dofs"], 300);
+    // The projection's accuracy (model-core's DEVX6 test): 1e-3 relative where |Re s| > 1.
+    for e in exact.iter().filter(|e| e.0.abs() > 1.0) {
+        let near = modal
+            .iter()
+            .map(|m| (m.0 - e.0).hypot(m.1 - e.1))
+            .fold(f64::INFINITY, f64::min);
+        assert!(near <= 1e-3 * e.0.hypot(e.1), "{e:?} off by {near}");
+    }
+    // Its bounds are far wider than the growth rates: no mode is called stable or unstable.
+    for c in summary["certificates"].as_array().unwrap() {
+        assert_eq!(c["class"], "unresolved", "{c}");
+    }
 }
