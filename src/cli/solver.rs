@@ -415,7 +415,8 @@ pub fn summary_line(s: &SolverSummary) -> String {
         ));
     }
     if !s.shifts.is_empty() {
-        out.push_str(&format!(", {} shifts", s.shifts.len()));
+        let n = s.shifts.len();
+        out.push_str(&format!(", {n} shift{}", if n == 1 { "" } else { "s" }));
     }
     if s.name == "exact" {
         if s.gaps_hz.is_empty() {
