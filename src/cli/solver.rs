@@ -28,10 +28,8 @@ pub const GROWTH_FLOOR: f64 = -0.0025;
 /// Highest growth rate the sparse roads look for, as a fraction of `2 pi FMAX`: 1000 1/s at
 /// 3.2 kHz (a damping ratio of -5 % at the band's top), the paper's window.
 pub const GROWTH_CEILING: f64 = 0.05;
-/// The modal road's default cut-off, as a multiple of the band's top frequency (vendors advise
-/// two to three times the highest frequency of interest).
-pub const CUTOFF_FACTOR: f64 = 2.0;
-/// Real modes the modal road takes without `--band`, `--modes` or `--modal-cutoff` (at most `n`).
+/// Real modes the modal road takes without `--modes` or `--modal-cutoff` (at most `n`): the
+/// paper's `d = 300` for DEVX6 (a cut-off at twice a 3.2 kHz band's top takes minutes there).
 pub const DEFAULT_MODES: usize = 300;
 /// Most POD snapshots.
 pub const MAX_SNAPSHOTS: usize = 16;
@@ -94,12 +92,13 @@ pub struct SolverArgs {
     #[arg(long, value_name = "SOLVER", default_value = "dense", value_parser = parse_solver)]
     pub solver: Solver,
 
-    /// Real modes the modal road projects onto [default: those below twice the band's top, or
-    /// 300 without --band].
+    /// Real modes the modal road projects onto, the lowest N [default: 300, or all of a smaller
+    /// model].
     #[arg(long, value_name = "N", conflicts_with = "modal_cutoff")]
     pub modes: Option<usize>,
 
-    /// Cut-off frequency of the modal road's real modes, Hz.
+    /// Cut-off frequency of the modal road's real modes, Hz: every mode below it (vendors advise
+    /// two to three times the band's top).
     #[arg(long, value_name = "HZ", value_parser = super::brake::non_negative)]
     pub modal_cutoff: Option<f64>,
 
@@ -219,14 +218,10 @@ impl SolverArgs {
             }
             Solver::Modal => {
                 let n = full.n();
-                let want = match (self.modes, self.modal_cutoff, band) {
-                    (Some(d), _, _) => ModeWant::Count(d),
-                    (None, Some(hz), _) => ModeWant::Cutoff { hz, max_count: n },
-                    (None, None, Some(b)) => ModeWant::Cutoff {
-                        hz: CUTOFF_FACTOR * b.fmax_hz,
-                        max_count: n,
-                    },
-                    (None, None, None) => ModeWant::Count(DEFAULT_MODES.min(n)),
+                let want = match (self.modes, self.modal_cutoff) {
+                    (Some(d), _) => ModeWant::Count(d),
+                    (None, Some(hz)) => ModeWant::Cutoff { hz, max_count: n },
+                    (None, None) => ModeWant::Count(DEFAULT_MODES.min(n)),
                 };
                 let k_ref = reference_stiffness(model);
                 let rm = real_modes(&k_ref, &full.mass, want, DEFAULT_SHIFT).map_err(failure)?;
@@ -304,7 +299,7 @@ fn is_symmetric(a: &Sparse) -> bool {
 }
 
 /// The reduced model on basis `q` at the current coefficients, solved dense, each mode in the
-/// band (10 % margin; all without a band) lifted and certified in `full`.
+/// band and its growth window (all without a band) lifted and certified in `full`.
 fn project_and_certify(
     model: &MatrixModel,
     full: &Qep,
