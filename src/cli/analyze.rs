@@ -200,7 +200,6 @@ fn table<'a>(modes: impl Iterator<Item = &'a ComplexMode>) -> Table {
         ("error bound", "1/s", Align::Right),
     ]);
     for m in modes {
-        let neutral = format::is_round_off(m.growth_rate, m.s.norm());
         let (nd, dir, wave) = match m.wave {
             Some(w) => (
                 w.nodal_diameters.to_string(),
@@ -214,11 +213,7 @@ fn table<'a>(modes: impl Iterator<Item = &'a ComplexMode>) -> Table {
             m.index.to_string(),
             format::hz(m.frequency_hz),
             format::mode_growth(m),
-            if neutral {
-                "0".into()
-            } else {
-                format::sci(m.damping_ratio, 2, true)
-            },
+            format::mode_damping_ratio(m),
             nd,
             dir,
             wave,

@@ -64,6 +64,16 @@ pub fn mode_growth(m: &ComplexMode) -> String {
     growth(m.growth_rate, m.s.norm())
 }
 
+/// The damping ratio of a mode: `0` where its growth rate is round-off (as [`mode_growth`]
+/// prints it), else three significant digits.
+pub fn mode_damping_ratio(m: &ComplexMode) -> String {
+    if is_round_off(m.growth_rate, m.s.norm()) {
+        "0".into()
+    } else {
+        sci(m.damping_ratio, 2, true)
+    }
+}
+
 /// A frequency in Hz with at least four significant digits and at least one decimal
 /// (`6452.3`, `57.30`, `0.1592`): two modes at 0.159 and 0.195 Hz never print alike.
 pub fn hz(f: f64) -> String {

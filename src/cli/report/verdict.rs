@@ -148,18 +148,13 @@ fn table(listed: &[&ComplexMode], split: &model_core::studies::MechanismSplit) -
             ),
             None => ("-".into(), "-".into(), "-".into()),
         };
-        let neutral = format::is_round_off(m.growth_rate, m.s.norm());
         t.row(
             class_name(m.class),
             vec![
                 m.index.to_string(),
                 format::hz(m.frequency_hz),
                 format::mode_growth(m),
-                if neutral {
-                    "0".into()
-                } else {
-                    format::sci(m.damping_ratio, 2, true)
-                },
+                format::mode_damping_ratio(m),
                 nd,
                 dir,
                 wave,
